@@ -12,8 +12,6 @@ jobs=$(nproc)
 echo "== tests: Release =="
 ctest --test-dir build --output-on-failure -j "$jobs"
 echo "== tests: ASan + UBSan =="
-# Ceres, glog and OpenCV are not instrumented; leak reports from their static
-# singletons are not ours, so leak checking stays on only for our code paths via ctest.
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
   ctest --test-dir build-sanitize --output-on-failure -j "$jobs"
 echo "test.sh: all tests passed (Release and sanitizer builds)"
