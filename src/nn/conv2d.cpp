@@ -1,0 +1,453 @@
+#include "src/nn/conv2d.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+
+#include "src/nn/conv2d_reference.h"
+#include "src/nn/conv_kernels.h"
+
+namespace zdepth::nn {
+
+void Conv2dShape::Validate() const {
+  auto fail = [this](const std::string& what) {
+    throw std::invalid_argument("conv2d " + ToString() + ": " + what);
+  };
+  if (batch < 1) fail("batch must be >= 1");
+  if (in_channels < 1 || out_channels < 1) fail("channel counts must be >= 1");
+  if (kernel < 1 || kernel > kernels::kMaxTapSide) fail("kernel must be in [1, 16]");
+  if (stride != 1 && stride != 2) fail("stride must be 1 or 2");
+  if (in_height < 1 || in_width < 1) fail("input must be at least 1 x 1");
+  if (out_height() < 1 || out_width() < 1) fail("output would be empty");
+  if (in_width > kernels::kMaxRowColumns) fail("rows longer than 8192 columns are not supported");
+  if (activation == Activation::kSigmoid && !(activation_scale > 0.0)) fail("sigmoid scale must be > 0");
+}
+
+std::string Conv2dShape::ToString() const {
+  return "[N " + std::to_string(batch) + ", " + std::to_string(in_channels) + "->" + std::to_string(out_channels) +
+         ", " + std::to_string(in_width) + "x" + std::to_string(in_height) + ", k" + std::to_string(kernel) + " s" +
+         std::to_string(stride) + "]";
+}
+
+template <>
+void Conv2dForward<double>(const Conv2dShape& s, const double* in, const double* weight, const double* bias,
+                           double* out, ConvWorkspace*) {
+  Conv2dForwardReference(s, in, weight, bias, out);
+}
+
+template <>
+void Conv2dBackward<double>(const Conv2dShape& s, const double* in, const double* weight, const double* out,
+                            double* dout, double* din, bool accumulate_din, double* dweight, double* dbias,
+                            ConvWorkspace*) {
+  Conv2dBackwardReference(s, in, weight, out, dout, din, accumulate_din, dweight, dbias);
+}
+
+#if !defined(__AVX512F__)
+
+template <>
+void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
+                          ConvWorkspace*) {
+  Conv2dForwardReference(s, in, weight, bias, out);
+}
+
+template <>
+void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
+                           float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace*) {
+  Conv2dBackwardReference(s, in, weight, out, dout, din, accumulate_din, dweight, dbias);
+}
+
+#else  // __AVX512F__
+
+namespace {
+
+using kernels::RowSource;
+using kernels::RowTarget;
+using kernels::TapGrid;
+
+// Wide layers read the tensor rows in place; below two 16-lane vectors per row the rows are
+// gathered into an im2col matrix with all images' pixels side by side.
+bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 32; }
+
+// Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
+int EvenColumns(int width) { return (width + 1) / 2; }
+
+void DeinterleaveColumns(const float* in, int planes, int height, int width, float* out) {
+  const int even = EvenColumns(width);
+  const std::int64_t rows = static_cast<std::int64_t>(planes) * height;
+#pragma omp parallel for schedule(static) if (rows * width > 32768)
+  for (std::int64_t r = 0; r < rows; ++r) {
+    const float* src = in + r * width;
+    float* dst = out + r * width;
+    for (int x = 0; x < even; ++x) dst[x] = src[2 * x];
+    for (int x = 0; x < width / 2; ++x) dst[even + x] = src[2 * x + 1];
+  }
+}
+
+// Forward taps: source row stride * y + ky - p, column stride * x + kx - p.
+TapGrid ForwardTaps(const Conv2dShape& s) {
+  TapGrid taps;
+  taps.ty = taps.tx = s.kernel;
+  taps.ystep = s.stride;
+  const int p = s.pad(), even = EvenColumns(s.in_width);
+  for (int k = 0; k < s.kernel; ++k) {
+    taps.dy[k] = k - p;
+    const int d = k - p;
+    if (s.stride == 1) {
+      taps.dx[k] = d;
+      taps.plane_offset[k] = 0;
+      taps.cols[k] = s.in_width;
+    } else {
+      const int odd = d & 1;  // column 2x + d lies in the odd plane iff d is odd
+      taps.dx[k] = (d - odd) / 2;
+      taps.plane_offset[k] = odd ? even : 0;
+      taps.cols[k] = odd ? s.in_width / 2 : even;
+    }
+  }
+  return taps;
+}
+
+RowSource ImageRows(const float* data, int channels, int height, int width) {
+  RowSource src;
+  src.data = data;
+  src.channel_stride = static_cast<std::ptrdiff_t>(height) * width;
+  src.row_stride = width;
+  src.channels = channels;
+  src.rows = height;
+  return src;
+}
+
+RowTarget ImageTarget(float* data, int channels, int height, int width) {
+  RowTarget t;
+  t.data = data;
+  t.channel_stride = static_cast<std::ptrdiff_t>(height) * width;
+  t.row_stride = width;
+  t.channels = channels;
+  t.rows = height;
+  t.cols = width;
+  return t;
+}
+
+// A matrix (channels x cols) seen as one row per channel, with a single centred tap.
+TapGrid SingleTap(int cols) {
+  TapGrid taps;
+  taps.cols[0] = cols;
+  return taps;
+}
+
+// columns (K x P), K = Ci k k, P = N Ho Wo: columns[(i k + ky) k + kx][(n Ho + y) Wo + x].
+void Im2Col(const Conv2dShape& s, const float* in, float* columns) {
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  const int K = s.in_channels * k * k;
+  const std::size_t P = static_cast<std::size_t>(s.batch) * Ho * Wo;
+#pragma omp parallel for schedule(static)
+  for (int row = 0; row < K; ++row) {
+    const int i = row / (k * k), ky = (row / k) % k, kx = row % k;
+    float* dst = columns + row * P;
+    for (int n = 0; n < s.batch; ++n) {
+      const float* plane = in + (static_cast<std::size_t>(n) * s.in_channels + i) * s.in_height * s.in_width;
+      for (int y = 0; y < Ho; ++y) {
+        const int iy = s.stride * y + ky - p;
+        for (int x = 0; x < Wo; ++x) {
+          const int ix = s.stride * x + kx - p;
+          *dst++ = (iy >= 0 && iy < s.in_height && ix >= 0 && ix < s.in_width) ? plane[iy * s.in_width + ix] : 0.0f;
+        }
+      }
+    }
+  }
+}
+
+// The transpose, columns_t (P x K): the reduction over pixels of dW reads it row by row.
+void Im2ColTransposed(const Conv2dShape& s, const float* in, float* columns_t) {
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  const int K = s.in_channels * k * k;
+  const std::int64_t P = static_cast<std::int64_t>(s.batch) * Ho * Wo;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t q = 0; q < P; ++q) {
+    const int n = static_cast<int>(q / (Ho * Wo)), y = static_cast<int>((q / Wo) % Ho), x = static_cast<int>(q % Wo);
+    float* dst = columns_t + q * K;
+    for (int i = 0; i < s.in_channels; ++i) {
+      const float* plane = in + (static_cast<std::size_t>(n) * s.in_channels + i) * s.in_height * s.in_width;
+      for (int ky = 0; ky < k; ++ky) {
+        const int iy = s.stride * y + ky - p;
+        for (int kx = 0; kx < k; ++kx) {
+          const int ix = s.stride * x + kx - p;
+          *dst++ = (iy >= 0 && iy < s.in_height && ix >= 0 && ix < s.in_width) ? plane[iy * s.in_width + ix] : 0.0f;
+        }
+      }
+    }
+  }
+}
+
+// din (+)= col2im(dcolumns); parallel over input channels, each owned by one thread.
+void Col2Im(const Conv2dShape& s, const float* dcolumns, float* din, bool accumulate) {
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  const std::size_t P = static_cast<std::size_t>(s.batch) * Ho * Wo;
+  const std::size_t plane_size = static_cast<std::size_t>(s.in_height) * s.in_width;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < s.in_channels; ++i) {
+    for (int n = 0; n < s.batch; ++n) {
+      float* plane = din + (static_cast<std::size_t>(n) * s.in_channels + i) * plane_size;
+      if (!accumulate) std::fill(plane, plane + plane_size, 0.0f);
+      for (int ky = 0; ky < k; ++ky)
+        for (int kx = 0; kx < k; ++kx) {
+          const float* src = dcolumns + ((static_cast<std::size_t>(i) * k + ky) * k + kx) * P +
+                             static_cast<std::size_t>(n) * Ho * Wo;
+          for (int y = 0; y < Ho; ++y) {
+            const int iy = s.stride * y + ky - p;
+            if (iy < 0 || iy >= s.in_height) continue;
+            for (int x = 0; x < Wo; ++x) {
+              const int ix = s.stride * x + kx - p;
+              if (ix >= 0 && ix < s.in_width) plane[iy * s.in_width + ix] += src[y * Wo + x];
+            }
+          }
+        }
+    }
+  }
+}
+
+// (N, C, HW) <-> (C, N HW): the im2col path keeps all images' pixels of a channel in one row.
+void BatchToRows(const float* in, int batch, int channels, std::size_t plane, float* rows) {
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(batch) * channels * plane > 32768)
+  for (int c = 0; c < channels; ++c)
+    for (int n = 0; n < batch; ++n)
+      std::memcpy(rows + (static_cast<std::size_t>(c) * batch + n) * plane,
+                  in + (static_cast<std::size_t>(n) * channels + c) * plane, plane * sizeof(float));
+}
+void RowsToBatch(const float* rows, int batch, int channels, std::size_t plane, float* out) {
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(batch) * channels * plane > 32768)
+  for (int c = 0; c < channels; ++c)
+    for (int n = 0; n < batch; ++n)
+      std::memcpy(out + (static_cast<std::size_t>(n) * channels + c) * plane,
+                  rows + (static_cast<std::size_t>(c) * batch + n) * plane, plane * sizeof(float));
+}
+
+void ParallelActivationBackward(const Conv2dShape& s, const float* out, float* dout) {
+  const std::size_t n = s.out_count(), chunk = 1 << 16;
+  const std::int64_t chunks = static_cast<std::int64_t>((n + chunk - 1) / chunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    const std::size_t b = c * chunk, len = std::min(chunk, n - b);
+    ActivationBackward<float>(s.activation, out + b, dout + b, dout + b, len, static_cast<float>(s.activation_scale));
+  }
+}
+
+void BiasGradient(const Conv2dShape& s, const float* g, float* dbias) {
+  const std::size_t plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
+#pragma omp parallel for schedule(static) if (s.out_count() > 32768)
+  for (int o = 0; o < s.out_channels; ++o) {
+    double sum = 0.0;
+    for (int n = 0; n < s.batch; ++n) {
+      const float* p = g + (static_cast<std::size_t>(n) * s.out_channels + o) * plane;
+      float partial = 0.0f;
+      for (std::size_t j = 0; j < plane; ++j) partial += p[j];
+      sum += partial;
+    }
+    dbias[o] += static_cast<float>(sum);
+  }
+}
+
+// dL/din for stride 2, split by the parity (ry, rx) of the input pixel: din(2a + ry, 2b + rx)
+// = sum over ky = ry + p (mod 2), kx = rx + p (mod 2) of W(o, i, ky, kx)
+//   g(o, a + (ry + p - ky) / 2, b + (rx + p - kx) / 2), a stride-1 row convolution of g.
+struct Phase {
+  TapGrid taps;
+  int ky[kernels::kMaxTapSide], kx[kernels::kMaxTapSide];
+  int rows, cols;
+};
+
+Phase MakePhase(const Conv2dShape& s, int ry, int rx) {
+  Phase ph;
+  const int p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  ph.taps.ty = ph.taps.tx = 0;
+  for (int k = s.kernel - 1; k >= 0; --k) {  // descending k: dy ascending
+    if (((ry + p - k) & 1) == 0) {
+      ph.ky[ph.taps.ty] = k;
+      ph.taps.dy[ph.taps.ty++] = (ry + p - k) / 2;
+    }
+    if (((rx + p - k) & 1) == 0) {
+      ph.kx[ph.taps.tx] = k;
+      ph.taps.dx[ph.taps.tx] = (rx + p - k) / 2;
+      ph.taps.cols[ph.taps.tx++] = Wo;
+    }
+  }
+  (void)Ho;
+  ph.rows = (s.in_height - ry + 1) / 2;
+  ph.cols = (s.in_width - rx + 1) / 2;
+  return ph;
+}
+
+void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
+                 ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
+  const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
+  const float scale = static_cast<float>(s.activation_scale);
+  auto weight_at = [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(m) * Ci + c) * T + t]; };
+  if (UseDirectRows(s)) {
+    const kernels::TileShape tile = kernels::ChooseTile(Co, Wo);
+    ws->packed.Resize(kernels::PackedSize(Co, Ci, T, tile.mr));
+    kernels::PackA(Co, Ci, T, tile.mr, weight_at, ws->packed.data());
+    const TapGrid taps = ForwardTaps(s);
+    if (s.stride == 2) ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
+    for (int n = 0; n < s.batch; ++n) {
+      const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
+      if (s.stride == 2) {
+        DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
+        image = ws->staging.data();
+      }
+      kernels::RowConvolution(ImageRows(image, Ci, H, W), taps, ws->packed.data(), tile, bias, s.activation, scale,
+                              false, ImageTarget(out + static_cast<std::size_t>(n) * Co * Ho * Wo, Co, Ho, Wo));
+    }
+    return;
+  }
+  const int K = Ci * T;
+  const int P = s.batch * Ho * Wo;
+  const kernels::TileShape tile = kernels::ChooseTile(Co, P);
+  ws->columns.Resize(static_cast<std::size_t>(K) * P);
+  ws->staging.Resize(static_cast<std::size_t>(Co) * P);
+  ws->packed.Resize(kernels::PackedSize(Co, K, 1, tile.mr));
+  Im2Col(s, in, ws->columns.data());
+  kernels::PackA(Co, K, 1, tile.mr, [&](int m, int c, int) { return weight[static_cast<std::size_t>(m) * K + c]; },
+                 ws->packed.data());
+  kernels::RowConvolution(ImageRows(ws->columns.data(), K, 1, P), SingleTap(P), ws->packed.data(), tile, bias,
+                          s.activation, scale, false, ImageTarget(ws->staging.data(), Co, 1, P));
+  RowsToBatch(ws->staging.data(), s.batch, Co, static_cast<std::size_t>(Ho) * Wo, out);
+}
+
+void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, float* g, float* din,
+                  bool accumulate_din, float* dweight, ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel, k = s.kernel, p = s.pad();
+  const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
+  const std::size_t out_plane = static_cast<std::size_t>(Ho) * Wo;
+  if (UseDirectRows(s)) {
+    const TapGrid taps = ForwardTaps(s);
+    if (s.stride == 2) ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
+    for (int n = 0; n < s.batch; ++n) {
+      const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
+      if (s.stride == 2) {
+        DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
+        image = ws->staging.data();
+      }
+      kernels::RowWeightGradient(ImageRows(image, Ci, H, W), taps, g + n * Co * out_plane, Co, Ho, Wo, dweight);
+    }
+    if (din == nullptr) return;
+    if (s.stride == 1) {
+      // din = row convolution of g with W transposed (o <-> i) and the taps mirrored.
+      TapGrid back;
+      back.ty = back.tx = k;
+      for (int t = 0; t < k; ++t) {
+        back.dy[t] = p - t;
+        back.dx[t] = p - t;
+        back.cols[t] = Wo;
+      }
+      const kernels::TileShape tile = kernels::ChooseTile(Ci, W);
+      ws->packed.Resize(kernels::PackedSize(Ci, Co, T, tile.mr));
+      kernels::PackA(Ci, Co, T, tile.mr,
+                     [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(c) * Ci + m) * T + t]; },
+                     ws->packed.data());
+      for (int n = 0; n < s.batch; ++n)
+        kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), back, ws->packed.data(), tile, nullptr,
+                                Activation::kIdentity, 1.0f, accumulate_din,
+                                ImageTarget(din + static_cast<std::size_t>(n) * Ci * H * W, Ci, H, W));
+      return;
+    }
+    Phase phases[4];
+    kernels::TileShape tiles[4];
+    std::size_t offsets[5] = {0};
+    for (int r = 0; r < 4; ++r) {
+      phases[r] = MakePhase(s, r / 2, r % 2);
+      tiles[r] = kernels::ChooseTile(Ci, phases[r].cols);
+      offsets[r + 1] = offsets[r] + kernels::PackedSize(Ci, Co, phases[r].taps.taps(), tiles[r].mr);
+    }
+    ws->packed.Resize(offsets[4]);
+    for (int r = 0; r < 4; ++r) {
+      const Phase& ph = phases[r];
+      if (ph.taps.taps() == 0) continue;
+      kernels::PackA(Ci, Co, ph.taps.taps(), tiles[r].mr,
+                     [&](int m, int c, int t) {
+                       const int ky = ph.ky[t / ph.taps.tx], kx = ph.kx[t % ph.taps.tx];
+                       return weight[((static_cast<std::size_t>(c) * Ci + m) * k + ky) * k + kx];
+                     },
+                     ws->packed.data() + offsets[r]);
+    }
+    ws->gradient.Resize(static_cast<std::size_t>(Ci) * phases[0].rows * phases[0].cols);
+    for (int n = 0; n < s.batch; ++n) {
+      float* dimage = din + static_cast<std::size_t>(n) * Ci * H * W;
+      for (int r = 0; r < 4; ++r) {
+        const Phase& ph = phases[r];
+        const int ry = r / 2, rx = r % 2;
+        if (ph.rows == 0 || ph.cols == 0) continue;
+        float* buffer = ws->gradient.data();
+        const std::size_t phase_plane = static_cast<std::size_t>(ph.rows) * ph.cols;
+        if (ph.taps.taps() == 0) {
+          std::fill(buffer, buffer + Ci * phase_plane, 0.0f);
+        } else {
+          kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), ph.taps,
+                                  ws->packed.data() + offsets[r], tiles[r], nullptr, Activation::kIdentity, 1.0f,
+                                  false, ImageTarget(buffer, Ci, ph.rows, ph.cols));
+        }
+#pragma omp parallel for schedule(static)
+        for (int i = 0; i < Ci; ++i)
+          for (int a = 0; a < ph.rows; ++a) {
+            const float* src = buffer + i * phase_plane + static_cast<std::size_t>(a) * ph.cols;
+            float* dst = dimage + (static_cast<std::size_t>(i) * H + 2 * a + ry) * W + rx;
+            if (accumulate_din) {
+              for (int b = 0; b < ph.cols; ++b) dst[2 * b] += src[b];
+            } else {
+              for (int b = 0; b < ph.cols; ++b) dst[2 * b] = src[b];
+            }
+          }
+      }
+    }
+    return;
+  }
+  // im2col path: dW (Co x K) += g (Co x P) columns_t (P x K); dcolumns (K x P) = W^T g.
+  const int K = Ci * T;
+  const int P = s.batch * Ho * Wo;
+  ws->gradient.Resize(static_cast<std::size_t>(Co) * P);
+  BatchToRows(g, s.batch, Co, out_plane, ws->gradient.data());
+  const float* g_rows = ws->gradient.data();
+  ws->columns.Resize(static_cast<std::size_t>(K) * P);
+  Im2ColTransposed(s, in, ws->columns.data());
+  {
+    const kernels::TileShape tile = kernels::ChooseTile(Co, K);
+    ws->packed.Resize(kernels::PackedSize(Co, P, 1, tile.mr));
+    kernels::PackA(Co, P, 1, tile.mr, [&](int m, int c, int) { return g_rows[static_cast<std::size_t>(m) * P + c]; },
+                   ws->packed.data());
+    RowTarget target = ImageTarget(dweight, Co, 1, K);
+    kernels::RowConvolution(ImageRows(ws->columns.data(), P, 1, K), SingleTap(K), ws->packed.data(), tile, nullptr,
+                            Activation::kIdentity, 1.0f, true, target);
+  }
+  if (din == nullptr) return;
+  const kernels::TileShape tile = kernels::ChooseTile(K, P);
+  ws->packed.Resize(kernels::PackedSize(K, Co, 1, tile.mr));
+  kernels::PackA(K, Co, 1, tile.mr, [&](int m, int c, int) { return weight[static_cast<std::size_t>(c) * K + m]; },
+                 ws->packed.data());
+  kernels::RowConvolution(ImageRows(g_rows, Co, 1, P), SingleTap(P), ws->packed.data(), tile, nullptr,
+                          Activation::kIdentity, 1.0f, false, ImageTarget(ws->columns.data(), K, 1, P));
+  Col2Im(s, ws->columns.data(), din, accumulate_din);
+}
+
+}  // namespace
+
+template <>
+void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
+                          ConvWorkspace* ws) {
+  s.Validate();
+  ForwardFast(s, in, weight, bias, out, ws);
+}
+
+template <>
+void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
+                           float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
+  s.Validate();
+  ParallelActivationBackward(s, out, dout);
+  BiasGradient(s, dout, dbias);
+  BackwardFast(s, in, weight, dout, din, accumulate_din, dweight, ws);
+}
+
+#endif  // __AVX512F__
+
+}  // namespace zdepth::nn

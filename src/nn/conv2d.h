@@ -1,0 +1,73 @@
+#ifndef ZDEPTH_SRC_NN_CONV2D_H_
+#define ZDEPTH_SRC_NN_CONV2D_H_
+
+// 2-D convolution layer with zero "same" padding p = k / 2, stride 1 or 2, bias and a fused
+// activation epilogue (ELU for the encoder/decoder convs, 0.3 sigmoid for the disparity
+// heads; paper, Fig. "network1"):
+//   pre(n, o, y, x) = b(o) + sum_{i, ky, kx} W(o, i, ky, kx) in(n, i, s y + ky - p, s x + kx - p)
+//   out = act(pre)                                      (taps outside the image read 0)
+// Shapes: in (N, Ci, H, W), W (Co, Ci, k, k), b (Co), out (N, Co, Ho, Wo) with
+// Ho = (H + 2p - k) / s + 1 (= ceil(H / s) for odd k).
+//
+// Conv2dForward / Conv2dBackward are templates on the scalar. double (gradient checks) runs
+// the plain loops of conv2d_reference.h; float runs the AVX-512 kernels of conv_kernels.h
+// (direct row convolution for wide layers, im2col + the same register-tiled kernel for the
+// coarse ones), which the tests compare against the reference. The workspace holds their
+// scratch buffers; it only grows, so after the first step nothing touches the heap.
+
+#include <cstddef>
+#include <string>
+
+#include "src/nn/activation.h"
+#include "src/nn/aligned_buffer.h"
+
+namespace zdepth::nn {
+
+struct Conv2dShape {
+  int batch = 1;
+  int in_channels = 0, in_height = 0, in_width = 0;
+  int out_channels = 0, kernel = 3, stride = 1;
+  Activation activation = Activation::kIdentity;
+  double activation_scale = 1.0;  // sigmoid's s (the disparity heads' 0.3)
+
+  int pad() const { return kernel / 2; }
+  int out_height() const { return (in_height + 2 * pad() - kernel) / stride + 1; }
+  int out_width() const { return (in_width + 2 * pad() - kernel) / stride + 1; }
+  std::size_t weight_count() const {
+    return static_cast<std::size_t>(out_channels) * in_channels * kernel * kernel;
+  }
+  std::size_t in_count() const { return static_cast<std::size_t>(batch) * in_channels * in_height * in_width; }
+  std::size_t out_count() const { return static_cast<std::size_t>(batch) * out_channels * out_height() * out_width(); }
+  // Multiply-accumulates of the forward pass (bias adds not counted, as the peer counts).
+  double macs() const { return static_cast<double>(out_count()) * in_channels * kernel * kernel; }
+  // Throws std::invalid_argument naming the bad field.
+  void Validate() const;
+  std::string ToString() const;
+};
+
+// Grow-only scratch of the float kernels (packed weights, im2col columns, phase buffers).
+struct ConvWorkspace {
+  AlignedBuffer<float> packed;
+  AlignedBuffer<float> columns;
+  AlignedBuffer<float> staging;
+  AlignedBuffer<float> gradient;
+  std::size_t allocations() const {
+    return packed.allocations() + columns.allocations() + staging.allocations() + gradient.allocations();
+  }
+};
+
+// in (N, Ci, H, W), weight (Co, Ci, k, k), bias (Co) -> out (N, Co, Ho, Wo), overwritten.
+template <typename T>
+void Conv2dForward(const Conv2dShape& s, const T* in, const T* weight, const T* bias, T* out, ConvWorkspace* ws);
+
+// out: the forward output (for act'); dout (N, Co, Ho, Wo): dL/dout on entry, dL/dpre on exit.
+// dweight (Co, Ci, k, k) and dbias (Co) are accumulated into; din (N, Ci, H, W) may be null
+// (first layer), else it is overwritten, or added to when accumulate_din is set (a tensor
+// read by several layers).
+template <typename T>
+void Conv2dBackward(const Conv2dShape& s, const T* in, const T* weight, const T* out, T* dout, T* din,
+                    bool accumulate_din, T* dweight, T* dbias, ConvWorkspace* ws);
+
+}  // namespace zdepth::nn
+
+#endif  // ZDEPTH_SRC_NN_CONV2D_H_

@@ -1,0 +1,297 @@
+#include "src/nn/conv_kernels.h"
+
+#if defined(__AVX512F__)
+
+#include "src/nn/simd.h"
+#include <omp.h>
+
+#include <algorithm>
+#include <cassert>
+#include <cstdint>
+
+namespace zdepth::nn::kernels {
+namespace {
+
+// Reduction chunk (taps of all channels in one pass) and packed-A block per thread pass:
+// sized so that a chunk of source rows stays in L1 and the A block in L2 (48 KB / 1 MB).
+constexpr int kChunkTaps = 256;
+constexpr std::size_t kABlockBytes = 256 * 1024;
+constexpr std::size_t kGradientBlockFloats = 64 * 1024;
+
+// Lanes l with lo <= l < hi.
+inline __mmask16 LaneRange(int lo, int hi) {
+  lo = std::max(lo, 0);
+  hi = std::min(hi, 16);
+  if (hi <= lo) return 0;
+  return static_cast<__mmask16>(((1u << hi) - 1u) & ~((1u << lo) - 1u));
+}
+
+// acc[MR][NV] += sum over cc channels and the valid taps of A x source, MR x 16 NV outputs.
+// The accumulators are copied into locals so that GCC keeps them in registers.
+template <int MR, int NV>
+inline void TileKernel(const float* __restrict a, int cc, int taps, int ty0, int ty1, int tx_count,
+                       const float* s0, std::ptrdiff_t channel_stride, const std::ptrdiff_t* row_off,
+                       const std::ptrdiff_t* col_off, const __mmask16* masks, __m512* acc_io) {
+  __m512 acc[MR][NV];
+#pragma GCC unroll 16
+  for (int i = 0; i < MR; ++i)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) acc[i][v] = acc_io[i * NV + v];
+  for (int c = 0; c < cc; ++c) {
+    const float* sc = s0 + c * channel_stride;
+    const float* ac = a + (static_cast<std::ptrdiff_t>(c) * taps + ty0 * tx_count) * MR;
+    for (int ty = ty0; ty < ty1; ++ty) {
+      const float* sr = sc + row_off[ty];
+      for (int tx = 0; tx < tx_count; ++tx, ac += MR) {
+        const float* sp = sr + col_off[tx];
+        const __mmask16* mk = masks + tx * NV;
+        // Named registers, not an array: GCC 12 spills an array of loaded vectors.
+        const __m512 b0 = _mm512_maskz_loadu_ps(mk[0], sp);
+        __m512 b1 = b0, b2 = b0, b3 = b0;
+        if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(mk[1], sp + 16);
+        if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(mk[2], sp + 32);
+        if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(mk[3], sp + 48);
+#pragma GCC unroll 16
+        for (int i = 0; i < MR; ++i) {
+          const __m512 ai = _mm512_set1_ps(ac[i]);
+          acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
+          if constexpr (NV > 1) acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
+          if constexpr (NV > 2) acc[i][2] = _mm512_fmadd_ps(ai, b2, acc[i][2]);
+          if constexpr (NV > 3) acc[i][3] = _mm512_fmadd_ps(ai, b3, acc[i][3]);
+        }
+      }
+    }
+  }
+#pragma GCC unroll 16
+  for (int i = 0; i < MR; ++i)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) acc_io[i * NV + v] = acc[i][v];
+}
+
+template <int MR, int NV>
+void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* packed, const float* bias,
+                     Activation act, float act_scale, bool accumulate, const RowTarget& out) {
+  constexpr int NR = 16 * NV;
+  const int M = out.channels, C = src.channels, T = taps.taps(), TX = taps.tx;
+  const int mblocks = (M + MR - 1) / MR;
+  const int tiles = (out.cols + NR - 1) / NR;
+  const int chunk_c = std::max(1, std::min(C, kChunkTaps / T));
+  const int nchunks = (C + chunk_c - 1) / chunk_c;
+  const std::size_t block_bytes = static_cast<std::size_t>(chunk_c) * T * MR * sizeof(float);
+  const int group_blocks =
+      static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(mblocks, kABlockBytes / block_bytes)));
+  const int mgroups = (mblocks + group_blocks - 1) / group_blocks;
+  const std::int64_t per_group = static_cast<std::int64_t>(out.rows) * tiles;
+  const std::int64_t items = mgroups * per_group;
+  const int threads = items >= 2 ? omp_get_max_threads() : 1;
+
+#pragma omp parallel num_threads(threads)
+  {
+    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+    // A fixed contiguous share per thread, the same for every chunk: a tile's chunks are
+    // always summed by one thread in one order (deterministic for any thread count).
+    const std::int64_t begin = items * id / nt, end = items * (id + 1) / nt;
+    std::ptrdiff_t row_off[kMaxTapSide] = {}, col_off[kMaxTapSide] = {};
+    __mmask16 masks[kMaxTapSide * NV];
+    for (int tx = 0; tx < TX; ++tx) col_off[tx] = taps.dx[tx] + taps.plane_offset[tx];
+    for (int chunk = 0; chunk < nchunks; ++chunk) {
+      const int c0 = chunk * chunk_c, cc = std::min(chunk_c, C - c0);
+      const bool first = chunk == 0, last = chunk == nchunks - 1;
+      for (std::int64_t item = begin; item < end; ++item) {
+        const int group = static_cast<int>(item / per_group);
+        const int rem = static_cast<int>(item % per_group);
+        const int y = rem / tiles, x0 = (rem % tiles) * NR;
+        int ty0 = 0, ty1 = 0;
+        bool any = false;
+        for (int ty = 0; ty < taps.ty; ++ty) {
+          const int r = taps.ystep * y + taps.dy[ty];
+          if (r < 0 || r >= src.rows) continue;
+          if (!any) ty0 = ty;
+          ty1 = ty + 1;
+          any = true;
+          row_off[ty] = static_cast<std::ptrdiff_t>(r) * src.row_stride;
+        }
+        for (int tx = 0; tx < TX; ++tx)
+          for (int v = 0; v < NV; ++v) {
+            const int x = x0 + 16 * v, sx = x + taps.dx[tx];
+            masks[tx * NV + v] = LaneRange(-sx, taps.cols[tx] - sx) & LaneRange(0, out.cols - x);
+          }
+        __mmask16 store_mask[NV];
+        for (int v = 0; v < NV; ++v) store_mask[v] = LaneRange(0, out.cols - x0 - 16 * v);
+        const int len = std::min(NR, out.cols - x0);
+        const float* s0 = src.data + c0 * src.channel_stride + x0;
+        const int mb1 = std::min(mblocks, (group + 1) * group_blocks);
+        for (int mb = group * group_blocks; mb < mb1; ++mb) {
+          alignas(64) __m512 acc[MR * NV];
+          const int rows_here = std::min(MR, M - mb * MR);
+          for (int i = 0; i < MR; ++i) {
+            float* orow = out.data + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
+            for (int v = 0; v < NV; ++v)
+              acc[i * NV + v] = (i < rows_here && (!first || accumulate))
+                                    ? _mm512_maskz_loadu_ps(store_mask[v], orow + 16 * v)
+                                    : _mm512_setzero_ps();
+          }
+          if (any)
+            TileKernel<MR, NV>(packed + (static_cast<std::size_t>(mb) * C + c0) * T * MR, cc, T, ty0, ty1, TX, s0,
+                               src.channel_stride, row_off, col_off, masks, acc);
+          for (int i = 0; i < rows_here; ++i) {
+            float* orow = out.data + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
+            const __m512 b = (last && bias != nullptr) ? _mm512_set1_ps(bias[mb * MR + i]) : _mm512_setzero_ps();
+            for (int v = 0; v < NV; ++v)
+              _mm512_mask_storeu_ps(orow + 16 * v, store_mask[v], _mm512_add_ps(acc[i * NV + v], b));
+            if (last && act != Activation::kIdentity) ActivationForward<float>(act, orow, orow, len, act_scale);
+          }
+        }
+      }
+    }
+  }
+}
+
+}  // namespace
+
+TileShape ChooseTile(int out_channels, int cols) {
+  // Cost = computed (padded) outputs / relative speed of the tile; 6x4 and 12x2 keep 24
+  // accumulators busy, smaller tiles are latency-bound (speeds measured on Zen 5).
+  struct Candidate {
+    int mr, nv;
+    double speed;
+  };
+  static constexpr Candidate kWide[] = {{6, 4, 1.0}, {4, 4, 0.9}, {2, 4, 0.5}, {1, 4, 0.28}};
+  static constexpr Candidate kNarrow[] = {{12, 2, 1.0}, {6, 2, 0.75}, {4, 2, 0.55}, {2, 2, 0.3}, {1, 2, 0.16}};
+  const bool wide = cols >= 64;
+  TileShape best;
+  double best_cost = 1e300;
+  auto consider = [&](const Candidate& k) {
+    const double padded_m = static_cast<double>((out_channels + k.mr - 1) / k.mr) * k.mr;
+    const double padded_x = static_cast<double>((cols + 16 * k.nv - 1) / (16 * k.nv)) * 16 * k.nv;
+    const double cost = padded_m * padded_x / k.speed;
+    if (cost < best_cost) {
+      best_cost = cost;
+      best = {k.mr, k.nv};
+    }
+  };
+  if (wide) {
+    for (const auto& k : kWide) consider(k);
+  } else {
+    for (const auto& k : kNarrow) consider(k);
+  }
+  return best;
+}
+
+void RowConvolution(const RowSource& src, const TapGrid& taps, const float* packed, TileShape tile,
+                    const float* bias, Activation act, float act_scale, bool accumulate, const RowTarget& out) {
+  assert(taps.ty <= kMaxTapSide && taps.tx <= kMaxTapSide);
+#define ZDEPTH_TILE(MR, NV)                                                                  \
+  if (tile.mr == MR && tile.nv == NV) {                                                      \
+    RowConvolutionT<MR, NV>(src, taps, packed, bias, act, act_scale, accumulate, out);       \
+    return;                                                                                  \
+  }
+  ZDEPTH_TILE(6, 4)
+  ZDEPTH_TILE(4, 4)
+  ZDEPTH_TILE(2, 4)
+  ZDEPTH_TILE(1, 4)
+  ZDEPTH_TILE(12, 2)
+  ZDEPTH_TILE(6, 2)
+  ZDEPTH_TILE(4, 2)
+  ZDEPTH_TILE(2, 2)
+  ZDEPTH_TILE(1, 2)
+#undef ZDEPTH_TILE
+  assert(false && "tile shape without a kernel");
+}
+
+void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g, int m, int rows, int cols,
+                       float* dweight) {
+  constexpr int MW = 4, NT = 6;
+  const int T = taps.taps(), TX = taps.tx, K = src.channels * T;
+  const int mgroups = (m + MW - 1) / MW, kgroups = (K + NT - 1) / NT;
+  const int items = mgroups * kgroups;
+  const int nchunks = (cols + 15) / 16;
+  assert(nchunks <= kMaxRowColumns / 16);
+  __mmask16 gmask[kMaxRowColumns / 16];
+  static const __mmask16 kNoLanes[kMaxRowColumns / 16] = {};
+  __mmask16 tap_mask[kMaxTapSide][kMaxRowColumns / 16];
+  for (int q = 0; q < nchunks; ++q) {
+    gmask[q] = LaneRange(0, cols - 16 * q);
+    for (int tx = 0; tx < TX; ++tx) {
+      const int sx = 16 * q + taps.dx[tx];
+      tap_mask[tx][q] = LaneRange(-sx, taps.cols[tx] - sx) & gmask[q];
+    }
+  }
+  const std::size_t per_row = static_cast<std::size_t>(m + src.channels * taps.ystep) * cols;
+  const int block_rows = static_cast<int>(std::max<std::size_t>(1, kGradientBlockFloats / std::max<std::size_t>(1, per_row)));
+  const std::size_t plane = static_cast<std::size_t>(rows) * cols;
+
+#pragma omp parallel
+  for (int y0 = 0; y0 < rows; y0 += block_rows) {
+    const int y1 = std::min(rows, y0 + block_rows);
+    // Each item owns 4 x 6 entries of dW: no two threads add to the same entry, and every
+    // entry sums its row blocks in order.
+#pragma omp for schedule(static)
+    for (int item = 0; item < items; ++item) {
+      const int mg = item / kgroups, kg = item % kgroups;
+      const float* gp[MW];
+      __mmask16 gvalid[MW];
+      for (int i = 0; i < MW; ++i) {
+        const int mi = mg * MW + i;
+        gp[i] = g + std::min(mi, m - 1) * plane;
+        gvalid[i] = mi < m ? __mmask16(0xFFFF) : __mmask16(0);
+      }
+      const float* base[NT];
+      const __mmask16* tmask[NT];
+      int tap_dy[NT];
+      bool tap_valid[NT];
+      for (int j = 0; j < NT; ++j) {
+        const int k = kg * NT + j;
+        tap_valid[j] = k < K;
+        const int kk = std::min(k, K - 1), c = kk / T, t = kk % T, ty = t / TX, tx = t % TX;
+        base[j] = src.data + c * src.channel_stride + taps.plane_offset[tx] + taps.dx[tx];
+        tmask[j] = tap_mask[tx];
+        tap_dy[j] = taps.dy[ty];
+      }
+      __m512 acc[MW][NT];
+#pragma GCC unroll 4
+      for (int i = 0; i < MW; ++i)
+#pragma GCC unroll 6
+        for (int j = 0; j < NT; ++j) acc[i][j] = _mm512_setzero_ps();
+      for (int y = y0; y < y1; ++y) {
+        const float* sp[NT];
+        const __mmask16* mp[NT];
+        for (int j = 0; j < NT; ++j) {
+          const int r = taps.ystep * y + tap_dy[j];
+          const bool ok = tap_valid[j] && r >= 0 && r < src.rows;
+          sp[j] = base[j] + (ok ? r : 0) * src.row_stride;
+          mp[j] = ok ? tmask[j] : kNoLanes;
+        }
+        const float* g0 = gp[0] + y * cols;
+        const float* g1 = gp[1] + y * cols;
+        const float* g2 = gp[2] + y * cols;
+        const float* g3 = gp[3] + y * cols;
+        for (int q = 0; q < nchunks; ++q) {
+          const int x = 16 * q;
+          const __m512 v0 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[0], g0 + x);
+          const __m512 v1 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[1], g1 + x);
+          const __m512 v2 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[2], g2 + x);
+          const __m512 v3 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[3], g3 + x);
+#pragma GCC unroll 6
+          for (int j = 0; j < NT; ++j) {
+            const __m512 s = _mm512_maskz_loadu_ps(mp[j][q], sp[j] + x);
+            acc[0][j] = _mm512_fmadd_ps(v0, s, acc[0][j]);
+            acc[1][j] = _mm512_fmadd_ps(v1, s, acc[1][j]);
+            acc[2][j] = _mm512_fmadd_ps(v2, s, acc[2][j]);
+            acc[3][j] = _mm512_fmadd_ps(v3, s, acc[3][j]);
+          }
+        }
+      }
+      for (int i = 0; i < MW; ++i) {
+        const int mi = mg * MW + i;
+        if (mi >= m) break;
+        for (int j = 0; j < NT; ++j)
+          if (tap_valid[j]) dweight[static_cast<std::size_t>(mi) * K + kg * NT + j] += _mm512_reduce_add_ps(acc[i][j]);
+      }
+    }
+  }
+}
+
+}  // namespace zdepth::nn::kernels
+
+#endif  // __AVX512F__

@@ -1,0 +1,161 @@
+// The fast float convolution (every pass, every kernel path) against the reference loops
+// evaluated in double on the same data; the reference itself is verified against finite
+// differences in nn_layer_gradcheck_test.cpp.
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <random>
+#include <vector>
+
+#include "src/nn/conv2d.h"
+#include "src/nn/conv2d_reference.h"
+
+namespace zdepth::nn {
+namespace {
+
+std::vector<double> RandomValues(std::size_t n, std::mt19937* rng, double lo = -1.0, double hi = 1.0) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<double> v(n);
+  for (auto& x : v) x = u(*rng);
+  return v;
+}
+
+std::vector<float> ToFloat(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
+
+// max |a - b| / (max |b| over the array): the float kernels sum hundreds of products, so the
+// error is judged against the array's scale.
+double ScaledError(const std::vector<float>& a, const std::vector<double>& b) {
+  double scale = 1e-30, err = 0.0;
+  for (double v : b) scale = std::max(scale, std::abs(v));
+  for (std::size_t i = 0; i < a.size(); ++i) err = std::max(err, std::abs(a[i] - b[i]));
+  return err / scale;
+}
+
+struct Case {
+  int batch, ci, h, w, co, k, stride;
+  Activation act;
+  bool accumulate;
+};
+
+void CheckCase(const Case& c) {
+  Conv2dShape s;
+  s.batch = c.batch;
+  s.in_channels = c.ci;
+  s.in_height = c.h;
+  s.in_width = c.w;
+  s.out_channels = c.co;
+  s.kernel = c.k;
+  s.stride = c.stride;
+  s.activation = c.act;
+  s.activation_scale = c.act == Activation::kSigmoid ? 0.3 : 1.0;
+  SCOPED_TRACE(s.ToString());
+  std::mt19937 rng(1234 + c.w * 7 + c.k);
+  const auto in = RandomValues(s.in_count(), &rng);
+  const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
+  const auto b = RandomValues(s.out_channels, &rng, -0.2, 0.2);
+  const auto dout = RandomValues(s.out_count(), &rng);
+  const auto din0 = RandomValues(s.in_count(), &rng);
+
+  std::vector<double> out_ref(s.out_count());
+  Conv2dForwardReference(s, in.data(), w.data(), b.data(), out_ref.data());
+  std::vector<double> g_ref = dout, din_ref = din0, dw_ref(s.weight_count(), 0.5), db_ref(s.out_channels, 0.25);
+  Conv2dBackwardReference(s, in.data(), w.data(), out_ref.data(), g_ref.data(), din_ref.data(), c.accumulate,
+                          dw_ref.data(), db_ref.data());
+
+  ConvWorkspace ws;
+  const auto inf = ToFloat(in), wf = ToFloat(w), bf = ToFloat(b);
+  std::vector<float> out(s.out_count());
+  Conv2dForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
+  EXPECT_LT(ScaledError(out, out_ref), 2e-6);
+  std::vector<float> g = ToFloat(dout), din = ToFloat(din0), dw(s.weight_count(), 0.5f), db(s.out_channels, 0.25f);
+  // The backward pass sees the float forward output, as in training.
+  Conv2dBackward(s, inf.data(), wf.data(), out.data(), g.data(), din.data(), c.accumulate, dw.data(), db.data(), &ws);
+  EXPECT_LT(ScaledError(g, g_ref), 2e-6) << "dL/dpre";
+  EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "dL/din";
+  EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "dL/dW";
+  EXPECT_LT(ScaledError(db, db_ref), 2e-6) << "dL/db";
+}
+
+TEST(Conv2dFast, MatchesTheReferenceOnTheDirectRowPath) {
+  // Output widths >= 32: rows read in place (16- and 64-column register tiles).
+  const Case cases[] = {
+      {2, 3, 9, 70, 5, 3, 1, Activation::kElu, false},     {1, 7, 6, 64, 13, 5, 1, Activation::kIdentity, true},
+      {2, 4, 11, 67, 6, 7, 2, Activation::kElu, false},     {1, 5, 8, 130, 3, 3, 2, Activation::kSigmoid, true},
+      {1, 2, 5, 33, 2, 1, 1, Activation::kIdentity, false}, {1, 9, 4, 96, 17, 3, 1, Activation::kElu, true},
+      {1, 3, 7, 71, 1, 5, 2, Activation::kSigmoid, false},
+  };
+  for (const Case& c : cases) CheckCase(c);
+}
+
+TEST(Conv2dFast, MatchesTheReferenceOnTheIm2colPath) {
+  // Output widths < 32: im2col with the batch's pixels side by side.
+  const Case cases[] = {
+      {3, 6, 5, 7, 14, 3, 1, Activation::kElu, false},     {2, 5, 9, 13, 3, 5, 2, Activation::kIdentity, true},
+      {1, 40, 4, 8, 29, 3, 1, Activation::kSigmoid, true}, {4, 3, 2, 2, 7, 3, 2, Activation::kElu, false},
+      {1, 2, 3, 5, 2, 7, 1, Activation::kIdentity, false}, {2, 30, 8, 16, 25, 3, 1, Activation::kElu, true},
+  };
+  for (const Case& c : cases) CheckCase(c);
+}
+
+TEST(Conv2dFast, LongReductionsAreSummedInChunks) {
+  // Ci k^2 > 256 taps: the reduction is split into chunks that accumulate into the output.
+  const Case cases[] = {
+      {1, 70, 5, 40, 7, 3, 1, Activation::kElu, false},
+      {1, 600, 2, 4, 13, 3, 1, Activation::kIdentity, false},
+      {2, 40, 9, 66, 5, 3, 2, Activation::kIdentity, true},
+  };
+  for (const Case& c : cases) CheckCase(c);
+}
+
+TEST(Conv2dFast, ResultsDoNotDependOnTheThreadCount) {
+  Conv2dShape s;
+  s.batch = 2;
+  s.in_channels = 8;
+  s.in_height = 16;
+  s.in_width = 64;
+  s.out_channels = 12;
+  s.kernel = 3;
+  s.activation = Activation::kElu;
+  std::mt19937 rng(5);
+  const auto in = ToFloat(RandomValues(s.in_count(), &rng));
+  const auto w = ToFloat(RandomValues(s.weight_count(), &rng, -0.3, 0.3));
+  const std::vector<float> b(s.out_channels, 0.1f);
+  auto run = [&](int threads, std::vector<float>* dw) {
+    omp_set_num_threads(threads);
+    ConvWorkspace ws;
+    std::vector<float> out(s.out_count()), g(s.out_count(), 0.01f), din(s.in_count()), db(s.out_channels);
+    dw->assign(s.weight_count(), 0.0f);
+    Conv2dForward(s, in.data(), w.data(), b.data(), out.data(), &ws);
+    Conv2dBackward(s, in.data(), w.data(), out.data(), g.data(), din.data(), false, dw->data(), db.data(), &ws);
+    out.insert(out.end(), din.begin(), din.end());
+    return out;
+  };
+  std::vector<float> dw1, dw2;
+  const auto a = run(1, &dw1), b2 = run(2, &dw2);
+  omp_set_num_threads(omp_get_num_procs());
+  EXPECT_EQ(a, b2);
+  EXPECT_EQ(dw1, dw2);
+}
+
+TEST(Conv2dShape, RejectsBadShapesWithAMessage) {
+  Conv2dShape s;
+  s.in_channels = 3;
+  s.in_height = 8;
+  s.in_width = 8;
+  s.out_channels = 4;
+  s.stride = 3;
+  try {
+    s.Validate();
+    FAIL() << "stride 3 accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("stride"), std::string::npos);
+  }
+  s.stride = 1;
+  s.in_channels = 0;
+  EXPECT_THROW(s.Validate(), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace zdepth::nn
