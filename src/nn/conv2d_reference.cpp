@@ -1,5 +1,6 @@
 #include "src/nn/conv2d_reference.h"
 
+#include <algorithm>
 #include <cstdint>
 
 namespace zdepth::nn {
@@ -15,17 +16,15 @@ void Conv2dForwardReference(const Conv2dShape& s, const T* in, const T* weight, 
       for (int y = 0; y < Ho; ++y)
         for (int x = 0; x < Wo; ++x) {
           T acc = bias[o];
+          // Taps inside the image: 0 <= s y + ky - p < H, 0 <= s x + kx - p < W.
+          const int ky0 = std::max(0, p - s.stride * y), ky1 = std::min(k, H + p - s.stride * y);
+          const int kx0 = std::max(0, p - s.stride * x), kx1 = std::min(k, W + p - s.stride * x);
           for (int i = 0; i < Ci; ++i) {
             const T* src = in + (static_cast<std::size_t>(n) * Ci + i) * H * W;
             const T* w = weight + (static_cast<std::size_t>(o) * Ci + i) * k * k;
-            for (int ky = 0; ky < k; ++ky) {
-              const int iy = s.stride * y + ky - p;
-              if (iy < 0 || iy >= H) continue;
-              for (int kx = 0; kx < k; ++kx) {
-                const int ix = s.stride * x + kx - p;
-                if (ix < 0 || ix >= W) continue;
-                acc += w[ky * k + kx] * src[iy * W + ix];
-              }
+            for (int ky = ky0; ky < ky1; ++ky) {
+              const T* row = src + (s.stride * y + ky - p) * W + s.stride * x - p;
+              for (int kx = kx0; kx < kx1; ++kx) acc += w[ky * k + kx] * row[kx];
             }
           }
           dst[y * Wo + x] = acc;
@@ -50,17 +49,16 @@ void Conv2dBackwardReference(const Conv2dShape& s, const T* in, const T* weight,
         for (int x = 0; x < Wo; ++x) {
           const T gv = g[y * Wo + x];
           dbias[o] += gv;
+          const int ky0 = std::max(0, p - s.stride * y), ky1 = std::min(k, H + p - s.stride * y);
+          const int kx0 = std::max(0, p - s.stride * x), kx1 = std::min(k, W + p - s.stride * x);
           for (int i = 0; i < Ci; ++i) {
             const std::size_t plane = (static_cast<std::size_t>(n) * Ci + i) * H * W;
             const std::size_t wbase = (static_cast<std::size_t>(o) * Ci + i) * k * k;
-            for (int ky = 0; ky < k; ++ky) {
-              const int iy = s.stride * y + ky - p;
-              if (iy < 0 || iy >= H) continue;
-              for (int kx = 0; kx < k; ++kx) {
-                const int ix = s.stride * x + kx - p;
-                if (ix < 0 || ix >= W) continue;
-                dweight[wbase + ky * k + kx] += gv * in[plane + iy * W + ix];
-                if (din != nullptr) din[plane + iy * W + ix] += weight[wbase + ky * k + kx] * gv;
+            for (int ky = ky0; ky < ky1; ++ky) {
+              const std::size_t row = plane + (s.stride * y + ky - p) * W + s.stride * x - p;
+              for (int kx = kx0; kx < kx1; ++kx) {
+                dweight[wbase + ky * k + kx] += gv * in[row + kx];
+                if (din != nullptr) din[row + kx] += weight[wbase + ky * k + kx] * gv;
               }
             }
           }

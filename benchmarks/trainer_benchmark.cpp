@@ -1,0 +1,113 @@
+// Times DepthNet inference or a training step of our CPU trainer and prints one JSON line in
+// the shape of the PyTorch peer's (/work/shared/bench/depthnet_torch.py), so that
+// benchmarks/compare_pytorch.sh can put the two side by side.
+//
+//   trainer_benchmark --mode fwd   --height 256 --width 512 --batch 1
+//   trainer_benchmark --mode train --height 256 --width 512 --batch 4
+//   ... --profile    also prints the per-layer table (wall time per conv, forward/backward)
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+#include <omp.h>
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "src/nn/depth_net.h"
+
+DEFINE_string(mode, "fwd", "fwd: DepthNet forward; train: DepthNet forward + backward");
+DEFINE_int32(height, 256, "input height (multiple of 128)");
+DEFINE_int32(width, 512, "input width (multiple of 128)");
+DEFINE_int32(batch, 1, "images per step");
+DEFINE_int32(warm, 2, "untimed steps first");
+DEFINE_int32(reps, 7, "timed steps (the median is reported)");
+DEFINE_int32(threads, 0, "OpenMP threads (0: all cores)");
+DEFINE_bool(profile, false, "print the per-layer time table");
+DEFINE_uint64(seed, 1, "weight and input seed");
+
+namespace zdepth::nn {
+namespace {
+
+double PeakRssMb() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_maxrss / 1024.0;
+}
+
+void PrintProfile(const LayerProfiler& profiler, int steps) {
+  std::vector<LayerTiming> rows = profiler.timings();
+  double total = 0.0;
+  for (const auto& r : rows) total += r.forward_s + r.backward_s;
+  std::sort(rows.begin(), rows.end(), [](const LayerTiming& a, const LayerTiming& b) {
+    return a.forward_s + a.backward_s > b.forward_s + b.backward_s;
+  });
+  std::printf("%-12s %10s %9s %9s %7s %9s %9s\n", "layer", "GMAC", "fwd_ms", "bwd_ms", "share", "fwd_GF/s",
+              "bwd_GF/s");
+  for (const auto& r : rows) {
+    const double f = r.forward_s / steps, b = r.backward_s / steps;
+    const double per_call_f = r.forward_calls ? r.forward_s / r.forward_calls : 0.0;
+    const double per_call_b = r.backward_calls ? r.backward_s / r.backward_calls : 0.0;
+    std::printf("%-12s %10.3f %9.2f %9.2f %6.1f%% %9.1f %9.1f\n", r.name.c_str(), r.macs / 1e9, 1e3 * f, 1e3 * b,
+                100.0 * (r.forward_s + r.backward_s) / total, per_call_f > 0 ? 2 * r.macs / per_call_f / 1e9 : 0.0,
+                per_call_b > 0 ? 4 * r.macs / per_call_b / 1e9 : 0.0);
+  }
+}
+
+int Run() {
+  if (FLAGS_mode != "fwd" && FLAGS_mode != "train") LOG(FATAL) << "--mode must be fwd or train, got " << FLAGS_mode;
+  if (FLAGS_reps < 1 || FLAGS_warm < 0 || FLAGS_batch < 1) LOG(FATAL) << "--reps >= 1, --warm >= 0, --batch >= 1";
+  if (FLAGS_threads > 0) omp_set_num_threads(FLAGS_threads);
+  DepthNet<float> net;
+  net.parameters().InitGlorot(FLAGS_seed);
+  const int n = FLAGS_batch, h = FLAGS_height, w = FLAGS_width;
+  std::vector<float> input(static_cast<std::size_t>(n) * 3 * h * w);
+  std::mt19937 rng(static_cast<unsigned>(FLAGS_seed));
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  for (float& v : input) v = u(rng);
+  const bool train = FLAGS_mode == "train";
+  auto step = [&] {
+    net.Forward(input.data(), n, h, w);
+    if (!train) return;
+    net.parameters().ZeroGradients();
+    for (int s = 0; s < kDisparityScales; ++s) {
+      // The gradient of the mean disparity: the peer's "--loss mean".
+      Tensor<float>& g = net.disparity_gradient(s);
+      std::fill(g.data(), g.data() + g.count(), 1.0f / static_cast<float>(g.count()));
+    }
+    net.Backward();
+  };
+  for (int i = 0; i < FLAGS_warm; ++i) step();
+  std::vector<double> times;
+  net.profiler().Enable(FLAGS_profile);
+  for (int i = 0; i < FLAGS_reps; ++i) {
+    const double t0 = omp_get_wtime();
+    step();
+    times.push_back(omp_get_wtime() - t0);
+  }
+  std::vector<double> sorted = times;
+  std::sort(sorted.begin(), sorted.end());
+  const double median = sorted[sorted.size() / 2];
+  const double macs = net.MacsPerImage(h, w);
+  const double flop = (train ? 6.0 : 2.0) * macs * n;
+  std::printf("{\"mode\": \"%s\", \"W\": %d, \"H\": %d, \"batch\": %d, \"threads\": %d, \"macs_per_image_G\": %.6f, "
+              "\"median_s\": %.4f, \"min_s\": %.4f, \"times\": [",
+              FLAGS_mode.c_str(), w, h, n, omp_get_max_threads(), macs / 1e9, median, sorted.front());
+  for (std::size_t i = 0; i < times.size(); ++i) std::printf("%s%.4f", i ? ", " : "", times[i]);
+  std::printf("], \"imgs_per_s\": %.3f, \"GFLOPs_per_s\": %.1f, \"peak_rss_MB\": %.1f}\n", n / median,
+              flop / median / 1e9, PeakRssMb());
+  if (FLAGS_profile) PrintProfile(net.profiler(), FLAGS_reps);
+  return 0;
+}
+
+}  // namespace
+}  // namespace zdepth::nn
+
+int main(int argc, char** argv) {
+  google::InitGoogleLogging(argv[0]);
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  return zdepth::nn::Run();
+}

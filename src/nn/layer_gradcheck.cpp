@@ -1,0 +1,278 @@
+#include "src/nn/layer_gradcheck.h"
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+#include <string>
+
+#include "src/nn/activation.h"
+#include "src/nn/concat.h"
+#include "src/nn/conv2d.h"
+#include "src/nn/depth_net.h"
+#include "src/nn/upsample.h"
+
+namespace zdepth::nn {
+
+namespace {
+
+// Pairs (analytic, finite difference) of one check, compared at the end with the floor
+// 1e-3 * max |finite difference|.
+struct Comparison {
+  std::vector<double> analytic, numeric;
+  void Add(double a, double n) {
+    analytic.push_back(a);
+    numeric.push_back(n);
+  }
+  GradientCheckRow Row(const std::string& name) const {
+    GradientCheckRow row;
+    row.name = name;
+    row.tolerance = kLayerCheckTolerance;
+    double scale = 0.0;
+    for (double v : numeric) scale = std::max(scale, std::abs(v));
+    row.floor = std::max(1e-3 * scale, 1e-300);
+    CompareGradients(analytic.data(), numeric.data(), analytic.size(), &row);
+    return row;
+  }
+};
+
+std::vector<double> Uniform(std::size_t n, double lo, double hi, std::mt19937_64* rng) {
+  std::uniform_real_distribution<double> u(lo, hi);
+  std::vector<double> v(n);
+  for (auto& x : v) x = u(*rng);
+  return v;
+}
+
+// L = sum r_i y_i, accumulated in long double so that the difference of two nearby values of
+// L keeps the digits the finite difference needs.
+double Readout(const double* y, const std::vector<double>& r) {
+  long double sum = 0.0L;
+  for (std::size_t i = 0; i < r.size(); ++i) sum += static_cast<long double>(r[i]) * y[i];
+  return static_cast<double>(sum);
+}
+
+template <typename Eval>
+double CentralDifference(double* theta, double h, Eval&& loss) {
+  const double saved = *theta;
+  *theta = saved + h;
+  const double plus = loss();
+  *theta = saved - h;
+  const double minus = loss();
+  *theta = saved;
+  return (plus - minus) / (2.0 * h);
+}
+
+// One convolution: dInput, dWeight and dBias for every entry.
+void ConvCase(Conv2dShape s, std::mt19937_64* rng, Comparison* cmp) {
+  auto in = Uniform(s.in_count(), -1.0, 1.0, rng);
+  auto w = Uniform(s.weight_count(), -0.5, 0.5, rng);
+  auto b = Uniform(s.out_channels, -0.3, 0.3, rng);
+  const auto r = Uniform(s.out_count(), -1.0, 1.0, rng);
+  std::vector<double> out(s.out_count());
+  auto loss = [&] {
+    Conv2dForward<double>(s, in.data(), w.data(), b.data(), out.data(), nullptr);
+    return Readout(out.data(), r);
+  };
+  loss();
+  std::vector<double> g = r, din(s.in_count()), dw(s.weight_count(), 0.0), db(s.out_channels, 0.0);
+  Conv2dBackward<double>(s, in.data(), w.data(), out.data(), g.data(), din.data(), false, dw.data(), db.data(),
+                         nullptr);
+  // The conv is linear in each argument, so a large step only costs rounding; the ELU case
+  // needs a small one (its second derivative jumps at 0).
+  const double h = s.activation == Activation::kIdentity ? 1e-3 : 1e-6;
+  for (std::size_t i = 0; i < in.size(); ++i) cmp->Add(din[i], CentralDifference(&in[i], h, loss));
+  for (std::size_t i = 0; i < w.size(); ++i) cmp->Add(dw[i], CentralDifference(&w[i], h, loss));
+  for (std::size_t i = 0; i < b.size(); ++i) cmp->Add(db[i], CentralDifference(&b[i], h, loss));
+}
+
+Conv2dShape Shape(int batch, int ci, int h, int w, int co, int k, int stride, Activation act) {
+  Conv2dShape s;
+  s.batch = batch;
+  s.in_channels = ci;
+  s.in_height = h;
+  s.in_width = w;
+  s.out_channels = co;
+  s.kernel = k;
+  s.stride = stride;
+  s.activation = act;
+  return s;
+}
+
+// Element-wise layer y = f(x): dx for every entry. backward(y, dy, dx).
+template <typename Forward, typename Backward>
+GradientCheckRow ElementwiseCheck(const std::string& name, std::vector<double> x, double h, Forward&& forward,
+                                  Backward&& backward, std::mt19937_64* rng) {
+  const auto r = Uniform(x.size(), -1.0, 1.0, rng);
+  std::vector<double> y(x.size()), dx(x.size());
+  auto loss = [&] {
+    forward(x.data(), y.data(), x.size());
+    return Readout(y.data(), r);
+  };
+  loss();
+  backward(y.data(), r.data(), dx.data(), x.size());
+  Comparison cmp;
+  for (std::size_t i = 0; i < x.size(); ++i) cmp.Add(dx[i], CentralDifference(&x[i], h, loss));
+  return cmp.Row(name);
+}
+
+// Values in [-3, 3] at least 0.01 from 0, where ELU's second derivative jumps.
+std::vector<double> AwayFromZero(std::size_t n, std::mt19937_64* rng) {
+  auto x = Uniform(n, -3.0, 3.0, rng);
+  for (auto& v : x)
+    if (std::abs(v) < 0.01) v = v < 0 ? -0.5 : 0.5;
+  return x;
+}
+
+}  // namespace
+
+GradientCheckRow CheckConvStride1(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed);
+  Comparison cmp;
+  ConvCase(Shape(2, 3, 7, 9, 4, 3, 1, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Shape(1, 2, 6, 5, 3, 5, 1, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Shape(2, 3, 4, 5, 2, 1, 1, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Shape(1, 2, 5, 6, 3, 3, 1, Activation::kElu), &rng, &cmp);
+  return cmp.Row("conv_s1");
+}
+
+GradientCheckRow CheckConvStride2(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 1);
+  Comparison cmp;
+  ConvCase(Shape(2, 3, 7, 9, 4, 3, 2, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Shape(1, 2, 8, 10, 3, 7, 2, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Shape(1, 3, 9, 6, 2, 5, 2, Activation::kIdentity), &rng, &cmp);
+  return cmp.Row("conv_s2");
+}
+
+GradientCheckRow CheckUpsample(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 2);
+  const int planes = 2 * 3, h = 4, w = 5;
+  auto x = Uniform(static_cast<std::size_t>(planes) * h * w, -1.0, 1.0, &rng);
+  const auto r = Uniform(static_cast<std::size_t>(planes) * 4 * h * w, -1.0, 1.0, &rng);
+  std::vector<double> y(r.size()), dx(x.size());
+  auto loss = [&] {
+    Upsample2xForward(x.data(), y.data(), planes, h, w);
+    return Readout(y.data(), r);
+  };
+  Upsample2xBackward(r.data(), dx.data(), planes, h, w, false);
+  Comparison cmp;
+  for (std::size_t i = 0; i < x.size(); ++i) cmp.Add(dx[i], CentralDifference(&x[i], 1e-3, loss));
+  return cmp.Row("upsample");
+}
+
+GradientCheckRow CheckConcat(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 3);
+  const int batch = 2, plane = 3 * 4, ca = 2, cb = 3, cc = 1;
+  auto a = Uniform(static_cast<std::size_t>(batch) * ca * plane, -1.0, 1.0, &rng);
+  auto b = Uniform(static_cast<std::size_t>(batch) * cb * plane, -1.0, 1.0, &rng);
+  auto c = Uniform(static_cast<std::size_t>(batch) * cc * plane, -1.0, 1.0, &rng);
+  const auto r = Uniform(a.size() + b.size() + c.size(), -1.0, 1.0, &rng);
+  std::vector<double> y(r.size());
+  auto loss = [&] {
+    const ConcatPart<const double> parts[3] = {{a.data(), ca}, {b.data(), cb}, {c.data(), cc}};
+    ConcatForward(parts, 3, batch, plane, y.data());
+    return Readout(y.data(), r);
+  };
+  Comparison cmp;
+  // Once overwriting the part gradients, once adding to preset values.
+  for (bool accumulate : {false, true}) {
+    const double preset = accumulate ? 0.25 : -7.0;
+    std::vector<double> da(a.size(), preset), db(b.size(), preset), dc(c.size(), preset);
+    const ConcatPart<double> dparts[3] = {{da.data(), ca}, {db.data(), cb}, {dc.data(), cc}};
+    ConcatBackward(r.data(), batch, plane, dparts, 3, accumulate);
+    const double offset = accumulate ? preset : 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) cmp.Add(da[i] - offset, CentralDifference(&a[i], 1e-3, loss));
+    for (std::size_t i = 0; i < b.size(); ++i) cmp.Add(db[i] - offset, CentralDifference(&b[i], 1e-3, loss));
+    for (std::size_t i = 0; i < c.size(); ++i) cmp.Add(dc[i] - offset, CentralDifference(&c[i], 1e-3, loss));
+  }
+  return cmp.Row("concat");
+}
+
+GradientCheckRow CheckElu(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 4);
+  return ElementwiseCheck(
+      "elu", AwayFromZero(200, &rng), 1e-5, [](const double* x, double* y, std::size_t n) { EluForward(x, y, n); },
+      [](const double* y, const double* dy, double* dx, std::size_t n) { EluBackward(y, dy, dx, n); }, &rng);
+}
+
+GradientCheckRow CheckSigmoid(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 5);
+  GradientCheckRow row;
+  for (double scale : {1.0, 0.3}) {
+    GradientCheckRow part = ElementwiseCheck(
+        "sigmoid", Uniform(200, -5.0, 5.0, &rng), 1e-5,
+        [scale](const double* x, double* y, std::size_t n) { SigmoidForward(x, y, n, scale); },
+        [scale](const double* y, const double* dy, double* dx, std::size_t n) { SigmoidBackward(y, dy, dx, n, scale); },
+        &rng);
+    if (row.compared == 0) {
+      row = part;
+    } else {
+      row.max_abs_error = std::max(row.max_abs_error, part.max_abs_error);
+      row.max_rel_error = std::max(row.max_rel_error, part.max_rel_error);
+      row.floor = std::min(row.floor, part.floor);
+      row.compared += part.compared;
+    }
+  }
+  return row;
+}
+
+GradientCheckRow CheckScale(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 6);
+  return ElementwiseCheck(
+      "scale", Uniform(100, -2.0, 2.0, &rng), 1e-3,
+      [](const double* x, double* y, std::size_t n) { ScaleForward(x, y, n, 0.3); },
+      [](const double*, const double* dy, double* dx, std::size_t n) { ScaleBackward(dy, dx, n, 0.3); }, &rng);
+}
+
+GradientCheckRow CheckWrongEluBackward(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 4);
+  return ElementwiseCheck(
+      "elu_wrong_backward", AwayFromZero(200, &rng), 1e-5,
+      [](const double* x, double* y, std::size_t n) { EluForward(x, y, n); },
+      [](const double* y, const double* dy, double* dx, std::size_t n) {
+        for (std::size_t i = 0; i < n; ++i) dx[i] = y[i] > 0 ? dy[i] : dy[i] * y[i];  // the "+ 1" dropped
+      },
+      &rng);
+}
+
+GradientCheckRow CheckDepthNet(const LayerCheckOptions& options) {
+  std::mt19937_64 rng(options.seed + 7);
+  DepthNet<double> net(DepthNetConfig::Tiny());
+  net.parameters().InitGlorot(options.seed);
+  // Biases start at 0 and would be checked only there: give them random values too.
+  for (const auto& e : net.parameters().entries())
+    if (e.fan_in == 0) {
+      const auto v = Uniform(e.count, -0.1, 0.1, &rng);
+      std::copy(v.begin(), v.end(), net.parameters().values() + e.offset);
+    }
+  const int n = options.depthnet_batch, h = 128, w = 128;
+  const auto input = Uniform(static_cast<std::size_t>(n) * 3 * h * w, 0.0, 1.0, &rng);
+  std::vector<std::vector<double>> r(kDisparityScales);
+  auto loss = [&] {
+    net.Forward(input.data(), n, h, w);
+    long double total = 0.0L;
+    for (int s = 0; s < kDisparityScales; ++s) total += Readout(net.disparity(s).data(), r[s]);
+    return static_cast<double>(total);
+  };
+  net.Forward(input.data(), n, h, w);
+  for (int s = 0; s < kDisparityScales; ++s) r[s] = Uniform(net.disparity(s).count(), -1.0, 1.0, &rng);
+  loss();
+  net.parameters().ZeroGradients();
+  for (int s = 0; s < kDisparityScales; ++s) std::copy(r[s].begin(), r[s].end(), net.disparity_gradient(s).data());
+  net.Backward();
+  Comparison cmp;
+  for (const auto& e : net.parameters().entries()) {
+    std::uniform_int_distribution<std::size_t> pick(0, e.count - 1);
+    for (int k = 0; k < options.depthnet_entries_per_tensor; ++k) {
+      const std::size_t i = e.offset + pick(rng);
+      cmp.Add(net.parameters().gradients()[i], CentralDifference(net.parameters().values() + i, options.depthnet_step, loss));
+    }
+  }
+  return cmp.Row("depthnet");
+}
+
+std::vector<GradientCheckRow> RunLayerGradientChecks(const LayerCheckOptions& options) {
+  return {CheckConvStride1(options), CheckConvStride2(options), CheckUpsample(options), CheckConcat(options),
+          CheckElu(options),         CheckSigmoid(options),     CheckScale(options),    CheckDepthNet(options)};
+}
+
+}  // namespace zdepth::nn

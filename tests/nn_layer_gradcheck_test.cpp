@@ -1,0 +1,35 @@
+// Every layer's backward pass and DepthNet end to end against central finite differences
+// (double precision), through the same functions experiments/gradcheck prints.
+
+#include "src/nn/layer_gradcheck.h"
+
+#include <gtest/gtest.h>
+
+namespace zdepth::nn {
+namespace {
+
+void ExpectPasses(const GradientCheckRow& row) {
+  EXPECT_TRUE(row.passed()) << row.name << ": max rel " << row.max_rel_error << " (abs " << row.max_abs_error
+                            << ", floor " << row.floor << ") over " << row.compared << " entries";
+  EXPECT_GT(row.compared, 0u);
+  std::printf("%-10s max_abs %.3e  max_rel %.3e  floor %.3e  n %zu\n", row.name.c_str(), row.max_abs_error,
+              row.max_rel_error, row.floor, row.compared);
+}
+
+TEST(LayerGradcheck, ConvolutionStride1) { ExpectPasses(CheckConvStride1({})); }
+TEST(LayerGradcheck, ConvolutionStride2) { ExpectPasses(CheckConvStride2({})); }
+TEST(LayerGradcheck, Upsample) { ExpectPasses(CheckUpsample({})); }
+TEST(LayerGradcheck, Concat) { ExpectPasses(CheckConcat({})); }
+TEST(LayerGradcheck, Elu) { ExpectPasses(CheckElu({})); }
+TEST(LayerGradcheck, Sigmoid) { ExpectPasses(CheckSigmoid({})); }
+TEST(LayerGradcheck, Scale) { ExpectPasses(CheckScale({})); }
+TEST(LayerGradcheck, DepthNetEndToEnd) { ExpectPasses(CheckDepthNet({})); }
+
+TEST(LayerGradcheck, AWrongEluBackwardIsCaught) {
+  const GradientCheckRow row = CheckWrongEluBackward({});
+  EXPECT_FALSE(row.passed());
+  EXPECT_GT(row.max_rel_error, 1e-2);  // not a rounding-level miss: a real error
+}
+
+}  // namespace
+}  // namespace zdepth::nn
