@@ -27,6 +27,7 @@ DEFINE_int32(warm, 2, "untimed steps first");
 DEFINE_int32(reps, 7, "timed steps (the median is reported)");
 DEFINE_int32(threads, 0, "OpenMP threads (0: all cores)");
 DEFINE_bool(profile, false, "print the per-layer time table");
+DEFINE_bool(cpu_clock, false, "profile with process CPU time (tuning with --threads 1 on a busy machine)");
 DEFINE_uint64(seed, 1, "weight and input seed");
 
 namespace zdepth::nn {
@@ -83,6 +84,7 @@ int Run() {
   for (int i = 0; i < FLAGS_warm; ++i) step();
   std::vector<double> times;
   net.profiler().Enable(FLAGS_profile);
+  net.profiler().UseCpuClock(FLAGS_cpu_clock);
   for (int i = 0; i < FLAGS_reps; ++i) {
     const double t0 = omp_get_wtime();
     step();

@@ -7,6 +7,13 @@
 //
 // Grow-only: Reserve(n) reallocates only when n exceeds the capacity, so a workspace sized by
 // the first training step is reused by every later step without touching the heap.
+//
+// Buffers of 2 MB and more are aligned to 2 MB and marked MADV_HUGEPAGE: the convolution
+// kernels stream rows of many channel planes at once, and with 4 KB pages those touch more
+// pages than the L1 TLB holds (Linux backs them with transparent huge pages when the system
+// setting is "madvise" or "always").
+
+#include <sys/mman.h>
 
 #include <cstddef>
 #include <cstdlib>
@@ -20,6 +27,8 @@ template <typename T>
 class AlignedBuffer {
  public:
   static constexpr std::size_t kAlignment = 64;
+  static constexpr std::size_t kHugePage = std::size_t(2) << 20;
+  static constexpr std::size_t kHugeThreshold = std::size_t(2) << 20;
 
   AlignedBuffer() = default;
   explicit AlignedBuffer(std::size_t n) { Resize(n); }
@@ -45,9 +54,12 @@ class AlignedBuffer {
   }
   void Reserve(std::size_t n) {
     if (n <= capacity_) return;
-    const std::size_t bytes = ((n * sizeof(T) + kAlignment - 1) / kAlignment) * kAlignment;
-    T* fresh = static_cast<T*>(std::aligned_alloc(kAlignment, bytes));
-    if (fresh == nullptr) throw std::bad_alloc();
+    const std::size_t bytes = n * sizeof(T);
+    const bool huge = bytes >= kHugeThreshold;
+    void* raw = nullptr;
+    if (posix_memalign(&raw, huge ? kHugePage : kAlignment, bytes) != 0) throw std::bad_alloc();
+    T* fresh = static_cast<T*>(raw);
+    if (huge) madvise(fresh, bytes, MADV_HUGEPAGE);  // a hint: failure only costs speed
     if (size_ > 0) std::memcpy(fresh, data_, size_ * sizeof(T));
     std::free(data_);
     data_ = fresh;

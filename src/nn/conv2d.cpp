@@ -137,23 +137,36 @@ TapGrid SingleTap(int cols) {
   return taps;
 }
 
+// Output columns [x0, x1) whose tap kx lies inside the input row: 0 <= stride x + kx - p < W.
+inline void ValidColumns(const Conv2dShape& s, int kx, int* x0, int* x1) {
+  const int p = s.pad(), Wo = s.out_width();
+  *x0 = std::min(Wo, std::max(0, (p - kx + s.stride - 1) / s.stride));
+  *x1 = std::max(*x0, std::min(Wo, (s.in_width - 1 + p - kx) / s.stride + 1));
+}
+
 // columns (K x P), K = Ci k k, P = N Ho Wo: columns[(i k + ky) k + kx][(n Ho + y) Wo + x].
 void Im2Col(const Conv2dShape& s, const float* in, float* columns) {
-  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width(), W = s.in_width;
   const int K = s.in_channels * k * k;
   const std::size_t P = static_cast<std::size_t>(s.batch) * Ho * Wo;
 #pragma omp parallel for schedule(static)
   for (int row = 0; row < K; ++row) {
     const int i = row / (k * k), ky = (row / k) % k, kx = row % k;
+    int x0, x1;
+    ValidColumns(s, kx, &x0, &x1);
     float* dst = columns + row * P;
     for (int n = 0; n < s.batch; ++n) {
-      const float* plane = in + (static_cast<std::size_t>(n) * s.in_channels + i) * s.in_height * s.in_width;
-      for (int y = 0; y < Ho; ++y) {
+      const float* plane = in + (static_cast<std::size_t>(n) * s.in_channels + i) * s.in_height * W;
+      for (int y = 0; y < Ho; ++y, dst += Wo) {
         const int iy = s.stride * y + ky - p;
-        for (int x = 0; x < Wo; ++x) {
-          const int ix = s.stride * x + kx - p;
-          *dst++ = (iy >= 0 && iy < s.in_height && ix >= 0 && ix < s.in_width) ? plane[iy * s.in_width + ix] : 0.0f;
+        if (iy < 0 || iy >= s.in_height) {
+          std::fill(dst, dst + Wo, 0.0f);
+          continue;
         }
+        const float* src = plane + iy * W + kx - p;
+        std::fill(dst, dst + x0, 0.0f);
+        for (int x = x0; x < x1; ++x) dst[x] = src[s.stride * x];
+        std::fill(dst + x1, dst + Wo, 0.0f);
       }
     }
   }
@@ -161,21 +174,28 @@ void Im2Col(const Conv2dShape& s, const float* in, float* columns) {
 
 // The transpose, columns_t (P x K): the reduction over pixels of dW reads it row by row.
 void Im2ColTransposed(const Conv2dShape& s, const float* in, float* columns_t) {
-  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width(), W = s.in_width;
   const int K = s.in_channels * k * k;
   const std::int64_t P = static_cast<std::int64_t>(s.batch) * Ho * Wo;
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < P; ++q) {
     const int n = static_cast<int>(q / (Ho * Wo)), y = static_cast<int>((q / Wo) % Ho), x = static_cast<int>(q % Wo);
+    // Taps kx inside the row: 0 <= stride x + kx - p < W.
+    const int kx0 = std::max(0, p - s.stride * x), kx1 = std::min(k, W + p - s.stride * x);
     float* dst = columns_t + q * K;
+    const float* image = in + static_cast<std::size_t>(n) * s.in_channels * s.in_height * W;
     for (int i = 0; i < s.in_channels; ++i) {
-      const float* plane = in + (static_cast<std::size_t>(n) * s.in_channels + i) * s.in_height * s.in_width;
-      for (int ky = 0; ky < k; ++ky) {
+      const float* plane = image + static_cast<std::size_t>(i) * s.in_height * W;
+      for (int ky = 0; ky < k; ++ky, dst += k) {
         const int iy = s.stride * y + ky - p;
-        for (int kx = 0; kx < k; ++kx) {
-          const int ix = s.stride * x + kx - p;
-          *dst++ = (iy >= 0 && iy < s.in_height && ix >= 0 && ix < s.in_width) ? plane[iy * s.in_width + ix] : 0.0f;
+        if (iy < 0 || iy >= s.in_height) {
+          std::fill(dst, dst + k, 0.0f);
+          continue;
         }
+        const float* src = plane + iy * W + s.stride * x - p;
+        for (int kx = 0; kx < kx0; ++kx) dst[kx] = 0.0f;
+        for (int kx = kx0; kx < kx1; ++kx) dst[kx] = src[kx];
+        for (int kx = kx1; kx < k; ++kx) dst[kx] = 0.0f;
       }
     }
   }
@@ -284,11 +304,8 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
   const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
   const float scale = static_cast<float>(s.activation_scale);
-  auto weight_at = [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(m) * Ci + c) * T + t]; };
   if (UseDirectRows(s)) {
     const kernels::TileShape tile = kernels::ChooseTile(Co, Wo);
-    ws->packed.Resize(kernels::PackedSize(Co, Ci, T, tile.mr));
-    kernels::PackA(Co, Ci, T, tile.mr, weight_at, ws->packed.data());
     const TapGrid taps = ForwardTaps(s);
     if (s.stride == 2) ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
     for (int n = 0; n < s.batch; ++n) {
@@ -297,8 +314,8 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
         DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
         image = ws->staging.data();
       }
-      kernels::RowConvolution(ImageRows(image, Ci, H, W), taps, ws->packed.data(), tile, bias, s.activation, scale,
-                              false, ImageTarget(out + static_cast<std::size_t>(n) * Co * Ho * Wo, Co, Ho, Wo));
+      kernels::RowConvolution(ImageRows(image, Ci, H, W), taps, weight, true, tile, bias, s.activation, scale, false,
+                              ImageTarget(out + static_cast<std::size_t>(n) * Co * Ho * Wo, Co, Ho, Wo));
     }
     return;
   }
@@ -307,127 +324,167 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   const kernels::TileShape tile = kernels::ChooseTile(Co, P);
   ws->columns.Resize(static_cast<std::size_t>(K) * P);
   ws->staging.Resize(static_cast<std::size_t>(Co) * P);
-  ws->packed.Resize(kernels::PackedSize(Co, K, 1, tile.mr));
   Im2Col(s, in, ws->columns.data());
-  kernels::PackA(Co, K, 1, tile.mr, [&](int m, int c, int) { return weight[static_cast<std::size_t>(m) * K + c]; },
-                 ws->packed.data());
-  kernels::RowConvolution(ImageRows(ws->columns.data(), K, 1, P), SingleTap(P), ws->packed.data(), tile, bias,
+  kernels::RowConvolution(ImageRows(ws->columns.data(), K, 1, P), SingleTap(P), weight, true, tile, bias,
                           s.activation, scale, false, ImageTarget(ws->staging.data(), Co, 1, P));
   RowsToBatch(ws->staging.data(), s.batch, Co, static_cast<std::size_t>(Ho) * Wo, out);
 }
 
-void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, float* g, float* din,
-                  bool accumulate_din, float* dweight, ConvWorkspace* ws) {
+// dW from rows read in place (16-lane dot products along the rows) for rows of >= 4 chunks,
+// or >= 2 with few output channels (heads), where the im2col copy would cost more than the
+// product; narrower layers use the im2col GEMM below (measured on the DepthNet shapes).
+bool UseDirectWeightRows(const Conv2dShape& s) {
+  return s.out_width() >= 64 || (s.out_width() >= 32 && s.out_channels < 16);
+}
+
+void WeightGradientDirect(const Conv2dShape& s, const float* in, const float* g, float* dweight, ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
+  const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
+  const TapGrid taps = ForwardTaps(s);
+  if (s.stride == 2) ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
+  for (int n = 0; n < s.batch; ++n) {
+    const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
+    if (s.stride == 2) {
+      DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
+      image = ws->staging.data();
+    }
+    kernels::RowWeightGradient(ImageRows(image, Ci, H, W), taps, g + n * Co * out_plane, Co, s.out_height(),
+                               s.out_width(), dweight);
+  }
+}
+
+// dW (Co x K) += g (Co x P) columns_t (P x K), all images' pixels in one reduction.
+void WeightGradientIm2col(const Conv2dShape& s, const float* in, const float* g_rows, float* dweight,
+                          ConvWorkspace* ws) {
+  const int Co = s.out_channels, K = s.in_channels * s.kernel * s.kernel;
+  const int P = s.batch * s.out_height() * s.out_width();
+  ws->columns.Resize(static_cast<std::size_t>(K) * P);
+  Im2ColTransposed(s, in, ws->columns.data());
+  const kernels::TileShape tile = kernels::ChooseTile(Co, K);
+  // Packed, although g is row-major already: its rows are P apart and read MR at a time.
+  ws->packed.Resize(kernels::PackedSize(Co, P, 1, tile.mr));
+  kernels::PackA(Co, P, 1, tile.mr, [&](int m, int c, int) { return g_rows[static_cast<std::size_t>(m) * P + c]; },
+                 ws->packed.data());
+  kernels::RowConvolution(ImageRows(ws->columns.data(), P, 1, K), SingleTap(K), ws->packed.data(), false, tile,
+                          nullptr, Activation::kIdentity, 1.0f, true, ImageTarget(dweight, Co, 1, K));
+}
+
+// din = row convolution of g with W transposed (o <-> i) and the taps mirrored (stride 1).
+void InputGradientStride1(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
+                          ConvWorkspace* ws) {
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel, k = s.kernel, p = s.pad();
   const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
   const std::size_t out_plane = static_cast<std::size_t>(Ho) * Wo;
-  if (UseDirectRows(s)) {
-    const TapGrid taps = ForwardTaps(s);
-    if (s.stride == 2) ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
-    for (int n = 0; n < s.batch; ++n) {
-      const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
-      if (s.stride == 2) {
-        DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
-        image = ws->staging.data();
-      }
-      kernels::RowWeightGradient(ImageRows(image, Ci, H, W), taps, g + n * Co * out_plane, Co, Ho, Wo, dweight);
-    }
-    if (din == nullptr) return;
-    if (s.stride == 1) {
-      // din = row convolution of g with W transposed (o <-> i) and the taps mirrored.
-      TapGrid back;
-      back.ty = back.tx = k;
-      for (int t = 0; t < k; ++t) {
-        back.dy[t] = p - t;
-        back.dx[t] = p - t;
-        back.cols[t] = Wo;
-      }
-      const kernels::TileShape tile = kernels::ChooseTile(Ci, W);
-      ws->packed.Resize(kernels::PackedSize(Ci, Co, T, tile.mr));
-      kernels::PackA(Ci, Co, T, tile.mr,
-                     [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(c) * Ci + m) * T + t]; },
-                     ws->packed.data());
-      for (int n = 0; n < s.batch; ++n)
-        kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), back, ws->packed.data(), tile, nullptr,
-                                Activation::kIdentity, 1.0f, accumulate_din,
-                                ImageTarget(din + static_cast<std::size_t>(n) * Ci * H * W, Ci, H, W));
-      return;
-    }
-    Phase phases[4];
-    kernels::TileShape tiles[4];
-    std::size_t offsets[5] = {0};
-    for (int r = 0; r < 4; ++r) {
-      phases[r] = MakePhase(s, r / 2, r % 2);
-      tiles[r] = kernels::ChooseTile(Ci, phases[r].cols);
-      offsets[r + 1] = offsets[r] + kernels::PackedSize(Ci, Co, phases[r].taps.taps(), tiles[r].mr);
-    }
-    ws->packed.Resize(offsets[4]);
+  TapGrid back;
+  back.ty = back.tx = k;
+  for (int t = 0; t < k; ++t) {
+    back.dy[t] = p - t;
+    back.dx[t] = p - t;
+    back.cols[t] = Wo;
+  }
+  const kernels::TileShape tile = kernels::ChooseTile(Ci, W);
+  ws->packed.Resize(kernels::PackedSize(Ci, Co, T, tile.mr));
+  kernels::PackA(Ci, Co, T, tile.mr,
+                 [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(c) * Ci + m) * T + t]; },
+                 ws->packed.data());
+  for (int n = 0; n < s.batch; ++n)
+    kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), back, ws->packed.data(), false, tile, nullptr,
+                            Activation::kIdentity, 1.0f, accumulate,
+                            ImageTarget(din + static_cast<std::size_t>(n) * Ci * H * W, Ci, H, W));
+}
+
+void InputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
+                          ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, k = s.kernel;
+  const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
+  const std::size_t out_plane = static_cast<std::size_t>(Ho) * Wo;
+  Phase phases[4];
+  kernels::TileShape tiles[4];
+  std::size_t offsets[5] = {0};
+  for (int r = 0; r < 4; ++r) {
+    phases[r] = MakePhase(s, r / 2, r % 2);
+    tiles[r] = kernels::ChooseTile(Ci, phases[r].cols);
+    offsets[r + 1] = offsets[r] + kernels::PackedSize(Ci, Co, phases[r].taps.taps(), tiles[r].mr);
+  }
+  ws->packed.Resize(offsets[4]);
+  for (int r = 0; r < 4; ++r) {
+    const Phase& ph = phases[r];
+    if (ph.taps.taps() == 0) continue;
+    kernels::PackA(Ci, Co, ph.taps.taps(), tiles[r].mr,
+                   [&](int m, int c, int t) {
+                     const int ky = ph.ky[t / ph.taps.tx], kx = ph.kx[t % ph.taps.tx];
+                     return weight[((static_cast<std::size_t>(c) * Ci + m) * k + ky) * k + kx];
+                   },
+                   ws->packed.data() + offsets[r]);
+  }
+  ws->gradient.Resize(static_cast<std::size_t>(Ci) * phases[0].rows * phases[0].cols);
+  for (int n = 0; n < s.batch; ++n) {
+    float* dimage = din + static_cast<std::size_t>(n) * Ci * H * W;
     for (int r = 0; r < 4; ++r) {
       const Phase& ph = phases[r];
-      if (ph.taps.taps() == 0) continue;
-      kernels::PackA(Ci, Co, ph.taps.taps(), tiles[r].mr,
-                     [&](int m, int c, int t) {
-                       const int ky = ph.ky[t / ph.taps.tx], kx = ph.kx[t % ph.taps.tx];
-                       return weight[((static_cast<std::size_t>(c) * Ci + m) * k + ky) * k + kx];
-                     },
-                     ws->packed.data() + offsets[r]);
-    }
-    ws->gradient.Resize(static_cast<std::size_t>(Ci) * phases[0].rows * phases[0].cols);
-    for (int n = 0; n < s.batch; ++n) {
-      float* dimage = din + static_cast<std::size_t>(n) * Ci * H * W;
-      for (int r = 0; r < 4; ++r) {
-        const Phase& ph = phases[r];
-        const int ry = r / 2, rx = r % 2;
-        if (ph.rows == 0 || ph.cols == 0) continue;
-        float* buffer = ws->gradient.data();
-        const std::size_t phase_plane = static_cast<std::size_t>(ph.rows) * ph.cols;
-        if (ph.taps.taps() == 0) {
-          std::fill(buffer, buffer + Ci * phase_plane, 0.0f);
-        } else {
-          kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), ph.taps,
-                                  ws->packed.data() + offsets[r], tiles[r], nullptr, Activation::kIdentity, 1.0f,
-                                  false, ImageTarget(buffer, Ci, ph.rows, ph.cols));
-        }
-#pragma omp parallel for schedule(static)
-        for (int i = 0; i < Ci; ++i)
-          for (int a = 0; a < ph.rows; ++a) {
-            const float* src = buffer + i * phase_plane + static_cast<std::size_t>(a) * ph.cols;
-            float* dst = dimage + (static_cast<std::size_t>(i) * H + 2 * a + ry) * W + rx;
-            if (accumulate_din) {
-              for (int b = 0; b < ph.cols; ++b) dst[2 * b] += src[b];
-            } else {
-              for (int b = 0; b < ph.cols; ++b) dst[2 * b] = src[b];
-            }
-          }
+      const int ry = r / 2, rx = r % 2;
+      if (ph.rows == 0 || ph.cols == 0) continue;
+      float* buffer = ws->gradient.data();
+      const std::size_t phase_plane = static_cast<std::size_t>(ph.rows) * ph.cols;
+      if (ph.taps.taps() == 0) {
+        std::fill(buffer, buffer + Ci * phase_plane, 0.0f);
+      } else {
+        kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), ph.taps, ws->packed.data() + offsets[r], false, tiles[r], nullptr, Activation::kIdentity, 1.0f, false,
+                                ImageTarget(buffer, Ci, ph.rows, ph.cols));
       }
+#pragma omp parallel for schedule(static)
+      for (int i = 0; i < Ci; ++i)
+        for (int a = 0; a < ph.rows; ++a) {
+          const float* src = buffer + i * phase_plane + static_cast<std::size_t>(a) * ph.cols;
+          float* dst = dimage + (static_cast<std::size_t>(i) * H + 2 * a + ry) * W + rx;
+          if (accumulate) {
+            for (int b = 0; b < ph.cols; ++b) dst[2 * b] += src[b];
+          } else {
+            for (int b = 0; b < ph.cols; ++b) dst[2 * b] = src[b];
+          }
+        }
     }
-    return;
   }
-  // im2col path: dW (Co x K) += g (Co x P) columns_t (P x K); dcolumns (K x P) = W^T g.
-  const int K = Ci * T;
-  const int P = s.batch * Ho * Wo;
-  ws->gradient.Resize(static_cast<std::size_t>(Co) * P);
-  BatchToRows(g, s.batch, Co, out_plane, ws->gradient.data());
-  const float* g_rows = ws->gradient.data();
-  ws->columns.Resize(static_cast<std::size_t>(K) * P);
-  Im2ColTransposed(s, in, ws->columns.data());
-  {
-    const kernels::TileShape tile = kernels::ChooseTile(Co, K);
-    ws->packed.Resize(kernels::PackedSize(Co, P, 1, tile.mr));
-    kernels::PackA(Co, P, 1, tile.mr, [&](int m, int c, int) { return g_rows[static_cast<std::size_t>(m) * P + c]; },
-                   ws->packed.data());
-    RowTarget target = ImageTarget(dweight, Co, 1, K);
-    kernels::RowConvolution(ImageRows(ws->columns.data(), P, 1, K), SingleTap(K), ws->packed.data(), tile, nullptr,
-                            Activation::kIdentity, 1.0f, true, target);
-  }
-  if (din == nullptr) return;
+}
+
+// dcolumns (K x P) = W^T g, then col2im.
+void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float* g_rows, float* din, bool accumulate,
+                         ConvWorkspace* ws) {
+  const int Co = s.out_channels, K = s.in_channels * s.kernel * s.kernel;
+  const int P = s.batch * s.out_height() * s.out_width();
   const kernels::TileShape tile = kernels::ChooseTile(K, P);
+  ws->columns.Resize(static_cast<std::size_t>(K) * P);
   ws->packed.Resize(kernels::PackedSize(K, Co, 1, tile.mr));
   kernels::PackA(K, Co, 1, tile.mr, [&](int m, int c, int) { return weight[static_cast<std::size_t>(c) * K + m]; },
                  ws->packed.data());
-  kernels::RowConvolution(ImageRows(g_rows, Co, 1, P), SingleTap(P), ws->packed.data(), tile, nullptr,
+  kernels::RowConvolution(ImageRows(g_rows, Co, 1, P), SingleTap(P), ws->packed.data(), false, tile, nullptr,
                           Activation::kIdentity, 1.0f, false, ImageTarget(ws->columns.data(), K, 1, P));
-  Col2Im(s, ws->columns.data(), din, accumulate_din);
+  Col2Im(s, ws->columns.data(), din, accumulate);
+}
+
+void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
+                  bool accumulate_din, float* dweight, ConvWorkspace* ws) {
+  const bool direct_dw = UseDirectWeightRows(s), direct_din = UseDirectRows(s);
+  const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
+  const float* g_rows = nullptr;
+  if (!direct_dw || (din != nullptr && !direct_din)) {
+    ws->gradient.Resize(static_cast<std::size_t>(s.out_channels) * s.batch * out_plane);
+    BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
+    g_rows = ws->gradient.data();
+  }
+  if (direct_dw) {
+    WeightGradientDirect(s, in, g, dweight, ws);
+  } else {
+    WeightGradientIm2col(s, in, g_rows, dweight, ws);
+  }
+  if (din == nullptr) return;
+  if (!direct_din) {
+    InputGradientIm2col(s, weight, g_rows, din, accumulate_din, ws);
+  } else if (s.stride == 1) {
+    InputGradientStride1(s, weight, g, din, accumulate_din, ws);
+  } else {
+    InputGradientStride2(s, weight, g, din, accumulate_din, ws);
+  }
 }
 
 }  // namespace

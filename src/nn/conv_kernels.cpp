@@ -27,22 +27,28 @@ inline __mmask16 LaneRange(int lo, int hi) {
 }
 
 // acc[MR][NV] += sum over cc channels and the valid taps of A x source, MR x 16 NV outputs.
+// A is either packed ([c][taps][MR] from a), or (a_rows != null) read in place from MR rows of
+// a row-major (m, c, taps) matrix, which spares the forward pass a copy of the weights.
 // The accumulators are copied into locals so that GCC keeps them in registers.
 template <int MR, int NV>
-inline void TileKernel(const float* __restrict a, int cc, int taps, int ty0, int ty1, int tx_count,
-                       const float* s0, std::ptrdiff_t channel_stride, const std::ptrdiff_t* row_off,
+inline void TileKernel(const float* __restrict a, const float* const* a_rows, int cc, int taps, int ty0, int ty1,
+                       int tx_count, const float* s0, std::ptrdiff_t channel_stride, const std::ptrdiff_t* row_off,
                        const std::ptrdiff_t* col_off, const __mmask16* masks, __m512* acc_io) {
   __m512 acc[MR][NV];
 #pragma GCC unroll 16
   for (int i = 0; i < MR; ++i)
 #pragma GCC unroll 4
     for (int v = 0; v < NV; ++v) acc[i][v] = acc_io[i * NV + v];
+  const float* rows[MR];
+  const bool row_major = a_rows != nullptr;
+  for (int i = 0; i < MR; ++i) rows[i] = row_major ? a_rows[i] : a + i;
+  const std::ptrdiff_t step = row_major ? 1 : MR;
   for (int c = 0; c < cc; ++c) {
     const float* sc = s0 + c * channel_stride;
-    const float* ac = a + (static_cast<std::ptrdiff_t>(c) * taps + ty0 * tx_count) * MR;
+    std::ptrdiff_t j = (static_cast<std::ptrdiff_t>(c) * taps + ty0 * tx_count) * step;
     for (int ty = ty0; ty < ty1; ++ty) {
       const float* sr = sc + row_off[ty];
-      for (int tx = 0; tx < tx_count; ++tx, ac += MR) {
+      for (int tx = 0; tx < tx_count; ++tx, j += step) {
         const float* sp = sr + col_off[tx];
         const __mmask16* mk = masks + tx * NV;
         // Named registers, not an array: GCC 12 spills an array of loaded vectors.
@@ -53,7 +59,7 @@ inline void TileKernel(const float* __restrict a, int cc, int taps, int ty0, int
         if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(mk[3], sp + 48);
 #pragma GCC unroll 16
         for (int i = 0; i < MR; ++i) {
-          const __m512 ai = _mm512_set1_ps(ac[i]);
+          const __m512 ai = _mm512_set1_ps(rows[i][j]);
           acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
           if constexpr (NV > 1) acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
           if constexpr (NV > 2) acc[i][2] = _mm512_fmadd_ps(ai, b2, acc[i][2]);
@@ -69,8 +75,8 @@ inline void TileKernel(const float* __restrict a, int cc, int taps, int ty0, int
 }
 
 template <int MR, int NV>
-void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* packed, const float* bias,
-                     Activation act, float act_scale, bool accumulate, const RowTarget& out) {
+void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* packed, bool row_major_a,
+                     const float* bias, Activation act, float act_scale, bool accumulate, const RowTarget& out) {
   constexpr int NR = 16 * NV;
   const int M = out.channels, C = src.channels, T = taps.taps(), TX = taps.tx;
   const int mblocks = (M + MR - 1) / MR;
@@ -131,9 +137,13 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* pac
                                     ? _mm512_maskz_loadu_ps(store_mask[v], orow + 16 * v)
                                     : _mm512_setzero_ps();
           }
+          const float* a_rows[MR];
+          if (row_major_a)
+            for (int i = 0; i < MR; ++i)
+              a_rows[i] = packed + static_cast<std::size_t>(std::min(mb * MR + i, M - 1)) * C * T + c0 * T;
           if (any)
-            TileKernel<MR, NV>(packed + (static_cast<std::size_t>(mb) * C + c0) * T * MR, cc, T, ty0, ty1, TX, s0,
-                               src.channel_stride, row_off, col_off, masks, acc);
+            TileKernel<MR, NV>(packed + (static_cast<std::size_t>(mb) * C + c0) * T * MR, row_major_a ? a_rows : nullptr,
+                               cc, T, ty0, ty1, TX, s0, src.channel_stride, row_off, col_off, masks, acc);
           for (int i = 0; i < rows_here; ++i) {
             float* orow = out.data + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
             const __m512 b = (last && bias != nullptr) ? _mm512_set1_ps(bias[mb * MR + i]) : _mm512_setzero_ps();
@@ -145,6 +155,86 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* pac
       }
     }
   }
+}
+
+// Per-layer lane masks of RowWeightGradient: g rows and each tap column, per 16-column chunk.
+struct RowMasks {
+  int chunks = 0, q0 = 0, q1 = 0;  // [q0, q1): chunks without any partial lane
+  __mmask16 g[kMaxRowColumns / 16];
+  __mmask16 tap[kMaxTapSide][kMaxRowColumns / 16];
+};
+
+// One 4 x 6 item: 4 gradient planes (null past the last channel) and 6 (channel, tap) sources.
+struct DotTaps {
+  const float* g[4];
+  const float* base[6];
+  int tx[6], dy[6];
+  bool valid[6];
+};
+
+// Rows read for taps outside the image (and for channels past the last): all zeros, with
+// slack for the tap offsets on either side.
+alignas(64) const float kZeroRow[kMaxRowColumns + 2 * 64] = {};
+
+// A loaded vector pinned to a register: without it GCC folds the load into each of the four
+// FMAs that use it, quadrupling the loads of the dot-product loop.
+inline __m512 InRegister(__m512 v) {
+  asm("" : "+v"(v));
+  return v;
+}
+
+// acc[i * 6 + j] += sum_x g_i(y, x) src_j(y, x) over one row; locals keep the 24 accumulators
+// in registers (GCC 12 spills them when they live in the caller's array).
+inline void DotRow(const RowSource& src, int ystep, int y, int cols, const RowMasks& masks, const DotTaps& tp,
+                   __m512* acc_io) {
+  const float* gr[4];
+  for (int i = 0; i < 4; ++i) gr[i] = tp.g[i] != nullptr ? tp.g[i] + static_cast<std::size_t>(y) * cols : kZeroRow + 64;
+  const float* sr[6];
+  const __mmask16* mk[6];
+  for (int j = 0; j < 6; ++j) {
+    const int r = ystep * y + tp.dy[j];
+    const bool ok = tp.valid[j] && r >= 0 && r < src.rows;
+    sr[j] = ok ? tp.base[j] + static_cast<std::ptrdiff_t>(r) * src.row_stride : kZeroRow + 64;
+    mk[j] = masks.tap[tp.tx[j]];
+  }
+  __m512 acc[24];
+#pragma GCC unroll 24
+  for (int a = 0; a < 24; ++a) acc[a] = acc_io[a];
+  auto masked = [&](int q) {
+    const int x = 16 * q;
+    const __mmask16 gm = masks.g[q];
+    const __m512 v0 = _mm512_maskz_loadu_ps(gm, gr[0] + x), v1 = _mm512_maskz_loadu_ps(gm, gr[1] + x);
+    const __m512 v2 = _mm512_maskz_loadu_ps(gm, gr[2] + x), v3 = _mm512_maskz_loadu_ps(gm, gr[3] + x);
+#pragma GCC unroll 6
+    for (int j = 0; j < 6; ++j) {
+      const __m512 s = InRegister(_mm512_maskz_loadu_ps(mk[j][q], sr[j] + x));
+      acc[j] = _mm512_fmadd_ps(v0, s, acc[j]);
+      acc[6 + j] = _mm512_fmadd_ps(v1, s, acc[6 + j]);
+      acc[12 + j] = _mm512_fmadd_ps(v2, s, acc[12 + j]);
+      acc[18 + j] = _mm512_fmadd_ps(v3, s, acc[18 + j]);
+    }
+  };
+  for (int q = 0; q < masks.q0; ++q) masked(q);
+  {
+    const float *g0 = gr[0], *g1 = gr[1], *g2 = gr[2], *g3 = gr[3];
+    const float *s0 = sr[0], *s1 = sr[1], *s2 = sr[2], *s3 = sr[3], *s4 = sr[4], *s5 = sr[5];
+    for (int x = 16 * masks.q0; x < 16 * masks.q1; x += 16) {
+      const __m512 v0 = _mm512_loadu_ps(g0 + x), v1 = _mm512_loadu_ps(g1 + x);
+      const __m512 v2 = _mm512_loadu_ps(g2 + x), v3 = _mm512_loadu_ps(g3 + x);
+      const float* sj[6] = {s0, s1, s2, s3, s4, s5};
+#pragma GCC unroll 6
+      for (int j = 0; j < 6; ++j) {
+        const __m512 s = InRegister(_mm512_loadu_ps(sj[j] + x));
+        acc[j] = _mm512_fmadd_ps(v0, s, acc[j]);
+        acc[6 + j] = _mm512_fmadd_ps(v1, s, acc[6 + j]);
+        acc[12 + j] = _mm512_fmadd_ps(v2, s, acc[12 + j]);
+        acc[18 + j] = _mm512_fmadd_ps(v3, s, acc[18 + j]);
+      }
+    }
+  }
+  for (int q = std::max(masks.q1, masks.q0); q < masks.chunks; ++q) masked(q);
+#pragma GCC unroll 24
+  for (int a = 0; a < 24; ++a) acc_io[a] = acc[a];
 }
 
 }  // namespace
@@ -178,12 +268,12 @@ TileShape ChooseTile(int out_channels, int cols) {
   return best;
 }
 
-void RowConvolution(const RowSource& src, const TapGrid& taps, const float* packed, TileShape tile,
+void RowConvolution(const RowSource& src, const TapGrid& taps, const float* a, bool row_major_a, TileShape tile,
                     const float* bias, Activation act, float act_scale, bool accumulate, const RowTarget& out) {
   assert(taps.ty <= kMaxTapSide && taps.tx <= kMaxTapSide);
 #define ZDEPTH_TILE(MR, NV)                                                                  \
   if (tile.mr == MR && tile.nv == NV) {                                                      \
-    RowConvolutionT<MR, NV>(src, taps, packed, bias, act, act_scale, accumulate, out);       \
+    RowConvolutionT<MR, NV>(src, taps, a, row_major_a, bias, act, act_scale, accumulate, out); \
     return;                                                                                  \
   }
   ZDEPTH_TILE(6, 4)
@@ -207,18 +297,32 @@ void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g
   const int items = mgroups * kgroups;
   const int nchunks = (cols + 15) / 16;
   assert(nchunks <= kMaxRowColumns / 16);
-  __mmask16 gmask[kMaxRowColumns / 16];
-  static const __mmask16 kNoLanes[kMaxRowColumns / 16] = {};
-  __mmask16 tap_mask[kMaxTapSide][kMaxRowColumns / 16];
+  RowMasks masks;
+  masks.chunks = nchunks;
   for (int q = 0; q < nchunks; ++q) {
-    gmask[q] = LaneRange(0, cols - 16 * q);
+    masks.g[q] = LaneRange(0, cols - 16 * q);
     for (int tx = 0; tx < TX; ++tx) {
       const int sx = 16 * q + taps.dx[tx];
-      tap_mask[tx][q] = LaneRange(-sx, taps.cols[tx] - sx) & gmask[q];
+      masks.tap[tx][q] = LaneRange(-sx, taps.cols[tx] - sx) & masks.g[q];
     }
   }
+  // Chunks where every lane of every tap is inside the row run without masks.
+  masks.q0 = nchunks;
+  masks.q1 = 0;
+  for (int q = 0; q < nchunks; ++q) {
+    bool full = masks.g[q] == 0xFFFF;
+    for (int tx = 0; tx < TX; ++tx) full = full && masks.tap[tx][q] == 0xFFFF;
+    if (full) {
+      masks.q0 = std::min(masks.q0, q);
+      masks.q1 = q + 1;
+    }
+  }
+  if (masks.q1 <= masks.q0) masks.q0 = masks.q1 = 0;
   const std::size_t per_row = static_cast<std::size_t>(m + src.channels * taps.ystep) * cols;
-  const int block_rows = static_cast<int>(std::max<std::size_t>(1, kGradientBlockFloats / std::max<std::size_t>(1, per_row)));
+  // Row blocks that keep g and the source rows of a block in L2, but long enough (>= 64
+  // chunks) that the 24 horizontal sums per item and block stay cheap.
+  const int block_rows = static_cast<int>(std::max<std::size_t>(
+      (64 + nchunks - 1) / nchunks, kGradientBlockFloats / std::max<std::size_t>(1, per_row)));
   const std::size_t plane = static_cast<std::size_t>(rows) * cols;
 
 #pragma omp parallel
@@ -229,64 +333,27 @@ void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g
 #pragma omp for schedule(static)
     for (int item = 0; item < items; ++item) {
       const int mg = item / kgroups, kg = item % kgroups;
-      const float* gp[MW];
-      __mmask16 gvalid[MW];
+      DotTaps tp;
       for (int i = 0; i < MW; ++i) {
         const int mi = mg * MW + i;
-        gp[i] = g + std::min(mi, m - 1) * plane;
-        gvalid[i] = mi < m ? __mmask16(0xFFFF) : __mmask16(0);
+        tp.g[i] = mi < m ? g + mi * plane : nullptr;
       }
-      const float* base[NT];
-      const __mmask16* tmask[NT];
-      int tap_dy[NT];
-      bool tap_valid[NT];
       for (int j = 0; j < NT; ++j) {
         const int k = kg * NT + j;
-        tap_valid[j] = k < K;
+        tp.valid[j] = k < K;
         const int kk = std::min(k, K - 1), c = kk / T, t = kk % T, ty = t / TX, tx = t % TX;
-        base[j] = src.data + c * src.channel_stride + taps.plane_offset[tx] + taps.dx[tx];
-        tmask[j] = tap_mask[tx];
-        tap_dy[j] = taps.dy[ty];
+        tp.base[j] = src.data + c * src.channel_stride + taps.plane_offset[tx] + taps.dx[tx];
+        tp.tx[j] = tx;
+        tp.dy[j] = taps.dy[ty];
       }
-      __m512 acc[MW][NT];
-#pragma GCC unroll 4
-      for (int i = 0; i < MW; ++i)
-#pragma GCC unroll 6
-        for (int j = 0; j < NT; ++j) acc[i][j] = _mm512_setzero_ps();
-      for (int y = y0; y < y1; ++y) {
-        const float* sp[NT];
-        const __mmask16* mp[NT];
-        for (int j = 0; j < NT; ++j) {
-          const int r = taps.ystep * y + tap_dy[j];
-          const bool ok = tap_valid[j] && r >= 0 && r < src.rows;
-          sp[j] = base[j] + (ok ? r : 0) * src.row_stride;
-          mp[j] = ok ? tmask[j] : kNoLanes;
-        }
-        const float* g0 = gp[0] + y * cols;
-        const float* g1 = gp[1] + y * cols;
-        const float* g2 = gp[2] + y * cols;
-        const float* g3 = gp[3] + y * cols;
-        for (int q = 0; q < nchunks; ++q) {
-          const int x = 16 * q;
-          const __m512 v0 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[0], g0 + x);
-          const __m512 v1 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[1], g1 + x);
-          const __m512 v2 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[2], g2 + x);
-          const __m512 v3 = _mm512_maskz_loadu_ps(gmask[q] & gvalid[3], g3 + x);
-#pragma GCC unroll 6
-          for (int j = 0; j < NT; ++j) {
-            const __m512 s = _mm512_maskz_loadu_ps(mp[j][q], sp[j] + x);
-            acc[0][j] = _mm512_fmadd_ps(v0, s, acc[0][j]);
-            acc[1][j] = _mm512_fmadd_ps(v1, s, acc[1][j]);
-            acc[2][j] = _mm512_fmadd_ps(v2, s, acc[2][j]);
-            acc[3][j] = _mm512_fmadd_ps(v3, s, acc[3][j]);
-          }
-        }
-      }
+      __m512 acc[MW * NT];
+      for (int a = 0; a < MW * NT; ++a) acc[a] = _mm512_setzero_ps();
+      for (int y = y0; y < y1; ++y) DotRow(src, taps.ystep, y, cols, masks, tp, acc);
       for (int i = 0; i < MW; ++i) {
         const int mi = mg * MW + i;
         if (mi >= m) break;
         for (int j = 0; j < NT; ++j)
-          if (tap_valid[j]) dweight[static_cast<std::size_t>(mi) * K + kg * NT + j] += _mm512_reduce_add_ps(acc[i][j]);
+          if (tp.valid[j]) dweight[static_cast<std::size_t>(mi) * K + kg * NT + j] += _mm512_reduce_add_ps(acc[i * NT + j]);
       }
     }
   }

@@ -8,8 +8,9 @@
 // RowConvolution: for output channel m, row y, column x
 //   out(m, y, x) = act( [out(m, y, x)] + bias(m)
 //                       + sum_{c, ty, tx} A(m, c, ty, tx) src(c, ystep y + dy[ty], x + dx[tx]) )
-//   where src(c, r, j) is 0 outside rows [0, rows) and columns [0, cols[tx]). A is packed in
-//   blocks of MR output channels, [m / MR][c][ty][tx][MR]; a register tile holds MR x 16 NV
+//   where src(c, r, j) is 0 outside rows [0, rows) and columns [0, cols[tx]). A is either the
+//   row-major (m, c, ty, tx) weight tensor itself (forward) or packed in blocks of MR output
+//   channels, [m / MR][c][ty][tx][MR] (transposed layouts); a register tile holds MR x 16 NV
 //   outputs of one row, and the reduction runs over (c, ty, tx) in cache-sized chunks.
 // RowWeightGradient: dW(m, c, ty, tx) += sum_{y, x} g(m, y, x) src(c, ystep y + dy[ty], x + dx[tx])
 //   (the same source geometry), as 16-lane dot products over the row, 4 x 6 at a time.
@@ -84,7 +85,8 @@ void PackA(int m, int c, int taps, int mr, F&& value, float* packed) {
       }
 }
 
-void RowConvolution(const RowSource& src, const TapGrid& taps, const float* packed, TileShape tile,
+// a: packed by PackA for tile.mr, or (row_major_a) the (m, src.channels, taps) matrix itself.
+void RowConvolution(const RowSource& src, const TapGrid& taps, const float* a, bool row_major_a, TileShape tile,
                     const float* bias, Activation act, float act_scale, bool accumulate, const RowTarget& out);
 
 // g: (m, rows, cols) contiguous; dweight: [m][src.channels][taps] accumulated into.

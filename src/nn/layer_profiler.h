@@ -5,6 +5,7 @@
 // default; when off, Time() just runs the work.
 
 #include <omp.h>
+#include <time.h>
 
 #include <string>
 #include <vector>
@@ -23,6 +24,9 @@ struct LayerTiming {
 class LayerProfiler {
  public:
   void Enable(bool on) { enabled_ = on; }
+  // Process CPU time instead of wall time: with one thread on a busy machine this counts only
+  // the time the layer actually ran (for tuning kernels, not for speed figures).
+  void UseCpuClock(bool on) { cpu_clock_ = on; }
   bool enabled() const { return enabled_; }
   void Reset() { timings_.clear(); }
   const std::vector<LayerTiming>& timings() const { return timings_; }
@@ -33,9 +37,9 @@ class LayerProfiler {
       work();
       return;
     }
-    const double t0 = omp_get_wtime();
+    const double t0 = Now();
     work();
-    const double dt = omp_get_wtime() - t0;
+    const double dt = Now() - t0;
     LayerTiming& t = Find(name);
     t.macs = macs;
     if (backward) {
@@ -54,7 +58,14 @@ class LayerProfiler {
     timings_.push_back(LayerTiming{name});
     return timings_.back();
   }
+  double Now() const {
+    if (!cpu_clock_) return omp_get_wtime();
+    timespec ts;
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return ts.tv_sec + 1e-9 * ts.tv_nsec;
+  }
   bool enabled_ = false;
+  bool cpu_clock_ = false;
   std::vector<LayerTiming> timings_;
 };
 
