@@ -39,6 +39,31 @@ TEST(Adam, MatchesTheBiasCorrectedTextbookUpdate) {
   EXPECT_EQ(adam.step(), 20);
 }
 
+TEST(Adam, FloatVectorPathMatchesTheTextbookUpdate) {
+  // 1000 entries: the 16-lane path and the scalar tail.
+  const int n = 1000;
+  ParameterSet<float> params;
+  params.Add("w", {n}, 1, 1);
+  params.Allocate();
+  std::mt19937 rng(4);
+  std::uniform_real_distribution<double> u(-1, 1);
+  std::vector<double> theta(n), m(n, 0.0), v(n, 0.0);
+  for (int i = 0; i < n; ++i) params.values()[i] = static_cast<float>(theta[i] = u(rng));
+  const double lr = 1e-2, b1 = 0.9, b2 = 0.999, eps = 1e-8;
+  Adam<float> adam(n, [lr](std::int64_t) { return lr; });
+  for (int t = 1; t <= 5; ++t) {
+    for (int i = 0; i < n; ++i) {
+      const float g = static_cast<float>(u(rng));
+      params.gradients()[i] = g;
+      m[i] = b1 * m[i] + (1 - b1) * g;
+      v[i] = b2 * v[i] + (1 - b2) * g * g;
+      theta[i] -= lr * (m[i] / (1 - std::pow(b1, t))) / (std::sqrt(v[i] / (1 - std::pow(b2, t))) + eps);
+    }
+    adam.Step(&params);
+  }
+  for (int i = 0; i < n; ++i) ASSERT_NEAR(params.values()[i], theta[i], 2e-6) << i;
+}
+
 TEST(Adam, TheFirstStepMovesEachParameterByTheLearningRate) {
   // m_hat = g, v_hat = g^2 at t = 1, so every entry moves by lr * g / (|g| + eps) ~ lr sign(g).
   ParameterSet<float> params;

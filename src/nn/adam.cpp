@@ -4,6 +4,9 @@
 #include <cstdint>
 #include <stdexcept>
 #include <string>
+#include <type_traits>
+
+#include "src/nn/simd.h"
 
 namespace zdepth::nn {
 
@@ -34,8 +37,26 @@ double Adam<T>::Step(ParameterSet<T>* params) {
   T* m = m_.data();
   T* v = v_.data();
   const std::int64_t n = static_cast<std::int64_t>(m_.size());
-#pragma omp parallel for simd schedule(static) if (n > 65536)
-  for (std::int64_t i = 0; i < n; ++i) {
+  std::int64_t vectorized = 0;
+#if defined(__AVX512F__)
+  // GCC does not vectorise std::sqrt (errno), and Adam streams 4 arrays of ~38 M floats.
+  if constexpr (std::is_same_v<T, float>) {
+    vectorized = n / 16 * 16;
+    const __m512 vb1 = _mm512_set1_ps(tb1), vb2 = _mm512_set1_ps(tb2), va = _mm512_set1_ps(alpha);
+    const __m512 vc1 = _mm512_set1_ps(one - tb1), vc2 = _mm512_set1_ps(one - tb2), veps = _mm512_set1_ps(eps);
+#pragma omp parallel for schedule(static) if (n > 65536)
+    for (std::int64_t i = 0; i < vectorized; i += 16) {
+      const __m512 gi = _mm512_loadu_ps(g + i);
+      const __m512 mi = _mm512_fmadd_ps(vb1, _mm512_loadu_ps(m + i), _mm512_mul_ps(vc1, gi));
+      const __m512 vi = _mm512_fmadd_ps(vb2, _mm512_loadu_ps(v + i), _mm512_mul_ps(vc2, _mm512_mul_ps(gi, gi)));
+      _mm512_storeu_ps(m + i, mi);
+      _mm512_storeu_ps(v + i, vi);
+      const __m512 step = _mm512_div_ps(_mm512_mul_ps(va, mi), _mm512_add_ps(_mm512_sqrt_ps(vi), veps));
+      _mm512_storeu_ps(theta + i, _mm512_sub_ps(_mm512_loadu_ps(theta + i), step));
+    }
+  }
+#endif
+  for (std::int64_t i = vectorized; i < n; ++i) {
     m[i] = tb1 * m[i] + (one - tb1) * g[i];
     v[i] = tb2 * v[i] + (one - tb2) * g[i] * g[i];
     theta[i] -= alpha * m[i] / (std::sqrt(v[i]) + eps);

@@ -314,7 +314,8 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
         DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
         image = ws->staging.data();
       }
-      kernels::RowConvolution(ImageRows(image, Ci, H, W), taps, weight, true, tile, bias, s.activation, scale, false,
+      kernels::RowConvolution(ImageRows(image, Ci, H, W), taps, kernels::AOperand::Strided(weight, Ci * T, 1), tile,
+                              bias, s.activation, scale, false,
                               ImageTarget(out + static_cast<std::size_t>(n) * Co * Ho * Wo, Co, Ho, Wo));
     }
     return;
@@ -325,8 +326,8 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   ws->columns.Resize(static_cast<std::size_t>(K) * P);
   ws->staging.Resize(static_cast<std::size_t>(Co) * P);
   Im2Col(s, in, ws->columns.data());
-  kernels::RowConvolution(ImageRows(ws->columns.data(), K, 1, P), SingleTap(P), weight, true, tile, bias,
-                          s.activation, scale, false, ImageTarget(ws->staging.data(), Co, 1, P));
+  kernels::RowConvolution(ImageRows(ws->columns.data(), K, 1, P), SingleTap(P), kernels::AOperand::Strided(weight, K, 1),
+                          tile, bias, s.activation, scale, false, ImageTarget(ws->staging.data(), Co, 1, P));
   RowsToBatch(ws->staging.data(), s.batch, Co, static_cast<std::size_t>(Ho) * Wo, out);
 }
 
@@ -365,8 +366,8 @@ void WeightGradientIm2col(const Conv2dShape& s, const float* in, const float* g_
   ws->packed.Resize(kernels::PackedSize(Co, P, 1, tile.mr));
   kernels::PackA(Co, P, 1, tile.mr, [&](int m, int c, int) { return g_rows[static_cast<std::size_t>(m) * P + c]; },
                  ws->packed.data());
-  kernels::RowConvolution(ImageRows(ws->columns.data(), P, 1, K), SingleTap(K), ws->packed.data(), false, tile,
-                          nullptr, Activation::kIdentity, 1.0f, true, ImageTarget(dweight, Co, 1, K));
+  kernels::RowConvolution(ImageRows(ws->columns.data(), P, 1, K), SingleTap(K), kernels::AOperand::Packed(ws->packed.data()),
+                          tile, nullptr, Activation::kIdentity, 1.0f, true, ImageTarget(dweight, Co, 1, K));
 }
 
 // din = row convolution of g with W transposed (o <-> i) and the taps mirrored (stride 1).
@@ -388,7 +389,8 @@ void InputGradientStride1(const Conv2dShape& s, const float* weight, const float
                  [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(c) * Ci + m) * T + t]; },
                  ws->packed.data());
   for (int n = 0; n < s.batch; ++n)
-    kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), back, ws->packed.data(), false, tile, nullptr,
+    kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), back,
+                            kernels::AOperand::Packed(ws->packed.data()), tile, nullptr,
                             Activation::kIdentity, 1.0f, accumulate,
                             ImageTarget(din + static_cast<std::size_t>(n) * Ci * H * W, Ci, H, W));
 }
@@ -429,7 +431,9 @@ void InputGradientStride2(const Conv2dShape& s, const float* weight, const float
       if (ph.taps.taps() == 0) {
         std::fill(buffer, buffer + Ci * phase_plane, 0.0f);
       } else {
-        kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), ph.taps, ws->packed.data() + offsets[r], false, tiles[r], nullptr, Activation::kIdentity, 1.0f, false,
+        kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), ph.taps,
+                                kernels::AOperand::Packed(ws->packed.data() + offsets[r]), tiles[r], nullptr,
+                                Activation::kIdentity, 1.0f, false,
                                 ImageTarget(buffer, Ci, ph.rows, ph.cols));
       }
 #pragma omp parallel for schedule(static)
@@ -454,11 +458,9 @@ void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float*
   const int P = s.batch * s.out_height() * s.out_width();
   const kernels::TileShape tile = kernels::ChooseTile(K, P);
   ws->columns.Resize(static_cast<std::size_t>(K) * P);
-  ws->packed.Resize(kernels::PackedSize(K, Co, 1, tile.mr));
-  kernels::PackA(K, Co, 1, tile.mr, [&](int m, int c, int) { return weight[static_cast<std::size_t>(c) * K + m]; },
-                 ws->packed.data());
-  kernels::RowConvolution(ImageRows(g_rows, Co, 1, P), SingleTap(P), ws->packed.data(), false, tile, nullptr,
-                          Activation::kIdentity, 1.0f, false, ImageTarget(ws->columns.data(), K, 1, P));
+  // A(m = k, c = o) = W(o, k): the weights read in place, column-major.
+  kernels::RowConvolution(ImageRows(g_rows, Co, 1, P), SingleTap(P), kernels::AOperand::Strided(weight, 1, K), tile,
+                          nullptr, Activation::kIdentity, 1.0f, false, ImageTarget(ws->columns.data(), K, 1, P));
   Col2Im(s, ws->columns.data(), din, accumulate);
 }
 

@@ -27,11 +27,11 @@ inline __mmask16 LaneRange(int lo, int hi) {
 }
 
 // acc[MR][NV] += sum over cc channels and the valid taps of A x source, MR x 16 NV outputs.
-// A is either packed ([c][taps][MR] from a), or (a_rows != null) read in place from MR rows of
-// a row-major (m, c, taps) matrix, which spares the forward pass a copy of the weights.
+// A(row i, reduction index j) = a_rows[i][j * step]: MR consecutive floats of a packed block
+// (step MR) or MR rows of a matrix read in place, which spares copies of the weights.
 // The accumulators are copied into locals so that GCC keeps them in registers.
-template <int MR, int NV>
-inline void TileKernel(const float* __restrict a, const float* const* a_rows, int cc, int taps, int ty0, int ty1,
+template <int MR, int NV, bool kMasked>
+inline void TileKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, int taps, int ty0, int ty1,
                        int tx_count, const float* s0, std::ptrdiff_t channel_stride, const std::ptrdiff_t* row_off,
                        const std::ptrdiff_t* col_off, const __mmask16* masks, __m512* acc_io) {
   __m512 acc[MR][NV];
@@ -40,9 +40,7 @@ inline void TileKernel(const float* __restrict a, const float* const* a_rows, in
 #pragma GCC unroll 4
     for (int v = 0; v < NV; ++v) acc[i][v] = acc_io[i * NV + v];
   const float* rows[MR];
-  const bool row_major = a_rows != nullptr;
-  for (int i = 0; i < MR; ++i) rows[i] = row_major ? a_rows[i] : a + i;
-  const std::ptrdiff_t step = row_major ? 1 : MR;
+  for (int i = 0; i < MR; ++i) rows[i] = a_rows[i];
   for (int c = 0; c < cc; ++c) {
     const float* sc = s0 + c * channel_stride;
     std::ptrdiff_t j = (static_cast<std::ptrdiff_t>(c) * taps + ty0 * tx_count) * step;
@@ -50,13 +48,23 @@ inline void TileKernel(const float* __restrict a, const float* const* a_rows, in
       const float* sr = sc + row_off[ty];
       for (int tx = 0; tx < tx_count; ++tx, j += step) {
         const float* sp = sr + col_off[tx];
-        const __mmask16* mk = masks + tx * NV;
-        // Named registers, not an array: GCC 12 spills an array of loaded vectors.
-        const __m512 b0 = _mm512_maskz_loadu_ps(mk[0], sp);
-        __m512 b1 = b0, b2 = b0, b3 = b0;
-        if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(mk[1], sp + 16);
-        if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(mk[2], sp + 32);
-        if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(mk[3], sp + 48);
+        // Named registers, not an array: GCC 12 spills an array of loaded vectors. Tiles away
+        // from the borders skip the masks (their loads would wait on the mask loads).
+        __m512 b0, b1, b2, b3;
+        if constexpr (kMasked) {
+          const __mmask16* mk = masks + tx * NV;
+          b0 = _mm512_maskz_loadu_ps(mk[0], sp);
+          b1 = b2 = b3 = b0;
+          if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(mk[1], sp + 16);
+          if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(mk[2], sp + 32);
+          if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(mk[3], sp + 48);
+        } else {
+          b0 = _mm512_loadu_ps(sp);
+          b1 = b2 = b3 = b0;
+          if constexpr (NV > 1) b1 = _mm512_loadu_ps(sp + 16);
+          if constexpr (NV > 2) b2 = _mm512_loadu_ps(sp + 32);
+          if constexpr (NV > 3) b3 = _mm512_loadu_ps(sp + 48);
+        }
 #pragma GCC unroll 16
         for (int i = 0; i < MR; ++i) {
           const __m512 ai = _mm512_set1_ps(rows[i][j]);
@@ -75,8 +83,8 @@ inline void TileKernel(const float* __restrict a, const float* const* a_rows, in
 }
 
 template <int MR, int NV>
-void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* packed, bool row_major_a,
-                     const float* bias, Activation act, float act_scale, bool accumulate, const RowTarget& out) {
+void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& a, const float* bias, Activation act,
+                     float act_scale, bool accumulate, const RowTarget& out) {
   constexpr int NR = 16 * NV;
   const int M = out.channels, C = src.channels, T = taps.taps(), TX = taps.tx;
   const int mblocks = (M + MR - 1) / MR;
@@ -122,6 +130,8 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* pac
             const int x = x0 + 16 * v, sx = x + taps.dx[tx];
             masks[tx * NV + v] = LaneRange(-sx, taps.cols[tx] - sx) & LaneRange(0, out.cols - x);
           }
+        bool full = true;
+        for (int q = 0; q < TX * NV; ++q) full = full && masks[q] == 0xFFFF;
         __mmask16 store_mask[NV];
         for (int v = 0; v < NV; ++v) store_mask[v] = LaneRange(0, out.cols - x0 - 16 * v);
         const int len = std::min(NR, out.cols - x0);
@@ -138,12 +148,22 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const float* pac
                                     : _mm512_setzero_ps();
           }
           const float* a_rows[MR];
-          if (row_major_a)
+          std::ptrdiff_t step = MR;
+          if (a.packed) {
+            const float* block = a.data + (static_cast<std::size_t>(mb) * C + c0) * T * MR;
+            for (int i = 0; i < MR; ++i) a_rows[i] = block + i;
+          } else {
+            // Rows past M repeat the last one; their sums are never stored.
             for (int i = 0; i < MR; ++i)
-              a_rows[i] = packed + static_cast<std::size_t>(std::min(mb * MR + i, M - 1)) * C * T + c0 * T;
-          if (any)
-            TileKernel<MR, NV>(packed + (static_cast<std::size_t>(mb) * C + c0) * T * MR, row_major_a ? a_rows : nullptr,
-                               cc, T, ty0, ty1, TX, s0, src.channel_stride, row_off, col_off, masks, acc);
+              a_rows[i] = a.data + std::min(mb * MR + i, M - 1) * a.row_stride + c0 * T * a.column_stride;
+            step = a.column_stride;
+          }
+          if (any && full)
+            TileKernel<MR, NV, false>(a_rows, step, cc, T, ty0, ty1, TX, s0, src.channel_stride, row_off, col_off,
+                                      masks, acc);
+          else if (any)
+            TileKernel<MR, NV, true>(a_rows, step, cc, T, ty0, ty1, TX, s0, src.channel_stride, row_off, col_off,
+                                     masks, acc);
           for (int i = 0; i < rows_here; ++i) {
             float* orow = out.data + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
             const __m512 b = (last && bias != nullptr) ? _mm512_set1_ps(bias[mb * MR + i]) : _mm512_setzero_ps();
@@ -268,12 +288,12 @@ TileShape ChooseTile(int out_channels, int cols) {
   return best;
 }
 
-void RowConvolution(const RowSource& src, const TapGrid& taps, const float* a, bool row_major_a, TileShape tile,
-                    const float* bias, Activation act, float act_scale, bool accumulate, const RowTarget& out) {
+void RowConvolution(const RowSource& src, const TapGrid& taps, const AOperand& a, TileShape tile, const float* bias,
+                    Activation act, float act_scale, bool accumulate, const RowTarget& out) {
   assert(taps.ty <= kMaxTapSide && taps.tx <= kMaxTapSide);
 #define ZDEPTH_TILE(MR, NV)                                                                  \
   if (tile.mr == MR && tile.nv == NV) {                                                      \
-    RowConvolutionT<MR, NV>(src, taps, a, row_major_a, bias, act, act_scale, accumulate, out); \
+    RowConvolutionT<MR, NV>(src, taps, a, bias, act, act_scale, accumulate, out);             \
     return;                                                                                  \
   }
   ZDEPTH_TILE(6, 4)

@@ -85,9 +85,22 @@ void PackA(int m, int c, int taps, int mr, F&& value, float* packed) {
       }
 }
 
-// a: packed by PackA for tile.mr, or (row_major_a) the (m, src.channels, taps) matrix itself.
-void RowConvolution(const RowSource& src, const TapGrid& taps, const float* a, bool row_major_a, TileShape tile,
-                    const float* bias, Activation act, float act_scale, bool accumulate, const RowTarget& out);
+// The A operand: packed by PackA for the tile's MR, or read in place with A(m, j) at
+// data[m * row_stride + j * column_stride], j = c * taps + t (the forward's weight tensor is
+// row_stride = c * taps, column_stride = 1; the im2col path's W^T is row_stride 1,
+// column_stride = K).
+struct AOperand {
+  const float* data = nullptr;
+  bool packed = true;
+  std::ptrdiff_t row_stride = 0, column_stride = 1;
+  static AOperand Packed(const float* data) { return {data, true, 0, 1}; }
+  static AOperand Strided(const float* data, std::ptrdiff_t row_stride, std::ptrdiff_t column_stride) {
+    return {data, false, row_stride, column_stride};
+  }
+};
+
+void RowConvolution(const RowSource& src, const TapGrid& taps, const AOperand& a, TileShape tile, const float* bias,
+                    Activation act, float act_scale, bool accumulate, const RowTarget& out);
 
 // g: (m, rows, cols) contiguous; dweight: [m][src.channels][taps] accumulated into.
 void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g, int m, int rows, int cols,
