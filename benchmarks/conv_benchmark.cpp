@@ -32,15 +32,7 @@ struct Fixture {
   Conv2dShape s;
   std::vector<float> in, w, b, out, g, din, dw, db;
   ConvWorkspace ws;
-  Fixture(const LayerShape& l, int batch) {
-    s.batch = batch;
-    s.in_channels = l.ci;
-    s.in_height = l.h;
-    s.in_width = l.w;
-    s.out_channels = l.co;
-    s.kernel = l.k;
-    s.stride = l.s;
-    s.activation = Activation::kElu;
+  Fixture(const LayerShape& l, int batch) : s(Conv2dShape::Make(batch, l.ci, l.h, l.w, l.co, l.k, l.s, Activation::kElu)) {
     std::mt19937 rng(1);
     std::uniform_real_distribution<float> u(-1, 1);
     auto fill = [&](std::vector<float>* v, std::size_t n) {

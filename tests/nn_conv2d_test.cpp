@@ -40,16 +40,8 @@ struct Case {
 };
 
 void CheckCase(const Case& c) {
-  Conv2dShape s;
-  s.batch = c.batch;
-  s.in_channels = c.ci;
-  s.in_height = c.h;
-  s.in_width = c.w;
-  s.out_channels = c.co;
-  s.kernel = c.k;
-  s.stride = c.stride;
-  s.activation = c.act;
-  s.activation_scale = c.act == Activation::kSigmoid ? 0.3 : 1.0;
+  const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
+                                          c.act == Activation::kSigmoid ? 0.3 : 1.0);
   SCOPED_TRACE(s.ToString());
   std::mt19937 rng(1234 + c.w * 7 + c.k);
   const auto in = RandomValues(s.in_count(), &rng);
@@ -110,14 +102,7 @@ TEST(Conv2dFast, LongReductionsAreSummedInChunks) {
 }
 
 TEST(Conv2dFast, ResultsDoNotDependOnTheThreadCount) {
-  Conv2dShape s;
-  s.batch = 2;
-  s.in_channels = 8;
-  s.in_height = 16;
-  s.in_width = 64;
-  s.out_channels = 12;
-  s.kernel = 3;
-  s.activation = Activation::kElu;
+  const Conv2dShape s = Conv2dShape::Make(2, 8, 16, 64, 12, 3, 1, Activation::kElu);
   std::mt19937 rng(5);
   const auto in = ToFloat(RandomValues(s.in_count(), &rng));
   const auto w = ToFloat(RandomValues(s.weight_count(), &rng, -0.3, 0.3));
@@ -140,12 +125,7 @@ TEST(Conv2dFast, ResultsDoNotDependOnTheThreadCount) {
 }
 
 TEST(Conv2dShape, RejectsBadShapesWithAMessage) {
-  Conv2dShape s;
-  s.in_channels = 3;
-  s.in_height = 8;
-  s.in_width = 8;
-  s.out_channels = 4;
-  s.stride = 3;
+  Conv2dShape s = Conv2dShape::Make(1, 3, 8, 8, 4, 3, 3);
   try {
     s.Validate();
     FAIL() << "stride 3 accepted";

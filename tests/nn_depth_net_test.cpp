@@ -30,15 +30,20 @@ struct Counts {
   }
 };
 
-Counts DepthNetCounts(double h, double w) {
-  Counts c;
+// Encoder blocks 1..blocks: conv(k, stride 2) then conv(k, stride 1), at H / 2^i.
+void EncoderCounts(int blocks, double h, double w, Counts* c) {
   double cin = 3;
-  for (int i = 0; i < 7; ++i) {
+  for (int i = 0; i < blocks; ++i) {
     const double px = (h / std::pow(2.0, i + 1)) * (w / std::pow(2.0, i + 1));
-    c.Conv(cin, kC[i], kK[i], px);
-    c.Conv(kC[i], kC[i], kK[i], px);
+    c->Conv(cin, kC[i], kK[i], px);
+    c->Conv(kC[i], kC[i], kK[i], px);
     cin = kC[i];
   }
+}
+
+Counts DepthNetCounts(double h, double w) {
+  Counts c;
+  EncoderCounts(7, h, w, &c);
   double prev = kC[6];
   for (int j = 7; j >= 1; --j) {
     const double px = (h / std::pow(2.0, j - 1)) * (w / std::pow(2.0, j - 1));
@@ -53,13 +58,8 @@ Counts DepthNetCounts(double h, double w) {
 
 Counts ConfidenceNetCounts(double h, double w) {
   Counts c;
-  double cin = 3;
-  for (int i = 0; i < 5; ++i) {
-    const double px = (h / std::pow(2.0, i + 1)) * (w / std::pow(2.0, i + 1));
-    c.Conv(cin, kC[i], kK[i], px);
-    c.Conv(kC[i], kC[i], kK[i], px);
-    cin = kC[i];
-  }
+  EncoderCounts(5, h, w, &c);
+  double cin = kC[4];
   const int up[5] = {256, 128, 64, 32, 16};
   for (int u = 0; u < 5; ++u) {
     const double px = (h / std::pow(2.0, 4 - u)) * (w / std::pow(2.0, 4 - u));

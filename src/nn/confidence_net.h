@@ -14,6 +14,8 @@
 
 #include "src/nn/conv2d.h"
 #include "src/nn/conv_layer.h"
+#include "src/nn/encoder.h"
+#include "src/nn/upconv.h"
 #include "src/nn/layer_profiler.h"
 #include "src/nn/network_config.h"
 #include "src/nn/parameter_set.h"
@@ -47,10 +49,10 @@ class ConfidenceNet {
 
   ConfidenceNetConfig config_;
   ParameterSet<T> params_;
-  std::array<ConvLayer<T>, kBlocks> enc_a_, enc_b_, upconv_;
+  Encoder<T, kBlocks> encoder_;
+  std::array<UpConv<T>, kBlocks> upconv_;
   ConvLayer<T> head_;
   Tensor<T> input_;
-  std::array<Tensor<T>, kBlocks> up_in_, d_up_in_;
   int batch_ = 0, height_ = 0, width_ = 0;
   ConvWorkspace workspace_;
   LayerProfiler profiler_;

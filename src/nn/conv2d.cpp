@@ -69,7 +69,7 @@ using kernels::TapGrid;
 
 // Wide layers read the tensor rows in place; below two 16-lane vectors per row the rows are
 // gathered into an im2col matrix with all images' pixels side by side.
-bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 32; }
+bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
 int EvenColumns(int width) { return (width + 1) / 2; }
@@ -128,6 +128,19 @@ RowTarget ImageTarget(float* data, int channels, int height, int width) {
   t.rows = height;
   t.cols = width;
   return t;
+}
+
+// The rows the forward taps read for image n: the tensor itself (stride 1) or its columns
+// split into even and odd planes in ws->staging (stride 2).
+RowSource InputRows(const Conv2dShape& s, const float* in, int n, ConvWorkspace* ws) {
+  const int Ci = s.in_channels, H = s.in_height, W = s.in_width;
+  const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
+  if (s.stride == 2) {
+    ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
+    DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
+    image = ws->staging.data();
+  }
+  return ImageRows(image, Ci, H, W);
 }
 
 // A matrix (channels x cols) seen as one row per channel, with a single centred tap.
@@ -302,22 +315,15 @@ Phase MakePhase(const Conv2dShape& s, int ry, int rx) {
 void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                  ConvWorkspace* ws) {
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
-  const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
+  const int Ho = s.out_height(), Wo = s.out_width();
   const float scale = static_cast<float>(s.activation_scale);
   if (UseDirectRows(s)) {
     const kernels::TileShape tile = kernels::ChooseTile(Co, Wo);
     const TapGrid taps = ForwardTaps(s);
-    if (s.stride == 2) ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
-    for (int n = 0; n < s.batch; ++n) {
-      const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
-      if (s.stride == 2) {
-        DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
-        image = ws->staging.data();
-      }
-      kernels::RowConvolution(ImageRows(image, Ci, H, W), taps, kernels::AOperand::Strided(weight, Ci * T, 1), tile,
-                              bias, s.activation, scale, false,
+    for (int n = 0; n < s.batch; ++n)
+      kernels::RowConvolution(InputRows(s, in, n, ws), taps, kernels::AOperand::Strided(weight, Ci * T, 1), tile, bias,
+                              s.activation, scale, false,
                               ImageTarget(out + static_cast<std::size_t>(n) * Co * Ho * Wo, Co, Ho, Wo));
-    }
     return;
   }
   const int K = Ci * T;
@@ -339,19 +345,11 @@ bool UseDirectWeightRows(const Conv2dShape& s) {
 }
 
 void WeightGradientDirect(const Conv2dShape& s, const float* in, const float* g, float* dweight, ConvWorkspace* ws) {
-  const int Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
   const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
   const TapGrid taps = ForwardTaps(s);
-  if (s.stride == 2) ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
-  for (int n = 0; n < s.batch; ++n) {
-    const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
-    if (s.stride == 2) {
-      DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
-      image = ws->staging.data();
-    }
-    kernels::RowWeightGradient(ImageRows(image, Ci, H, W), taps, g + n * Co * out_plane, Co, s.out_height(),
-                               s.out_width(), dweight);
-  }
+  for (int n = 0; n < s.batch; ++n)
+    kernels::RowWeightGradient(InputRows(s, in, n, ws), taps, g + n * s.out_channels * out_plane, s.out_channels,
+                               s.out_height(), s.out_width(), dweight);
 }
 
 // dW (Co x K) += g (Co x P) columns_t (P x K), all images' pixels in one reduction.

@@ -30,6 +30,12 @@ struct Conv2dShape {
   Activation activation = Activation::kIdentity;
   double activation_scale = 1.0;  // sigmoid's s (the disparity heads' 0.3)
 
+  static Conv2dShape Make(int batch, int in_channels, int in_height, int in_width, int out_channels, int kernel,
+                          int stride, Activation activation = Activation::kIdentity, double activation_scale = 1.0) {
+    return Conv2dShape{batch, in_channels, in_height, in_width, out_channels, kernel, stride, activation,
+                       activation_scale};
+  }
+
   int pad() const { return kernel / 2; }
   int out_height() const { return (in_height + 2 * pad() - kernel) / stride + 1; }
   int out_width() const { return (in_width + 2 * pad() - kernel) / stride + 1; }

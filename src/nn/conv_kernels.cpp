@@ -92,9 +92,12 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
   const int chunk_c = std::max(1, std::min(C, kChunkTaps / T));
   const int nchunks = (C + chunk_c - 1) / chunk_c;
   const std::size_t block_bytes = static_cast<std::size_t>(chunk_c) * T * MR * sizeof(float);
-  const int group_blocks =
+  // Groups of MR-blocks whose A chunk fits kABlockBytes, all of (nearly) the same size: the
+  // threads split the (group, row, tile) items evenly, so unequal groups would idle one.
+  const int max_blocks =
       static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(mblocks, kABlockBytes / block_bytes)));
-  const int mgroups = (mblocks + group_blocks - 1) / group_blocks;
+  const int mgroups = (mblocks + max_blocks - 1) / max_blocks;
+  const int group_blocks = (mblocks + mgroups - 1) / mgroups;
   const std::int64_t per_group = static_cast<std::int64_t>(out.rows) * tiles;
   const std::int64_t items = mgroups * per_group;
   const int threads = items >= 2 ? omp_get_max_threads() : 1;

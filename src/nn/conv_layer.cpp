@@ -3,7 +3,15 @@
 namespace zdepth::nn {
 
 template <typename T>
-void ConvLayer<T>::Register(ParameterSet<T>* params) {
+void ConvLayer<T>::Configure(const std::string& layer_name, int in, int out, int k, int s, Activation act,
+                             double act_scale, ParameterSet<T>* params) {
+  name = layer_name;
+  in_channels = in;
+  out_channels = out;
+  kernel = k;
+  stride = s;
+  activation = act;
+  activation_scale = act_scale;
   const int k2 = kernel * kernel;
   weight = params->Add(name + ".weight", {out_channels, in_channels, kernel, kernel}, in_channels * k2,
                        out_channels * k2);
@@ -12,15 +20,7 @@ void ConvLayer<T>::Register(ParameterSet<T>* params) {
 
 template <typename T>
 void ConvLayer<T>::Reshape(int batch, int height, int width) {
-  shape.batch = batch;
-  shape.in_channels = in_channels;
-  shape.in_height = height;
-  shape.in_width = width;
-  shape.out_channels = out_channels;
-  shape.kernel = kernel;
-  shape.stride = stride;
-  shape.activation = activation;
-  shape.activation_scale = activation_scale;
+  shape = ShapeFor(batch, height, width);
   shape.Validate();
   const TensorShape s{batch, out_channels, shape.out_height(), shape.out_width()};
   out.Reshape(s);

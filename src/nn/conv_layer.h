@@ -24,9 +24,16 @@ struct ConvLayer {
   Tensor<T> out;               // (N, out_channels, Ho, Wo)
   Tensor<T> grad;              // dL/dout, same shape (turned into dL/dpre by Backward)
 
-  // Registers weight (Co, Ci, k, k) with Glorot fans Ci k^2 / Co k^2, and bias (Co).
-  void Register(ParameterSet<T>* params);
-  // Sizes shape, out and grad for input (batch, in_channels, height, width).
+  // Sets the layer's hyper-parameters and registers weight (Co, Ci, k, k), with Glorot fans
+  // Ci k^2 / Co k^2, and bias (Co) in params.
+  void Configure(const std::string& layer_name, int in, int out, int k, int s, Activation act, double act_scale,
+                 ParameterSet<T>* params);
+  // The convolution this layer applies to an input (batch, in_channels, height, width).
+  Conv2dShape ShapeFor(int batch, int height, int width) const {
+    return Conv2dShape::Make(batch, in_channels, height, width, out_channels, kernel, stride, activation,
+                             activation_scale);
+  }
+  // Sizes shape, out and grad for that input.
   void Reshape(int batch, int height, int width);
 
   // in: (N, Ci, H, W) -> out

@@ -21,6 +21,8 @@
 
 #include "src/nn/conv2d.h"
 #include "src/nn/conv_layer.h"
+#include "src/nn/encoder.h"
+#include "src/nn/upconv.h"
 #include "src/nn/layer_profiler.h"
 #include "src/nn/network_config.h"
 #include "src/nn/parameter_set.h"
@@ -61,12 +63,12 @@ class DepthNet {
 
   DepthNetConfig config_;
   ParameterSet<T> params_;
-  std::array<ConvLayer<T>, kEncoderBlocks> enc_a_, enc_b_;
+  Encoder<T, kEncoderBlocks> encoder_;
   // Index d = 7 - j: stage j = 7 is d = 0, stage 1 is d = 6.
-  std::array<ConvLayer<T>, kEncoderBlocks> upconv_, iconv_;
+  std::array<UpConv<T>, kEncoderBlocks> upconv_;
+  std::array<ConvLayer<T>, kEncoderBlocks> iconv_;
   std::array<ConvLayer<T>, kDisparityScales> heads_;  // index s = j - 1
   Tensor<T> input_;
-  std::array<Tensor<T>, kEncoderBlocks> up_in_, d_up_in_;    // nearest x2 of the stage input
   std::array<Tensor<T>, kEncoderBlocks> concat_, d_concat_;  // iconv inputs
   std::array<Tensor<T>, 3> up_disp_, d_up_disp_;             // nearest x2 of disp_{j+1}, j = 3, 2, 1
   int batch_ = 0, height_ = 0, width_ = 0;

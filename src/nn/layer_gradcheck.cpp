@@ -84,19 +84,6 @@ void ConvCase(Conv2dShape s, std::mt19937_64* rng, Comparison* cmp) {
   for (std::size_t i = 0; i < b.size(); ++i) cmp->Add(db[i], CentralDifference(&b[i], h, loss));
 }
 
-Conv2dShape Shape(int batch, int ci, int h, int w, int co, int k, int stride, Activation act) {
-  Conv2dShape s;
-  s.batch = batch;
-  s.in_channels = ci;
-  s.in_height = h;
-  s.in_width = w;
-  s.out_channels = co;
-  s.kernel = k;
-  s.stride = stride;
-  s.activation = act;
-  return s;
-}
-
 // Element-wise layer y = f(x): dx for every entry. backward(y, dy, dx).
 template <typename Forward, typename Backward>
 GradientCheckRow ElementwiseCheck(const std::string& name, std::vector<double> x, double h, Forward&& forward,
@@ -127,19 +114,19 @@ std::vector<double> AwayFromZero(std::size_t n, std::mt19937_64* rng) {
 GradientCheckRow CheckConvStride1(const LayerCheckOptions& options) {
   std::mt19937_64 rng(options.seed);
   Comparison cmp;
-  ConvCase(Shape(2, 3, 7, 9, 4, 3, 1, Activation::kIdentity), &rng, &cmp);
-  ConvCase(Shape(1, 2, 6, 5, 3, 5, 1, Activation::kIdentity), &rng, &cmp);
-  ConvCase(Shape(2, 3, 4, 5, 2, 1, 1, Activation::kIdentity), &rng, &cmp);
-  ConvCase(Shape(1, 2, 5, 6, 3, 3, 1, Activation::kElu), &rng, &cmp);
+  ConvCase(Conv2dShape::Make(2, 3, 7, 9, 4, 3, 1, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Conv2dShape::Make(1, 2, 6, 5, 3, 5, 1, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Conv2dShape::Make(2, 3, 4, 5, 2, 1, 1, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Conv2dShape::Make(1, 2, 5, 6, 3, 3, 1, Activation::kElu), &rng, &cmp);
   return cmp.Row("conv_s1");
 }
 
 GradientCheckRow CheckConvStride2(const LayerCheckOptions& options) {
   std::mt19937_64 rng(options.seed + 1);
   Comparison cmp;
-  ConvCase(Shape(2, 3, 7, 9, 4, 3, 2, Activation::kIdentity), &rng, &cmp);
-  ConvCase(Shape(1, 2, 8, 10, 3, 7, 2, Activation::kIdentity), &rng, &cmp);
-  ConvCase(Shape(1, 3, 9, 6, 2, 5, 2, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Conv2dShape::Make(2, 3, 7, 9, 4, 3, 2, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Conv2dShape::Make(1, 2, 8, 10, 3, 7, 2, Activation::kIdentity), &rng, &cmp);
+  ConvCase(Conv2dShape::Make(1, 3, 9, 6, 2, 5, 2, Activation::kIdentity), &rng, &cmp);
   return cmp.Row("conv_s2");
 }
 
@@ -187,11 +174,18 @@ GradientCheckRow CheckConcat(const LayerCheckOptions& options) {
   return cmp.Row("concat");
 }
 
-GradientCheckRow CheckElu(const LayerCheckOptions& options) {
+// ELU's forward with the given backward, on inputs away from the kink.
+template <typename Backward>
+GradientCheckRow EluCheck(const std::string& name, const LayerCheckOptions& options, Backward&& backward) {
   std::mt19937_64 rng(options.seed + 4);
   return ElementwiseCheck(
-      "elu", AwayFromZero(200, &rng), 1e-5, [](const double* x, double* y, std::size_t n) { EluForward(x, y, n); },
-      [](const double* y, const double* dy, double* dx, std::size_t n) { EluBackward(y, dy, dx, n); }, &rng);
+      name, AwayFromZero(200, &rng), 1e-5, [](const double* x, double* y, std::size_t n) { EluForward(x, y, n); },
+      backward, &rng);
+}
+
+GradientCheckRow CheckElu(const LayerCheckOptions& options) {
+  return EluCheck("elu", options,
+                  [](const double* y, const double* dy, double* dx, std::size_t n) { EluBackward(y, dy, dx, n); });
 }
 
 GradientCheckRow CheckSigmoid(const LayerCheckOptions& options) {
@@ -224,14 +218,9 @@ GradientCheckRow CheckScale(const LayerCheckOptions& options) {
 }
 
 GradientCheckRow CheckWrongEluBackward(const LayerCheckOptions& options) {
-  std::mt19937_64 rng(options.seed + 4);
-  return ElementwiseCheck(
-      "elu_wrong_backward", AwayFromZero(200, &rng), 1e-5,
-      [](const double* x, double* y, std::size_t n) { EluForward(x, y, n); },
-      [](const double* y, const double* dy, double* dx, std::size_t n) {
-        for (std::size_t i = 0; i < n; ++i) dx[i] = y[i] > 0 ? dy[i] : dy[i] * y[i];  // the "+ 1" dropped
-      },
-      &rng);
+  return EluCheck("elu_wrong_backward", options, [](const double* y, const double* dy, double* dx, std::size_t n) {
+    for (std::size_t i = 0; i < n; ++i) dx[i] = y[i] > 0 ? dy[i] : dy[i] * y[i];  // the "+ 1" dropped
+  });
 }
 
 GradientCheckRow CheckDepthNet(const LayerCheckOptions& options) {
