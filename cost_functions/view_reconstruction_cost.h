@@ -20,11 +20,10 @@
 #include <glog/logging.h>
 
 #include "src/image/image.h"
+#include "src/image/stereo_view.h"
 #include "src/image/warp_error.h"
 
 namespace zdepth {
-
-enum class View { kLeft, kRight };
 
 struct ViewReconstructionCost {
   // target: the view whose pixel (x, y) is reconstructed; source: the other view.
@@ -33,7 +32,7 @@ struct ViewReconstructionCost {
       : source(std::move(source)),
         x(x),
         y(y),
-        direction(target_view == View::kLeft ? -1.0 : 1.0),
+        direction(SampleDirection(target_view)),
         target_pixel(PixelValues(target, x, y)) {
     CHECK_EQ(target.channels, this->source->channels);
     CHECK_EQ(target.width, this->source->width);

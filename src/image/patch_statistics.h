@@ -88,29 +88,76 @@ T PatchMatchingLoss(const T& zncc) {
   return T(1.0) - (T(1.0) + zncc) / T(2.0);
 }
 
+// Gathers what the analytic backward of a shifted patch needs, for a plain-number shift:
+// values[k] as GatherPatch, slopes[k] = d values[k] / d position (SampleSlope: 0 where
+// the sample is clamped at the row's ends), so d values[k] / d shift = -slopes[k].
+inline void GatherPatchWithSlopes(const Image& image, int c, int x, int y, int n, double shift,
+                                  double* values, double* slopes) {
+  assert(n % 2 == 1 && n <= kMaxPatchSize);
+  const int r = n / 2;
+  for (int j = -r; j <= r; ++j) {
+    const float* row = image.row(c, ClampRowIndex(y + j, image.height));
+    for (int i = -r; i <= r; ++i) {
+      const SampleTaps taps = TapsAt(static_cast<double>(x + i) - shift, image.width);
+      const int k = (j + r) * n + (i + r);
+      values[k] = Lerp(static_cast<double>(row[taps.i0]), static_cast<double>(row[taps.i1]), taps.w1);
+      slopes[k] = SampleSlope(row, taps);
+    }
+  }
+}
+
 // dC/dright[k] for ComputeZncc, from the forward statistics. With a_k, b_k as above:
 //   dcov/dr_k = a_k / n^2 (sum a = 0),  dvar_r/dr_k = 2 b_k / n^2,
-//   dC/dr_k = [a_k / n^2 - C * var_l * b_k / (n^2 sqrt(var_l var_r + delta))] / norm.
+//   dC/dr_k = [a_k / n^2 - C * var_l * b_k / (n^2 sqrt(var_l var_r + delta))] / norm
+//           = (a_k - c_var_over_root * b_k) * scale.
+struct ZnccGradientCoefficients {
+  double mean_l = 0.0;
+  double mean_r = 0.0;
+  double c_var_over_root = 0.0;  // C var_l / sqrt(var_l var_r + delta)
+  double scale = 0.0;            // 1 / (n^2 norm)
+};
+
+template <typename L, typename R, typename S>
+ZnccGradientCoefficients ZnccGradientCoefficientsOf(const L* left, const R* right, int count,
+                                                    const ZnccStatistics<S>& s) {
+  ZnccGradientCoefficients g;
+  for (int k = 0; k < count; ++k) {
+    g.mean_l += static_cast<double>(left[k]);
+    g.mean_r += static_cast<double>(right[k]);
+  }
+  const double inv = 1.0 / count;
+  g.mean_l *= inv;
+  g.mean_r *= inv;
+  const double var_l = static_cast<double>(s.var_l);
+  const double root = std::sqrt(var_l * static_cast<double>(s.var_r) + kZnccSqrtFloor);
+  g.c_var_over_root = static_cast<double>(s.zncc) * var_l / root;
+  g.scale = inv / static_cast<double>(s.norm);
+  return g;
+}
+
 template <typename L, typename R, typename S, typename G>
 void ZnccBackward(const L* left, const R* right, int count, const ZnccStatistics<S>& s,
                   G* dzncc_dright) {
-  double mean_l = 0.0, mean_r = 0.0;
+  const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(left, right, count, s);
   for (int k = 0; k < count; ++k) {
-    mean_l += static_cast<double>(left[k]);
-    mean_r += static_cast<double>(right[k]);
+    const double a = static_cast<double>(left[k]) - g.mean_l;
+    const double b = static_cast<double>(right[k]) - g.mean_r;
+    dzncc_dright[k] = static_cast<G>((a - g.c_var_over_root * b) * g.scale);
   }
-  const double inv = 1.0 / count;
-  mean_l *= inv;
-  mean_r *= inv;
-  const double var_l = static_cast<double>(s.var_l);
-  const double root = std::sqrt(var_l * static_cast<double>(s.var_r) + kZnccSqrtFloor);
-  const double c_var_over_root = static_cast<double>(s.zncc) * var_l / root;
-  const double scale = inv / static_cast<double>(s.norm);
+}
+
+// sum_k dC/dright[k] * direction[k]: the derivative of C along a change of every right
+// sample, e.g. direction = d right / d disparity, without storing the n^2 gradient.
+template <typename L, typename R, typename S>
+double ZnccDirectionalDerivative(const L* left, const R* right, int count, const ZnccStatistics<S>& s,
+                                 const double* direction) {
+  const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(left, right, count, s);
+  double along_a = 0.0, along_b = 0.0;
   for (int k = 0; k < count; ++k) {
-    const double a = static_cast<double>(left[k]) - mean_l;
-    const double b = static_cast<double>(right[k]) - mean_r;
-    dzncc_dright[k] = static_cast<G>((a - c_var_over_root * b) * scale);
+    along_a += (static_cast<double>(left[k]) - g.mean_l) * direction[k];
+    along_b += (static_cast<double>(right[k]) - g.mean_r) * direction[k];
   }
+  return (along_a - g.c_var_over_root * along_b) * g.scale;
 }
 
 }  // namespace zdepth

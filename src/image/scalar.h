@@ -16,6 +16,10 @@ double ScalarValue(const ceres::Jet<T, N>& v) {
   return ScalarValue(v.a);
 }
 
+// sign(v) with sign(0) = 0: the derivative of |v| the analytic backward passes use
+// (|v| is not differentiable at 0; Jet's abs takes the sign bit there instead).
+inline double SignOf(double v) { return static_cast<double>((v > 0.0) - (v < 0.0)); }
+
 }  // namespace zdepth
 
 #endif  // ZDEPTH_SRC_IMAGE_SCALAR_H_

@@ -14,6 +14,7 @@
 
 #include "src/image/horizontal_sampler.h"
 #include "src/image/image.h"
+#include "src/image/scalar.h"
 
 namespace zdepth {
 
@@ -42,8 +43,7 @@ inline double WarpAbsErrorSlope(const Image& source, const double* target_pixel,
   for (int c = 0; c < source.channels; ++c) {
     const float* row = source.row(c, y);
     const double diff = target_pixel[c] - (taps.w0 * row[taps.i0] + taps.w1 * row[taps.i1]);
-    const double sign = (diff > 0.0) - (diff < 0.0);
-    g -= sign * SampleSlope(row, taps);
+    g -= SignOf(diff) * SampleSlope(row, taps);
   }
   return g / source.channels;
 }

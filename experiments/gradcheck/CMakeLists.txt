@@ -1,0 +1,1 @@
+zdepth_add_experiment(gradcheck gradcheck.cpp)

@@ -1,0 +1,163 @@
+// Verifies every analytic gradient of the trainer and writes results/gradcheck/summary.json.
+//
+// Loss terms: the trainer's hand-written backward passes (src/losses/) against the sum of
+// the Ceres autodiff functors of cost_functions/ over every pixel, in double precision on
+// random data (src/gradcheck/loss_gradient_checks.h). A negative control runs the total
+// with one term's backward sign flipped, and must be reported as failing.
+//
+// Prints one row per check (name, entries compared, max abs err, max rel err, tolerance,
+// verdict); exits 1 if any check fails or the negative control is not caught.
+//
+//   build/experiments/gradcheck --output=results/gradcheck/summary.json
+
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <gflags/gflags.h>
+#include <glog/logging.h>
+
+#include "src/common/gradient_comparison.h"
+#include "src/gradcheck/loss_gradient_checks.h"
+
+DEFINE_string(output, "results/gradcheck/summary.json", "JSON summary to write");
+DEFINE_uint32(seed, 5, "seed of the random images, disparities and confidence maps");
+DEFINE_double(tolerance, 1e-8, "maximum relative error of the loss-term checks");
+DEFINE_double(floor, 1e-13, "absolute floor of the relative error's denominator (loss terms)");
+DEFINE_string(negative_control, "dc",
+              "term whose backward sign is flipped in the negative control: pm, vr, ds or dc");
+
+namespace zdepth {
+namespace {
+
+// A check: its JSON section ("terms"; the trainer's layer checks go to "layers"), its
+// key there, and the function that runs it.
+struct Check {
+  std::string section;
+  std::string key;
+  std::function<GradientCheckRow()> run;
+};
+
+std::vector<Check> RegisteredChecks(const LossCheckConfig& config) {
+  return {
+      {"terms", "pm", [=] { return CheckPatchMatchingGradient(config); }},
+      {"terms", "vr", [=] { return CheckViewReconstructionGradient(config); }},
+      {"terms", "ds", [=] { return CheckSmoothnessGradient(config); }},
+      {"terms", "dc", [=] { return CheckConsistencyGradient(config); }},
+      {"terms", "conf", [=] { return CheckConfidenceGradient(config); }},
+      {"terms", "total", [=] { return CheckTotalGradient(config); }},
+  };
+}
+
+struct Result {
+  Check check;
+  GradientCheckRow row;
+};
+
+void PrintHeader() {
+  std::printf("%-34s %9s %12s %12s %10s %10s  %s\n", "check", "compared", "max abs err",
+              "max rel err", "tolerance", "floor", "verdict");
+}
+
+void PrintRow(const GradientCheckRow& row, const std::string& verdict) {
+  std::printf("%-34s %9zu %12.3e %12.3e %10.1e %10.1e  %s\n", row.name.c_str(), row.compared,
+              row.max_abs_error, row.max_rel_error, row.tolerance, row.floor, verdict.c_str());
+  std::fflush(stdout);
+}
+
+std::string JsonNumber(double v) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.6e", v);
+  return buffer;
+}
+
+std::string JsonRow(const GradientCheckRow& row, bool expect_fail) {
+  return "{\"name\": \"" + row.name + "\", \"compared\": " + std::to_string(row.compared) +
+         ", \"max_abs_error\": " + JsonNumber(row.max_abs_error) +
+         ", \"max_rel_error\": " + JsonNumber(row.max_rel_error) +
+         ", \"tolerance\": " + JsonNumber(row.tolerance) + ", \"floor\": " + JsonNumber(row.floor) +
+         ", \"passed\": " + (row.passed() ? "true" : "false") +
+         ", \"expected_to_fail\": " + (expect_fail ? "true" : "false") + "}";
+}
+
+std::string Section(const std::vector<Result>& results, const std::string& section) {
+  std::string out = "{";
+  bool first = true;
+  for (const Result& r : results) {
+    if (r.check.section != section) continue;
+    out += std::string(first ? "" : ", ") + "\"" + r.check.key + "\": " + JsonNumber(r.row.max_rel_error);
+    first = false;
+  }
+  return out + "}";
+}
+
+bool WriteSummary(const std::string& path, const std::vector<Result>& results,
+                  const GradientCheckRow& control, bool caught) {
+  std::string rows;
+  for (const Result& r : results) rows += "    " + JsonRow(r.row, false) + ",\n";
+  rows += "    " + JsonRow(control, true) + "\n";
+  const std::string json = "{\n  \"terms\": " + Section(results, "terms") +
+                           ",\n  \"layers\": " + Section(results, "layers") +
+                           ",\n  \"negative_control_caught\": " + (caught ? "true" : "false") +
+                           ",\n  \"negative_control\": {\"flipped_term\": \"" + FLAGS_negative_control +
+                           "\", \"max_rel_error\": " + JsonNumber(control.max_rel_error) + "}" +
+                           ",\n  \"seed\": " + std::to_string(FLAGS_seed) + ",\n  \"rows\": [\n" + rows + "  ]\n}\n";
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!(out << json)) return false;
+  }
+  return std::rename(tmp.c_str(), path.c_str()) == 0;
+}
+
+int Run() {
+  LossTerm flipped;
+  if (!ParseLossTerm(FLAGS_negative_control, &flipped) || flipped == LossTerm::kNone) {
+    std::cerr << "gradcheck: --negative_control must be pm, vr, ds or dc, got '"
+              << FLAGS_negative_control << "'\n";
+    return 2;
+  }
+  if (!(FLAGS_tolerance > 0.0) || !(FLAGS_floor > 0.0)) {
+    std::cerr << "gradcheck: --tolerance and --floor must be > 0\n";
+    return 2;
+  }
+  LossCheckConfig config;
+  config.seed = FLAGS_seed;
+  config.tolerance = FLAGS_tolerance;
+  config.floor = FLAGS_floor;
+
+  PrintHeader();
+  std::vector<Result> results;
+  bool all_passed = true;
+  for (const Check& check : RegisteredChecks(config)) {
+    const GradientCheckRow row = check.run();
+    PrintRow(row, row.passed() ? "pass" : "FAIL");
+    all_passed &= row.passed();
+    results.push_back({check, row});
+  }
+  const GradientCheckRow control = CheckTotalGradient(config, flipped);
+  const bool caught = !control.passed();
+  PrintRow(control, caught ? "caught (expected to fail)" : "NOT CAUGHT");
+
+  if (!WriteSummary(FLAGS_output, results, control, caught)) {
+    std::cerr << "gradcheck: cannot write '" << FLAGS_output << "'\n";
+    return 1;
+  }
+  const bool ok = all_passed && caught;
+  std::printf("gradcheck: %s; wrote %s\n", ok ? "all checks passed, negative control caught" : "FAILED",
+              FLAGS_output.c_str());
+  return ok ? 0 : 1;
+}
+
+}  // namespace
+}  // namespace zdepth
+
+int main(int argc, char** argv) {
+  google::InitGoogleLogging(argv[0]);
+  gflags::SetUsageMessage("gradient checks of the trainer against the Ceres functors");
+  gflags::ParseCommandLineFlags(&argc, &argv, true);
+  return zdepth::Run();
+}

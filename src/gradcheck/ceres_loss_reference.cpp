@@ -1,0 +1,174 @@
+#include "src/gradcheck/ceres_loss_reference.h"
+
+#include <memory>
+#include <vector>
+
+#include <ceres/ceres.h>
+#include <glog/logging.h>
+
+#include "cost_functions/confidence_cost.h"
+#include "cost_functions/edge_aware_smoothness_cost.h"
+#include "cost_functions/lr_consistency_cost.h"
+#include "cost_functions/view_reconstruction_cost.h"
+#include "cost_functions/zncc_patch_cost.h"
+
+namespace zdepth {
+
+namespace {
+
+// Evaluates cost at parameters (one value per block) with Jacobians; adds weight * dr/dp_b
+// to *grads[b] (null: not wanted) and returns weight * r.
+double EvaluateAndScatter(ceres::CostFunction* cost_function, const std::vector<double>& parameters,
+                          double weight, const std::vector<double*>& grads) {
+  const std::unique_ptr<ceres::CostFunction> cost(cost_function);
+  CHECK_EQ(cost->num_residuals(), 1);
+  CHECK_EQ(cost->parameter_block_sizes().size(), parameters.size());
+  std::vector<const double*> blocks;
+  std::vector<double> jacobian(parameters.size(), 0.0);
+  std::vector<double*> jacobians;
+  for (std::size_t b = 0; b < parameters.size(); ++b) {
+    CHECK_EQ(cost->parameter_block_sizes()[b], 1);
+    blocks.push_back(&parameters[b]);
+    jacobians.push_back(&jacobian[b]);
+  }
+  double residual = 0.0;
+  CHECK(cost->Evaluate(blocks.data(), &residual, jacobians.data()));
+  for (std::size_t b = 0; b < parameters.size(); ++b) {
+    if (grads[b] != nullptr) *grads[b] += weight * jacobian[b];
+  }
+  return weight * residual;
+}
+
+double PerPixel(double weight, int width, int height) {
+  return weight / (static_cast<double>(width) * static_cast<double>(height));
+}
+
+}  // namespace
+
+void AddPatchMatchingReference(const Image& target_grey, const Image& source_grey, View view,
+                               int patch_size, double epsilon, const double* disparity,
+                               double weight, double* value, double* grad) {
+  const auto source = std::make_shared<const Image>(source_grey);
+  const int w = target_grey.width, h = target_grey.height;
+  const double per_pixel = PerPixel(weight, w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int k = y * w + x;
+      *value += EvaluateAndScatter(
+          ZnccPatchCost::Create(view, target_grey, source, x, y, patch_size, epsilon),
+          {disparity[k]}, per_pixel, {grad + k});
+    }
+  }
+}
+
+void AddViewReconstructionReference(const Image& target, const Image& source_image, View view,
+                                    const double* disparity, double weight, double* value,
+                                    double* grad) {
+  const auto source = std::make_shared<const Image>(source_image);
+  const int w = target.width, h = target.height;
+  const double per_pixel = PerPixel(weight, w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int k = y * w + x;
+      *value += EvaluateAndScatter(ViewReconstructionCost::Create(view, target, source, x, y),
+                                   {disparity[k]}, per_pixel, {grad + k});
+    }
+  }
+}
+
+void AddSmoothnessReference(const Image& image, const double* disparity, double weight,
+                            double* value, double* grad) {
+  const int w = image.width, h = image.height;
+  const double per_pixel = PerPixel(weight, w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      const int k = y * w + x;
+      if (x + 1 < w) {
+        *value += EvaluateAndScatter(EdgeAwareSmoothnessCost::Create(image, x, y, Axis::kX),
+                                     {disparity[k], disparity[k + 1]}, per_pixel,
+                                     {grad + k, grad + k + 1});
+      }
+      if (y + 1 < h) {
+        *value += EvaluateAndScatter(EdgeAwareSmoothnessCost::Create(image, x, y, Axis::kY),
+                                     {disparity[k], disparity[k + w]}, per_pixel,
+                                     {grad + k, grad + k + w});
+      }
+    }
+  }
+}
+
+void AddConsistencyReference(View view, int width, int height, const double* disparity,
+                             const double* other, double weight, double* value, double* grad,
+                             double* grad_other) {
+  const double direction = SampleDirection(view);
+  const double per_pixel = PerPixel(weight, width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const int k = y * width + x;
+      const int i0 = LrConsistencyCost::TapFor(x, width, disparity[k], direction);
+      const int row = y * width;
+      *value += EvaluateAndScatter(LrConsistencyCost::Create(x, width, disparity[k], direction),
+                                   {disparity[k], other[row + i0], other[row + i0 + 1]}, per_pixel,
+                                   {grad + k, grad_other + row + i0, grad_other + row + i0 + 1});
+    }
+  }
+}
+
+LossTerms StereoLossReference(const StereoPyramid& pyramid,
+                              const std::array<const double*, kPyramidLevels>& disparity,
+                              const StereoLossOptions& options,
+                              const std::array<double*, kPyramidLevels>& grad) {
+  LossTerms terms;
+  const double mean = 1.0 / (2.0 * kPyramidLevels);  // over views and scales
+  for (int s = 0; s < kPyramidLevels; ++s) {
+    const StereoScale& level = pyramid.scales[s];
+    const int w = level.width(), h = level.height();
+    const std::size_t plane = static_cast<std::size_t>(w) * h;
+    // The functors take pixels: d = fraction * W_s, and d L / d fraction = W_s d L / d d.
+    std::vector<double> pixels(2 * plane), grad_pixels(2 * plane, 0.0);
+    for (std::size_t k = 0; k < 2 * plane; ++k) pixels[k] = disparity[s][k] * static_cast<double>(w);
+    for (int v = 0; v < 2; ++v) {
+      const View view = v == 0 ? View::kLeft : View::kRight;
+      const View other = v == 0 ? View::kRight : View::kLeft;
+      const double* d = pixels.data() + v * plane;
+      const double* d_other = pixels.data() + (1 - v) * plane;
+      double* g = grad_pixels.data() + v * plane;
+      double* g_other = grad_pixels.data() + (1 - v) * plane;
+      double pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0;
+      std::vector<double> g_pm(plane, 0.0), g_vr(plane, 0.0), g_ds(plane, 0.0), g_dc(plane, 0.0),
+          g_dc_other(plane, 0.0);
+      AddPatchMatchingReference(level.grey(view), level.grey(other), view, options.patch_sizes[s],
+                                options.zncc_epsilon, d, 1.0, &pm, g_pm.data());
+      AddViewReconstructionReference(level.colour(view), level.colour(other), view, d, 1.0, &vr,
+                                     g_vr.data());
+      AddSmoothnessReference(level.colour(view), d, 1.0, &ds, g_ds.data());
+      AddConsistencyReference(view, w, h, d, d_other, 1.0, &dc, g_dc.data(), g_dc_other.data());
+      terms.pm += mean * pm;
+      terms.vr += mean * vr;
+      terms.ds += mean * ds;
+      terms.dc += mean * dc;
+      for (std::size_t k = 0; k < plane; ++k) {
+        g[k] += mean * (options.weight_pm * g_pm[k] + options.weight_vr * g_vr[k] +
+                        options.weight_ds * g_ds[k] + options.weight_dc * g_dc[k]);
+        g_other[k] += mean * options.weight_dc * g_dc_other[k];
+      }
+    }
+    for (std::size_t k = 0; k < 2 * plane; ++k) grad[s][k] += static_cast<double>(w) * grad_pixels[k];
+  }
+  terms.total = options.weight_pm * terms.pm + options.weight_vr * terms.vr +
+                options.weight_ds * terms.ds + options.weight_dc * terms.dc;
+  return terms;
+}
+
+double ConfidenceReference(const double* target_lpm, const double* confidence, std::size_t count,
+                           double* grad) {
+  const double per_pixel = 1.0 / static_cast<double>(count);
+  double value = 0.0;
+  for (std::size_t k = 0; k < count; ++k) {
+    value += EvaluateAndScatter(ConfidenceCost::Create(target_lpm[k]), {confidence[k]}, per_pixel,
+                                {grad + k});
+  }
+  return value;
+}
+
+}  // namespace zdepth
