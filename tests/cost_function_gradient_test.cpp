@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "cost_functions/confidence_cost.h"
 #include "cost_functions/edge_aware_smoothness_cost.h"
 #include "cost_functions/lr_consistency_cost.h"
 #include "cost_functions/photometric_l1_cost.h"
@@ -65,6 +66,22 @@ struct Tally {
   int with_derivative = 0, off_rejected = 0;  // the off-derivative twin, where J != 0
 };
 
+// GradientChecker's relative error has no floor: where both derivatives are below
+// kNegligible (e.g. a border patch whose unclamped samples all sit on flat pixels, with
+// J ~ 1e-13 left by cancellation) it compares rounding noise with rounding noise. Such a
+// point passes if the two agree in absolute terms.
+constexpr double kNegligible = 1e-10;
+bool Negligible(const ceres::GradientChecker::ProbeResults& results) {
+  for (size_t b = 0; b < results.jacobians.size(); ++b) {
+    const auto& user = results.jacobians[b];
+    const auto& numeric = results.numeric_jacobians[b];
+    for (int i = 0; i < user.size(); ++i) {
+      if (std::abs(user.data()[i]) > kNegligible || std::abs(numeric.data()[i]) > kNegligible) return false;
+    }
+  }
+  return true;
+}
+
 Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsigned seed) {
   std::mt19937 rng(seed);
   Tally t;
@@ -79,7 +96,7 @@ Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsig
     for (const double& v : p.parameters) blocks.push_back(&v);
     ceres::GradientChecker::ProbeResults results;
     const ceres::GradientChecker checker(p.cost.get(), kNoManifolds, numeric);
-    const bool ok = checker.Probe(blocks.data(), kRelativePrecision, &results);
+    const bool ok = checker.Probe(blocks.data(), kRelativePrecision, &results) || Negligible(results);
     ++t.probed;
     t.passed += ok;
     EXPECT_TRUE(ok) << "point " << k << " at (" << p.x << ", " << p.y << "):\n" << results.error_log;
@@ -166,6 +183,36 @@ TEST_F(CostFunctionGradients, ZnccPatchCostAtEveryPatchSize) {
         },
         100 + n));
   }
+}
+
+// The right view: the right patch at (x, y) against the left image at x + i + d_r.
+TEST_F(CostFunctionGradients, ZnccPatchCostRightViewAtEveryPatchSize) {
+  for (int n : {5, 7, 9, 11}) {
+    SCOPED_TRACE("patch size " + std::to_string(n));
+    ExpectAllPassAndOffCaught(CheckAll(
+        [&](int k, std::mt19937& rng) {
+          int x, y;
+          double d;
+          PickPixel(k, rng, &x, &y, &d);
+          d = -d;  // the right view samples x + d_r: mirror the border case's sign
+          return Point{std::unique_ptr<ceres::CostFunction>(
+                           ZnccPatchCost::Create(View::kRight, *right_grey_, left_grey_, x, y, n)),
+                       {d}, x, y};
+        },
+        200 + n));
+  }
+}
+
+TEST_F(CostFunctionGradients, ConfidenceCost) {
+  ExpectAllPassAndOffCaught(CheckAll(
+      [&](int, std::mt19937& rng) {
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const double target = u(rng);
+        double p = u(rng);
+        if (std::abs(p - (1.0 - target)) < 1e-3) p += 0.01;  // |.| has its kink there
+        return Point{std::unique_ptr<ceres::CostFunction>(ConfidenceCost::Create(target)), {p}, 0, 0};
+      },
+      11));
 }
 
 TEST_F(CostFunctionGradients, PhotometricL1Cost) {

@@ -114,6 +114,39 @@ TEST(Zncc, BackwardMatchesForwardModeDerivative) {
   for (int k = 0; k < 25; ++k) EXPECT_NEAR(grad[k], sj.zncc.v[k], 1e-12) << k;
 }
 
+// The trainer's fused ShiftedPatchZncc against GatherPatch + ComputeZncc with a Jet
+// shift (forward-mode derivative through the sampler) on textured, near-flat, flat and
+// binary patches, at the borders and with samples leaving the image.
+TEST(Zncc, ShiftedPatchMatchesGatheredPatchAndJetDerivative) {
+  using Jet = ceres::Jet<double, 1>;
+  const Image target = testing::StressImage(96, 40, 3);
+  Image source = testing::ShiftLeftByDisparity(target, 2);
+  std::mt19937 rng(8);
+  std::uniform_real_distribution<double> noise(-0.02, 0.02), shift(-9.0, 9.0);
+  for (float& v : source.data) v += static_cast<float>(noise(rng));
+  int compared = 0;
+  for (int n : {1, 3, 5, 7, 9, 15}) {
+    for (int y : {0, 1, 20, 38, 39}) {
+      for (int x = 0; x < 96; x += 5) {
+        const double sh = shift(rng);
+        double t[kMaxPatchSamples];
+        Jet s[kMaxPatchSamples];
+        GatherPatch(target, 0, x, y, n, 0.0, t);
+        GatherPatch(source, 0, x, y, n, Jet(sh, 0), s);
+        const ZnccStatistics<Jet> ref = ComputeZncc(t, s, n * n);
+        const ShiftedZncc z = ShiftedPatchZncc(target, source, x, y, n, sh, kZnccEpsilon, true);
+        const double tol_v = 1e-12 * std::max(1.0, std::abs(ref.zncc.a));
+        const double tol_d = 1e-9 * std::max(1.0, std::abs(ref.zncc.v[0]));
+        EXPECT_NEAR(z.stats.zncc, ref.zncc.a, tol_v) << n << " " << x << " " << y;
+        EXPECT_NEAR(z.dzncc_dshift, ref.zncc.v[0], tol_d) << n << " " << x << " " << y;
+        EXPECT_NEAR(z.stats.var_r, ref.var_r.a, 1e-15);
+        ++compared;
+      }
+    }
+  }
+  EXPECT_EQ(compared, 6 * 5 * 20);
+}
+
 TEST(ZnccPatchCost, MinimumAtTheTrueDisparityOfAShiftedImage) {
   auto left = std::make_shared<const Image>(testing::TexturedImage(64, 32, 1, 4));
   auto right = std::make_shared<const Image>(testing::ShiftLeftByDisparity(*left, 6));

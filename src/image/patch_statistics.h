@@ -15,6 +15,7 @@
 // [-1, 1), so L_PM stays in (0, 1]. delta (1e-30) only keeps the derivative of the
 // square root finite at var_l var_r = 0; it never changes the value measurably.
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 #include <cmath>
@@ -53,6 +54,18 @@ struct ZnccStatistics {
   T zncc;  // C of Eq. 3
 };
 
+// The statistics from the centred sums sum(a b), sum(a^2), sum(b^2) over count samples.
+template <typename T>
+ZnccStatistics<T> ZnccFromCentredSums(const T& sum_ab, const T& sum_aa, const T& sum_bb, int count,
+                                      double eps) {
+  const double inv = 1.0 / count;
+  ZnccStatistics<T> s{sum_ab * T(inv), sum_aa * T(inv), sum_bb * T(inv), T(0.0), T(0.0)};
+  using std::sqrt;
+  s.norm = sqrt(s.var_l * s.var_r + T(kZnccSqrtFloor)) + T(eps);
+  s.zncc = (s.cov - T(eps)) / s.norm;
+  return s;
+}
+
 // left: count constants (double or float); right: count values of type T.
 template <typename L, typename T>
 ZnccStatistics<T> ComputeZncc(const L* left, const T* right, int count, double eps = kZnccEpsilon) {
@@ -65,21 +78,15 @@ ZnccStatistics<T> ComputeZncc(const L* left, const T* right, int count, double e
   const double inv = 1.0 / count;
   mean_l *= inv;
   mean_r *= T(inv);
-  ZnccStatistics<T> s{T(0.0), T(0.0), T(0.0), T(0.0), T(0.0)};
+  T sum_ab(0.0), sum_aa(0.0), sum_bb(0.0);
   for (int k = 0; k < count; ++k) {
     const T a = T(static_cast<double>(left[k]) - mean_l);
     const T b = right[k] - mean_r;
-    s.cov += a * b;
-    s.var_l += a * a;
-    s.var_r += b * b;
+    sum_ab += a * b;
+    sum_aa += a * a;
+    sum_bb += b * b;
   }
-  s.cov *= T(inv);
-  s.var_l *= T(inv);
-  s.var_r *= T(inv);
-  using std::sqrt;
-  s.norm = sqrt(s.var_l * s.var_r + T(kZnccSqrtFloor)) + T(eps);
-  s.zncc = (s.cov - T(eps)) / s.norm;
-  return s;
+  return ZnccFromCentredSums(sum_ab, sum_aa, sum_bb, count, eps);
 }
 
 // Eq. 4 for one pixel: the patch matching loss from the correlation C.
@@ -88,76 +95,124 @@ T PatchMatchingLoss(const T& zncc) {
   return T(1.0) - (T(1.0) + zncc) / T(2.0);
 }
 
-// Gathers what the analytic backward of a shifted patch needs, for a plain-number shift:
-// values[k] as GatherPatch, slopes[k] = d values[k] / d position (SampleSlope: 0 where
-// the sample is clamped at the row's ends), so d values[k] / d shift = -slopes[k].
-inline void GatherPatchWithSlopes(const Image& image, int c, int x, int y, int n, double shift,
-                                  double* values, double* slopes) {
-  assert(n % 2 == 1 && n <= kMaxPatchSize);
-  const int r = n / 2;
-  for (int j = -r; j <= r; ++j) {
-    const float* row = image.row(c, ClampRowIndex(y + j, image.height));
-    for (int i = -r; i <= r; ++i) {
-      const SampleTaps taps = TapsAt(static_cast<double>(x + i) - shift, image.width);
-      const int k = (j + r) * n + (i + r);
-      values[k] = Lerp(static_cast<double>(row[taps.i0]), static_cast<double>(row[taps.i1]), taps.w1);
-      slopes[k] = SampleSlope(row, taps);
-    }
-  }
-}
-
 // dC/dright[k] for ComputeZncc, from the forward statistics. With a_k, b_k as above:
 //   dcov/dr_k = a_k / n^2 (sum a = 0),  dvar_r/dr_k = 2 b_k / n^2,
 //   dC/dr_k = [a_k / n^2 - C * var_l * b_k / (n^2 sqrt(var_l var_r + delta))] / norm
 //           = (a_k - c_var_over_root * b_k) * scale.
 struct ZnccGradientCoefficients {
-  double mean_l = 0.0;
-  double mean_r = 0.0;
   double c_var_over_root = 0.0;  // C var_l / sqrt(var_l var_r + delta)
   double scale = 0.0;            // 1 / (n^2 norm)
 };
 
-template <typename L, typename R, typename S>
-ZnccGradientCoefficients ZnccGradientCoefficientsOf(const L* left, const R* right, int count,
-                                                    const ZnccStatistics<S>& s) {
-  ZnccGradientCoefficients g;
-  for (int k = 0; k < count; ++k) {
-    g.mean_l += static_cast<double>(left[k]);
-    g.mean_r += static_cast<double>(right[k]);
-  }
-  const double inv = 1.0 / count;
-  g.mean_l *= inv;
-  g.mean_r *= inv;
+template <typename S>
+ZnccGradientCoefficients ZnccGradientCoefficientsOf(const ZnccStatistics<S>& s, int count) {
   const double var_l = static_cast<double>(s.var_l);
   const double root = std::sqrt(var_l * static_cast<double>(s.var_r) + kZnccSqrtFloor);
-  g.c_var_over_root = static_cast<double>(s.zncc) * var_l / root;
-  g.scale = inv / static_cast<double>(s.norm);
-  return g;
+  return {static_cast<double>(s.zncc) * var_l / root, 1.0 / (count * static_cast<double>(s.norm))};
 }
 
 template <typename L, typename R, typename S, typename G>
 void ZnccBackward(const L* left, const R* right, int count, const ZnccStatistics<S>& s,
                   G* dzncc_dright) {
-  const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(left, right, count, s);
+  double mean_l = 0.0, mean_r = 0.0;
   for (int k = 0; k < count; ++k) {
-    const double a = static_cast<double>(left[k]) - g.mean_l;
-    const double b = static_cast<double>(right[k]) - g.mean_r;
+    mean_l += static_cast<double>(left[k]);
+    mean_r += static_cast<double>(right[k]);
+  }
+  const double inv = 1.0 / count;
+  mean_l *= inv;
+  mean_r *= inv;
+  const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(s, count);
+  for (int k = 0; k < count; ++k) {
+    const double a = static_cast<double>(left[k]) - mean_l;
+    const double b = static_cast<double>(right[k]) - mean_r;
     dzncc_dright[k] = static_cast<G>((a - g.c_var_over_root * b) * g.scale);
   }
 }
 
-// sum_k dC/dright[k] * direction[k]: the derivative of C along a change of every right
-// sample, e.g. direction = d right / d disparity, without storing the n^2 gradient.
-template <typename L, typename R, typename S>
-double ZnccDirectionalDerivative(const L* left, const R* right, int count, const ZnccStatistics<S>& s,
-                                 const double* direction) {
-  const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(left, right, count, s);
-  double along_a = 0.0, along_b = 0.0;
-  for (int k = 0; k < count; ++k) {
-    along_a += (static_cast<double>(left[k]) - g.mean_l) * direction[k];
-    along_b += (static_cast<double>(right[k]) - g.mean_r) * direction[k];
+// The trainer's fused form of GatherPatch (target at shift 0, source at `shift`) +
+// ComputeZncc + the chain rule through the sampler, for a plain-number shift:
+//   zncc = C(T(N_{x,y}), S(N_{x - shift, y})),
+//   dzncc_dshift = sum_k dC/ds_k * d s_k / d shift = -sum_k dC/ds_k * slope_k,
+// slope_k = SampleSlope (0 where a sample is clamped at the row's ends). Same sample
+// positions, taps and clamping as GatherPatch; the taps of a patch column are shared by
+// its n rows. Two passes (means, then centred sums) as ComputeZncc; the sums are
+// vectorised, so they are added in a different order (differences ~1e-16 relative).
+struct ShiftedZncc {
+  ZnccStatistics<double> stats;
+  double dzncc_dshift = 0.0;  // 0 unless requested
+};
+
+// N: the patch size as a compile-time constant (fully unrolled loops); see ShiftedPatchZncc.
+template <int N>
+ShiftedZncc ShiftedPatchZnccOfSize(const Image& target, const Image& source, int x, int y,
+                                   double shift, double eps, bool derivative) {
+  static_assert(N % 2 == 1 && N <= kMaxPatchSize, "odd patch size up to kMaxPatchSize");
+  assert(target.width == source.width && source.width >= 2);
+  constexpr int r = N / 2, count = N * N;
+  constexpr double inv = 1.0 / count;
+  const int width = source.width;
+  int column[N], tap[N];
+  double t[N], unclamped[N];
+  for (int i = 0; i < N; ++i) {
+    column[i] = std::min(std::max(x + i - r, 0), width - 1);  // the target at integer x + i
+    const SampleTaps taps = TapsAt(static_cast<double>(x + i - r) - shift, width);
+    tap[i] = taps.i0;
+    t[i] = taps.w1;
+    unclamped[i] = taps.clamped ? 0.0 : 1.0;
   }
-  return (along_a - g.c_var_over_root * along_b) * g.scale;
+  alignas(64) double l[count], s[count], slope[count];
+  for (int j = 0; j < N; ++j) {
+    const int yy = ClampRowIndex(y + j - r, target.height);
+    const float* target_row = target.row(0, yy);
+    const float* source_row = source.row(0, yy);
+    for (int i = 0; i < N; ++i) {
+      const double a0 = source_row[tap[i]], a1 = source_row[tap[i] + 1];
+      l[j * N + i] = target_row[column[i]];
+      s[j * N + i] = Lerp(a0, a1, t[i]);
+      slope[j * N + i] = unclamped[i] * (a1 - a0);
+    }
+  }
+  double sum_l = 0.0, sum_s = 0.0;
+#pragma omp simd reduction(+ : sum_l, sum_s)
+  for (int k = 0; k < count; ++k) {
+    sum_l += l[k];
+    sum_s += s[k];
+  }
+  const double mean_l = sum_l * inv, mean_s = sum_s * inv;
+  double sum_ab = 0.0, sum_aa = 0.0, sum_bb = 0.0, sum_ag = 0.0, sum_bg = 0.0;
+#pragma omp simd reduction(+ : sum_ab, sum_aa, sum_bb, sum_ag, sum_bg)
+  for (int k = 0; k < count; ++k) {
+    const double a = l[k] - mean_l, b = s[k] - mean_s;
+    sum_ab += a * b;
+    sum_aa += a * a;
+    sum_bb += b * b;
+    sum_ag += a * slope[k];
+    sum_bg += b * slope[k];
+  }
+  ShiftedZncc out;
+  out.stats = ZnccFromCentredSums(sum_ab, sum_aa, sum_bb, count, eps);
+  if (derivative) {
+    const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(out.stats, count);
+    out.dzncc_dshift = -(sum_ag - g.c_var_over_root * sum_bg) * g.scale;
+  }
+  return out;
+}
+
+// n: odd, 1..kMaxPatchSize.
+inline ShiftedZncc ShiftedPatchZncc(const Image& target, const Image& source, int x, int y, int n,
+                                    double shift, double eps, bool derivative) {
+  switch (n) {
+    case 1: return ShiftedPatchZnccOfSize<1>(target, source, x, y, shift, eps, derivative);
+    case 3: return ShiftedPatchZnccOfSize<3>(target, source, x, y, shift, eps, derivative);
+    case 5: return ShiftedPatchZnccOfSize<5>(target, source, x, y, shift, eps, derivative);
+    case 7: return ShiftedPatchZnccOfSize<7>(target, source, x, y, shift, eps, derivative);
+    case 9: return ShiftedPatchZnccOfSize<9>(target, source, x, y, shift, eps, derivative);
+    case 11: return ShiftedPatchZnccOfSize<11>(target, source, x, y, shift, eps, derivative);
+    case 13: return ShiftedPatchZnccOfSize<13>(target, source, x, y, shift, eps, derivative);
+    case 15: return ShiftedPatchZnccOfSize<15>(target, source, x, y, shift, eps, derivative);
+    default: assert(false && "patch size must be odd, 1..15"); return {};
+  }
 }
 
 }  // namespace zdepth

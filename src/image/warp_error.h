@@ -35,17 +35,33 @@ T WarpAbsError(const Image& source, const double* target_pixel, int y, const T& 
   return sum / T(static_cast<double>(source.channels));
 }
 
+// WarpAbsError and d e / d source_x at a plain-number position, from one set of taps
+// (sign(0) taken as 0; the slope is 0 where the sample is clamped).
+struct WarpErrorAndSlope {
+  double error = 0.0;
+  double slope = 0.0;
+};
+
+inline WarpErrorAndSlope WarpAbsErrorWithSlope(const Image& source, const double* target_pixel, int y,
+                                               double source_x) {
+  const SampleTaps taps = TapsAt(source_x, source.width);
+  WarpErrorAndSlope out;
+  for (int c = 0; c < source.channels; ++c) {
+    const float* row = source.row(c, y);
+    const double diff = target_pixel[c] - Lerp(static_cast<double>(row[taps.i0]),
+                                               static_cast<double>(row[taps.i1]), taps.w1);
+    out.error += std::abs(diff);
+    out.slope -= SignOf(diff) * SampleSlope(row, taps);
+  }
+  out.error /= source.channels;
+  out.slope /= source.channels;
+  return out;
+}
+
 // d e / d source_x for WarpAbsError at a plain-number position (sign(0) taken as 0).
 inline double WarpAbsErrorSlope(const Image& source, const double* target_pixel, int y,
                                 double source_x) {
-  const SampleTaps taps = TapsAt(source_x, source.width);
-  double g = 0.0;
-  for (int c = 0; c < source.channels; ++c) {
-    const float* row = source.row(c, y);
-    const double diff = target_pixel[c] - (taps.w0 * row[taps.i0] + taps.w1 * row[taps.i1]);
-    g -= SignOf(diff) * SampleSlope(row, taps);
-  }
-  return g / source.channels;
+  return WarpAbsErrorWithSlope(source, target_pixel, y, source_x).slope;
 }
 
 }  // namespace zdepth

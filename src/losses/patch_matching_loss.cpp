@@ -14,7 +14,7 @@ double PatchMatchingForward(const Image& target_grey, const Image& source_grey, 
                             int patch_size, double epsilon, const T* disparity,
                             double pixels_per_unit, T* loss_map, PatchMatchingCache* cache) {
   const int width = target_grey.width, height = target_grey.height;
-  const int n = patch_size, count = n * n;
+  const int n = patch_size;
   if (source_grey.width != width || source_grey.height != height || target_grey.channels != 1 ||
       source_grey.channels != 1) {
     throw std::invalid_argument("PatchMatchingForward: needs two grey images of one size");
@@ -32,21 +32,18 @@ double PatchMatchingForward(const Image& target_grey, const Image& source_grey, 
     row_sums = &cache->row_sums;
   }
   const double sum = ParallelRowSum(height, row_sums, [&](int y) {
-    double target[kMaxPatchSamples], source[kMaxPatchSamples], slopes[kMaxPatchSamples];
     double row_sum = 0.0;
     for (int x = 0; x < width; ++x) {
       const std::size_t k = static_cast<std::size_t>(y) * width + x;
       const double d = static_cast<double>(disparity[k]) * pixels_per_unit;
-      GatherPatch(target_grey, 0, x, y, n, 0.0, target);
-      // GatherPatch reads x + i - shift; the source patch sits at x + i + direction * d.
-      GatherPatchWithSlopes(source_grey, 0, x, y, n, -direction * d, source, slopes);
-      const ZnccStatistics<double> s = ComputeZncc(target, source, count, epsilon);
-      const double l = PatchMatchingLoss(s.zncc);
+      // The source patch sits at x + i + direction * d, i.e. shift = -direction * d.
+      const ShiftedZncc z = ShiftedPatchZncc(target_grey, source_grey, x, y, n, -direction * d,
+                                             epsilon, dloss_dd != nullptr);
+      const double l = PatchMatchingLoss(z.stats.zncc);
       row_sum += l;
       if (loss_map != nullptr) loss_map[k] = static_cast<T>(l);
-      if (dloss_dd != nullptr) {
-        dloss_dd[k] = -0.5 * direction * ZnccDirectionalDerivative(target, source, count, s, slopes);
-      }
+      // d l / d d = -1/2 dC/dshift * dshift/dd = 1/2 * direction * dC/dshift.
+      if (dloss_dd != nullptr) dloss_dd[k] = 0.5 * direction * z.dzncc_dshift;
     }
     return row_sum;
   });

@@ -16,7 +16,7 @@
 // read the edge row.
 //
 // Backward: with source samples s_k at x + i + s d, d s_k / d d = s * slope_k, so
-//   d l / d d = -1/2 * s * sum_k dC/ds_k slope_k          (ZnccDirectionalDerivative).
+//   d l / d d = -1/2 * s * sum_k dC/ds_k slope_k           (ShiftedPatchZncc's derivative).
 //
 // Units: disparity values times pixels_per_unit are pixels at this scale (W for the
 // network's width fractions, 1 for pixels); the gradient is with respect to the values

@@ -36,10 +36,10 @@ double ViewReconstructionForward(const Image& target, const Image& source, View 
       const std::size_t k = static_cast<std::size_t>(y) * width + x;
       for (int c = 0; c < channels; ++c) pixel[c] = target.row(c, y)[x];
       const double source_x = static_cast<double>(x) + direction * (static_cast<double>(disparity[k]) * pixels_per_unit);
-      const double l = WarpAbsError(source, pixel, y, source_x);
-      row_sum += l;
-      if (loss_map != nullptr) loss_map[k] = static_cast<T>(l);
-      if (dloss_dd != nullptr) dloss_dd[k] = direction * WarpAbsErrorSlope(source, pixel, y, source_x);
+      const WarpErrorAndSlope e = WarpAbsErrorWithSlope(source, pixel, y, source_x);
+      row_sum += e.error;
+      if (loss_map != nullptr) loss_map[k] = static_cast<T>(e.error);
+      if (dloss_dd != nullptr) dloss_dd[k] = direction * e.slope;
     }
     return row_sum;
   });

@@ -10,7 +10,8 @@
 // T: the colour image of the view the disparity belongs to (target), S: the other view
 // (source), s = SampleDirection(view): the left view is reconstructed from I_r at
 // x - d_l, the right view (Eq. 5 as written) from I_l at x + d_r.
-// Backward: d l / d d = s * WarpAbsErrorSlope (0 where the sample is clamped; sign(0) = 0).
+// Backward: d l / d d = s * d e / d source_x (WarpAbsErrorWithSlope: 0 where the sample
+// is clamped; sign(0) = 0).
 //
 // Units as PatchMatchingForward: disparity * pixels_per_unit is in pixels of this scale.
 // Shapes: target, source (C, H, W); disparity, loss_map, grad (H, W).
