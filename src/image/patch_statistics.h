@@ -135,84 +135,112 @@ void ZnccBackward(const L* left, const R* right, int count, const ZnccStatistics
 //   zncc = C(T(N_{x,y}), S(N_{x - shift, y})),
 //   dzncc_dshift = sum_k dC/ds_k * d s_k / d shift = -sum_k dC/ds_k * slope_k,
 // slope_k = SampleSlope (0 where a sample is clamped at the row's ends). Same sample
-// positions, taps and clamping as GatherPatch; the taps of a patch column are shared by
-// its n rows. Two passes (means, then centred sums) as ComputeZncc; the sums are
-// vectorised, so they are added in a different order (differences ~1e-16 relative).
+// positions, taps and clamping as GatherPatch, and the same two passes (means, then
+// centred sums in sample order) as ComputeZncc, so the values agree with the functor's
+// to rounding. Computed for a block of up to kZnccLanes pixels of one row at once (SIMD
+// over pixels, one lane each; the taps of a patch column are shared by its n rows).
 struct ShiftedZncc {
   ZnccStatistics<double> stats;
   double dzncc_dshift = 0.0;  // 0 unless requested
 };
 
-// N: the patch size as a compile-time constant (fully unrolled loops); see ShiftedPatchZncc.
+constexpr int kZnccLanes = 8;
+
+// Pixels (x0 + p, y) for p < lanes (lanes <= kZnccLanes), shift[p] each; N: the patch
+// size as a compile-time constant (fully unrolled loops).
 template <int N>
-ShiftedZncc ShiftedPatchZnccOfSize(const Image& target, const Image& source, int x, int y,
-                                   double shift, double eps, bool derivative) {
+void ShiftedPatchZnccBlock(const Image& target, const Image& source, int x0, int y, int lanes,
+                           const double* shift, double eps, bool derivative, ShiftedZncc* out) {
   static_assert(N % 2 == 1 && N <= kMaxPatchSize, "odd patch size up to kMaxPatchSize");
-  assert(target.width == source.width && source.width >= 2);
-  constexpr int r = N / 2, count = N * N;
+  assert(target.width == source.width && source.width >= 2 && lanes >= 1 && lanes <= kZnccLanes);
+  constexpr int L = kZnccLanes, r = N / 2, count = N * N;
   constexpr double inv = 1.0 / count;
   const int width = source.width;
-  int column[N], tap[N];
-  double t[N], unclamped[N];
+  // Per patch column i and lane p: the target column, the source taps and weight, and
+  // whether the sample is clamped (no slope). Lanes past `lanes` repeat the last pixel.
+  alignas(64) int column[N][L], tap[N][L];
+  alignas(64) double t[N][L], unclamped[N][L], sh[L];
+  for (int p = 0; p < L; ++p) sh[p] = shift[std::min(p, lanes - 1)];
   for (int i = 0; i < N; ++i) {
-    column[i] = std::min(std::max(x + i - r, 0), width - 1);  // the target at integer x + i
-    const SampleTaps taps = TapsAt(static_cast<double>(x + i - r) - shift, width);
-    tap[i] = taps.i0;
-    t[i] = taps.w1;
-    unclamped[i] = taps.clamped ? 0.0 : 1.0;
+    for (int p = 0; p < L; ++p) {
+      const int x = x0 + std::min(p, lanes - 1) + i - r;
+      column[i][p] = std::min(std::max(x, 0), width - 1);  // the target at integer x + i
+      const SampleTaps taps = TapsAt(static_cast<double>(x) - sh[p], width);
+      tap[i][p] = taps.i0;
+      t[i][p] = taps.w1;
+      unclamped[i][p] = taps.clamped ? 0.0 : 1.0;
+    }
   }
-  alignas(64) double l[count], s[count], slope[count];
+  alignas(64) double l[count][L], s[count][L], slope[count][L];
+  alignas(64) double sum_l[L] = {}, sum_s[L] = {};
   for (int j = 0; j < N; ++j) {
     const int yy = ClampRowIndex(y + j - r, target.height);
     const float* target_row = target.row(0, yy);
     const float* source_row = source.row(0, yy);
     for (int i = 0; i < N; ++i) {
-      const double a0 = source_row[tap[i]], a1 = source_row[tap[i] + 1];
-      l[j * N + i] = target_row[column[i]];
-      s[j * N + i] = Lerp(a0, a1, t[i]);
-      slope[j * N + i] = unclamped[i] * (a1 - a0);
+      const int k = j * N + i;
+#pragma omp simd
+      for (int p = 0; p < L; ++p) {
+        const double a0 = source_row[tap[i][p]], a1 = source_row[tap[i][p] + 1];
+        l[k][p] = target_row[column[i][p]];
+        s[k][p] = a0 + (a1 - a0) * t[i][p];  // Lerp
+        slope[k][p] = unclamped[i][p] * (a1 - a0);
+        sum_l[p] += l[k][p];
+        sum_s[p] += s[k][p];
+      }
     }
   }
-  double sum_l = 0.0, sum_s = 0.0;
-#pragma omp simd reduction(+ : sum_l, sum_s)
+  alignas(64) double mean_l[L], mean_s[L];
+  alignas(64) double sum_ab[L] = {}, sum_aa[L] = {}, sum_bb[L] = {}, sum_ag[L] = {}, sum_bg[L] = {};
+#pragma omp simd
+  for (int p = 0; p < L; ++p) {
+    mean_l[p] = sum_l[p] * inv;
+    mean_s[p] = sum_s[p] * inv;
+  }
   for (int k = 0; k < count; ++k) {
-    sum_l += l[k];
-    sum_s += s[k];
+#pragma omp simd
+    for (int p = 0; p < L; ++p) {
+      const double a = l[k][p] - mean_l[p], b = s[k][p] - mean_s[p];
+      sum_ab[p] += a * b;
+      sum_aa[p] += a * a;
+      sum_bb[p] += b * b;
+      sum_ag[p] += a * slope[k][p];
+      sum_bg[p] += b * slope[k][p];
+    }
   }
-  const double mean_l = sum_l * inv, mean_s = sum_s * inv;
-  double sum_ab = 0.0, sum_aa = 0.0, sum_bb = 0.0, sum_ag = 0.0, sum_bg = 0.0;
-#pragma omp simd reduction(+ : sum_ab, sum_aa, sum_bb, sum_ag, sum_bg)
-  for (int k = 0; k < count; ++k) {
-    const double a = l[k] - mean_l, b = s[k] - mean_s;
-    sum_ab += a * b;
-    sum_aa += a * a;
-    sum_bb += b * b;
-    sum_ag += a * slope[k];
-    sum_bg += b * slope[k];
+  for (int p = 0; p < lanes; ++p) {
+    out[p].stats = ZnccFromCentredSums(sum_ab[p], sum_aa[p], sum_bb[p], count, eps);
+    out[p].dzncc_dshift = 0.0;
+    if (derivative) {
+      const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(out[p].stats, count);
+      out[p].dzncc_dshift = -(sum_ag[p] - g.c_var_over_root * sum_bg[p]) * g.scale;
+    }
   }
-  ShiftedZncc out;
-  out.stats = ZnccFromCentredSums(sum_ab, sum_aa, sum_bb, count, eps);
-  if (derivative) {
-    const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(out.stats, count);
-    out.dzncc_dshift = -(sum_ag - g.c_var_over_root * sum_bg) * g.scale;
-  }
-  return out;
 }
 
-// n: odd, 1..kMaxPatchSize.
+// The block form for any odd n in 1..kMaxPatchSize.
+inline void ShiftedPatchZnccBlock(const Image& target, const Image& source, int x0, int y, int n,
+                                  int lanes, const double* shift, double eps, bool derivative,
+                                  ShiftedZncc* out) {
+  switch (n) {
+    case 1: return ShiftedPatchZnccBlock<1>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    case 3: return ShiftedPatchZnccBlock<3>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    case 5: return ShiftedPatchZnccBlock<5>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    case 7: return ShiftedPatchZnccBlock<7>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    case 9: return ShiftedPatchZnccBlock<9>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    case 11: return ShiftedPatchZnccBlock<11>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    case 13: return ShiftedPatchZnccBlock<13>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    case 15: return ShiftedPatchZnccBlock<15>(target, source, x0, y, lanes, shift, eps, derivative, out);
+    default: assert(false && "patch size must be odd, 1..15");
+  }
+}
+
+// One pixel (x, y).
 inline ShiftedZncc ShiftedPatchZncc(const Image& target, const Image& source, int x, int y, int n,
                                     double shift, double eps, bool derivative) {
-  switch (n) {
-    case 1: return ShiftedPatchZnccOfSize<1>(target, source, x, y, shift, eps, derivative);
-    case 3: return ShiftedPatchZnccOfSize<3>(target, source, x, y, shift, eps, derivative);
-    case 5: return ShiftedPatchZnccOfSize<5>(target, source, x, y, shift, eps, derivative);
-    case 7: return ShiftedPatchZnccOfSize<7>(target, source, x, y, shift, eps, derivative);
-    case 9: return ShiftedPatchZnccOfSize<9>(target, source, x, y, shift, eps, derivative);
-    case 11: return ShiftedPatchZnccOfSize<11>(target, source, x, y, shift, eps, derivative);
-    case 13: return ShiftedPatchZnccOfSize<13>(target, source, x, y, shift, eps, derivative);
-    case 15: return ShiftedPatchZnccOfSize<15>(target, source, x, y, shift, eps, derivative);
-    default: assert(false && "patch size must be odd, 1..15"); return {};
-  }
+  ShiftedZncc out;
+  ShiftedPatchZnccBlock(target, source, x, y, n, 1, &shift, eps, derivative, &out);
+  return out;
 }
 
 }  // namespace zdepth

@@ -30,8 +30,7 @@ double DisparitySmoothnessForward(const EdgeWeightMaps& weights, const T* dispar
                                   double pixels_per_unit, T* loss_map, SmoothnessCache* cache) {
   const int width = weights.width, height = weights.height;
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  std::vector<double> local_sums;
-  std::vector<double>* row_sums = &local_sums;
+  std::vector<double>* row_sums = ScratchRowSums();
   double* dx = nullptr;
   double* dy = nullptr;
   if (cache != nullptr) {

@@ -16,8 +16,7 @@ double LrConsistencyForward(View view, int width, int height, const T* disparity
   if (width < 2 || height < 1) throw std::invalid_argument("LrConsistencyForward: needs width >= 2");
   const std::size_t pixels = static_cast<std::size_t>(width) * height;
   const double direction = SampleDirection(view);
-  std::vector<double> local_sums;
-  std::vector<double>* row_sums = &local_sums;
+  std::vector<double>* row_sums = ScratchRowSums();
   LrConsistencyCache::Pixel* out = nullptr;
   if (cache != nullptr) {
     cache->width = width;

@@ -1,5 +1,6 @@
 #include "src/losses/patch_matching_loss.h"
 
+#include <algorithm>
 #include <cstddef>
 #include <stdexcept>
 #include <string>
@@ -24,8 +25,7 @@ double PatchMatchingForward(const Image& target_grey, const Image& source_grey, 
                                 std::to_string(kMaxPatchSize));
   }
   const double direction = SampleDirection(view);
-  std::vector<double> local_sums;
-  std::vector<double>* row_sums = &local_sums;
+  std::vector<double>* row_sums = ScratchRowSums();
   double* dloss_dd = nullptr;
   if (cache != nullptr) {
     dloss_dd = cache->Prepare(target_grey.plane_size(), pixels_per_unit);
@@ -33,17 +33,21 @@ double PatchMatchingForward(const Image& target_grey, const Image& source_grey, 
   }
   const double sum = ParallelRowSum(height, row_sums, [&](int y) {
     double row_sum = 0.0;
-    for (int x = 0; x < width; ++x) {
-      const std::size_t k = static_cast<std::size_t>(y) * width + x;
-      const double d = static_cast<double>(disparity[k]) * pixels_per_unit;
+    double shift[kZnccLanes];
+    ShiftedZncc z[kZnccLanes];
+    for (int x0 = 0; x0 < width; x0 += kZnccLanes) {
+      const int lanes = std::min(kZnccLanes, width - x0);
+      const std::size_t k0 = static_cast<std::size_t>(y) * width + x0;
       // The source patch sits at x + i + direction * d, i.e. shift = -direction * d.
-      const ShiftedZncc z = ShiftedPatchZncc(target_grey, source_grey, x, y, n, -direction * d,
-                                             epsilon, dloss_dd != nullptr);
-      const double l = PatchMatchingLoss(z.stats.zncc);
-      row_sum += l;
-      if (loss_map != nullptr) loss_map[k] = static_cast<T>(l);
-      // d l / d d = -1/2 dC/dshift * dshift/dd = 1/2 * direction * dC/dshift.
-      if (dloss_dd != nullptr) dloss_dd[k] = 0.5 * direction * z.dzncc_dshift;
+      for (int p = 0; p < lanes; ++p) shift[p] = -direction * (static_cast<double>(disparity[k0 + p]) * pixels_per_unit);
+      ShiftedPatchZnccBlock(target_grey, source_grey, x0, y, n, lanes, shift, epsilon, dloss_dd != nullptr, z);
+      for (int p = 0; p < lanes; ++p) {
+        const double l = PatchMatchingLoss(z[p].stats.zncc);
+        row_sum += l;
+        if (loss_map != nullptr) loss_map[k0 + p] = static_cast<T>(l);
+        // d l / d d = -1/2 dC/dshift * dshift/dd = 1/2 * direction * dC/dshift.
+        if (dloss_dd != nullptr) dloss_dd[k0 + p] = 0.5 * direction * z[p].dzncc_dshift;
+      }
     }
     return row_sum;
   });

@@ -23,6 +23,12 @@ double ParallelRowSum(int rows, std::vector<double>* partials, const RowSum& row
   return total;
 }
 
+// Partial-sum storage for a forward-only call (no cache to keep it in), reused per thread.
+inline std::vector<double>* ScratchRowSums() {
+  thread_local std::vector<double> sums;
+  return &sums;
+}
+
 }  // namespace zdepth
 
 #endif  // ZDEPTH_SRC_LOSSES_ROW_REDUCTION_H_

@@ -22,8 +22,7 @@ double ViewReconstructionForward(const Image& target, const Image& source, View 
     throw std::invalid_argument("ViewReconstructionForward: needs two images of one size, 1-4 channels");
   }
   const double direction = SampleDirection(view);
-  std::vector<double> local_sums;
-  std::vector<double>* row_sums = &local_sums;
+  std::vector<double>* row_sums = ScratchRowSums();
   double* dloss_dd = nullptr;
   if (cache != nullptr) {
     dloss_dd = cache->Prepare(target.plane_size(), pixels_per_unit);
