@@ -75,7 +75,7 @@ void WritePlot(const std::string& path, const DisparitySweep& sweep, const LossC
     for (PlotPanel* p : {&zncc, &l1}) p->markers.push_back({r.gt, label, cv::Scalar(60, 60, 60)});
   }
   const cv::Mat canvas = DrawPanelsSideBySide({zncc, l1}, kPanelWidth, kPanelHeight);
-  if (!cv::imwrite(path, canvas)) throw InputError("cannot write '" + path + "'");
+  if (!cv::imwrite(path, canvas, {cv::IMWRITE_PNG_COMPRESSION, 9})) throw InputError("cannot write '" + path + "'");
 }
 
 void PrintShapes(const DisparitySweep& sweep, const LossCurves& curves, const CurveRequest& r) {

@@ -105,7 +105,6 @@ std::string CommandLine(int argc, char** argv) {
 }
 
 void RunCurve(const StereoPair& pair, const LandscapeImages& images, const DisparitySweep& sweep) {
-  CheckPixelInside(FLAGS_x, FLAGS_y, images.width(), images.height());
   CurveRequest request;
   request.x = FLAGS_x;
   request.y = FLAGS_y;
@@ -178,6 +177,7 @@ int Run(int argc, char** argv, const std::string& command) {
   const StereoPair pair = LoadStereoPair(options);
   const LandscapeImages images = LandscapeImages::FromPair(pair.left, pair.right);
   const DisparitySweep sweep = SweepFor(pair);
+  if (!FLAGS_stats) CheckPixelInside(FLAGS_x, FLAGS_y, images.width(), images.height());
   std::error_code ec;
   std::filesystem::create_directories(FLAGS_out, ec);
   if (ec) throw InputError("cannot create output folder '" + FLAGS_out + "': " + ec.message());
