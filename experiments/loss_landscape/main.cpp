@@ -55,6 +55,8 @@ DEFINE_int32(border, 32,
 DEFINE_int32(texture_window, 9, "Window (odd) of the mean gradient magnitude that defines texture.");
 DEFINE_int32(edge_window, 11, "Window (odd) of the GT disparity range that defines depth-edge pixels.");
 DEFINE_double(edge_range, 3.0, "A pixel is a depth edge if the GT range in its window is >= this, px.");
+DEFINE_bool(representative_curves, true,
+            "Stats mode: also write the curves of the three representative pixels.");
 DEFINE_int32(threads, 0, "OpenMP threads; 0 = the OpenMP default (all cores).");
 
 namespace zdepth {
@@ -149,7 +151,8 @@ void RunStats(const StereoPair& pair, const LandscapeImages& images, const Dispa
   run.seconds = seconds;
   run.threads = omp_get_max_threads();
 
-  const std::vector<Representative> chosen = ChooseRepresentatives(records, FLAGS_edge_range);
+  std::vector<Representative> chosen;
+  if (FLAGS_representative_curves) chosen = ChooseRepresentatives(records, FLAGS_edge_range);
   std::vector<std::string> curves;
   for (const Representative& rep : chosen) {
     const PixelRecord& r = records[rep.record];

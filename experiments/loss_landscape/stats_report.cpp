@@ -160,7 +160,8 @@ void WriteSummary(const std::string& path, const StatsRun& run, const std::vecto
   out << "Figures per loss (definitions: README, section \"Loss landscape\"): `<=1px`, `<=2px` = fraction of "
          "pixels whose global minimum over the sweep lies within 1 (2) px of the GT disparity; `minima` = mean "
          "number of strict local minima per curve (plateaus once, sweep ends excluded); `basin` = mean width in "
-         "px of the basin holding the GT disparity (0 when none does).\n\n";
+         "px of the basin holding the GT disparity (0 when none does). The local-minimum count depends on the "
+         "sweep step (here " << Format("%.2f", run.sweep.step) << " px): a finer step resolves sub-pixel minima.\n\n";
 
   out << "## All pixels\n\n| loss | <=1px | <=2px | minima | basin px | prominent minima | minima at integer d |\n"
          "|---|---:|---:|---:|---:|---:|---:|\n";
@@ -196,7 +197,7 @@ void WriteSummary(const std::string& path, const StatsRun& run, const std::vecto
                   edge[l].basin_width_px, flat[l].basin_width_px);
   }
 
-  out << "\n## Representative curves (chosen by rule, see README)\n\n";
+  if (!representatives.empty()) out << "\n## Representative curves (chosen by rule, see README)\n\n";
   for (size_t i = 0; i < representatives.size(); ++i) {
     const PixelRecord& r = records[representatives[i].record];
     out << Format("- %s: pixel (%d, %d), GT %.2f px, texture %.4f, GT range %.1f px: [%s](%s)\n",
