@@ -113,7 +113,16 @@ double SubPixel(std::mt19937& rng, int lo, int hi) {
 
 // Pixel and disparity for category k % 4: textured, near-flat / flat, high contrast,
 // border (pixel at the edge, samples leaving the image).
-void PickPixel(int k, std::mt19937& rng, int* x, int* y, double* d) {
+struct Pick {
+  int x, y;
+  double d;
+};
+
+Pick PickPixel(int k, std::mt19937& rng) {
+  Pick p;
+  int* x = &p.x;
+  int* y = &p.y;
+  double* d = &p.d;
   std::uniform_int_distribution<int> row(3, kHeight - 4), edge_row(0, 2);
   switch (k % 4) {
     case 0: *x = std::uniform_int_distribution<int>(12, kBand - 1)(rng); *y = row(rng); *d = SubPixel(rng, 0, 8); break;
@@ -126,6 +135,7 @@ void PickPixel(int k, std::mt19937& rng, int* x, int* y, double* d) {
       *d = left_edge ? SubPixel(rng, 1, 6) : SubPixel(rng, -6, -1);  // samples beyond the edge
     }
   }
+  return p;
 }
 
 class CostFunctionGradients : public ::testing::Test {
@@ -157,9 +167,7 @@ TEST_F(CostFunctionGradients, ZnccPatchCostAtEveryPatchSize) {
     SCOPED_TRACE("patch size " + std::to_string(n));
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           return Point{std::unique_ptr<ceres::CostFunction>(
                            ZnccPatchCost::Create(left_grey_, right_grey_, x, y, n)),
                        {d}, x, y};
@@ -171,9 +179,7 @@ TEST_F(CostFunctionGradients, ZnccPatchCostAtEveryPatchSize) {
 TEST_F(CostFunctionGradients, PhotometricL1Cost) {
   ExpectAllPassAndOffCaught(CheckAll(
       [&](int k, std::mt19937& rng) {
-        int x, y;
-        double d;
-        PickPixel(k, rng, &x, &y, &d);
+        auto [x, y, d] = PickPixel(k, rng);
         return Point{std::unique_ptr<ceres::CostFunction>(
                          PhotometricL1Cost::Create(*left_rgb_, right_rgb_, x, y)),
                      {d}, x, y};
@@ -185,9 +191,7 @@ TEST_F(CostFunctionGradients, ViewReconstructionCostBothViews) {
   for (View view : {View::kLeft, View::kRight}) {
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           // The right view samples x + d_r: mirror the border case's sign.
           if (view == View::kRight) d = -d;
           const auto& target = view == View::kLeft ? left_rgb_ : right_rgb_;
@@ -204,9 +208,7 @@ TEST_F(CostFunctionGradients, EdgeAwareSmoothnessCostBothAxes) {
   for (Axis axis : {Axis::kX, Axis::kY}) {
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           if (axis == Axis::kX) x = std::min(x, kWidth - 2);
           if (axis == Axis::kY) y = std::min(y, kHeight - 2);
           std::uniform_real_distribution<double> step(-3.0, 3.0);
@@ -224,9 +226,7 @@ TEST_F(CostFunctionGradients, LrConsistencyCostBothViews) {
   for (double direction : {-1.0, 1.0}) {
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           if (direction > 0) d = -d;
           std::uniform_real_distribution<double> other(0.0, 10.0);
           double o0 = other(rng), o1 = other(rng);
@@ -243,9 +243,7 @@ TEST_F(CostFunctionGradients, LrConsistencyCostBothViews) {
 TEST_F(CostFunctionGradients, SqrtResidualOfEachFunctorKind) {
   ExpectAllPassAndOffCaught(CheckAll(
       [&](int k, std::mt19937& rng) {
-        int x, y;
-        double d;
-        PickPixel(k, rng, &x, &y, &d);
+        auto [x, y, d] = PickPixel(k, rng);
         using Wrapped = SqrtResidual<ZnccPatchCost>;
         return Point{std::unique_ptr<ceres::CostFunction>(new ceres::AutoDiffCostFunction<Wrapped, 1, 1>(
                          new Wrapped(ZnccPatchCost(left_grey_, right_grey_, x, y, 7), 0.5, 1e-6))),
@@ -254,9 +252,7 @@ TEST_F(CostFunctionGradients, SqrtResidualOfEachFunctorKind) {
       9));
   ExpectAllPassAndOffCaught(CheckAll(
       [&](int k, std::mt19937& rng) {
-        int x, y;
-        double d;
-        PickPixel(k, rng, &x, &y, &d);
+        auto [x, y, d] = PickPixel(k, rng);
         using Wrapped = SqrtResidual<LrConsistencyCost>;
         const LrConsistencyCost lr(x, kWidth, LrConsistencyCost::TapFor(x, kWidth, d, -1.0), -1.0);
         return Point{std::unique_ptr<ceres::CostFunction>(new ceres::AutoDiffCostFunction<Wrapped, 1, 1, 1, 1>(
