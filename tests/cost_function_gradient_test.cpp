@@ -199,9 +199,7 @@ TEST_F(CostFunctionGradients, ZnccPatchCostRightViewAtEveryPatchSize) {
     SCOPED_TRACE("patch size " + std::to_string(n));
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           d = -d;  // the right view samples x + d_r: mirror the border case's sign
           return Point{std::unique_ptr<ceres::CostFunction>(
                            ZnccPatchCost::Create(View::kRight, *right_grey_, left_grey_, x, y, n)),
