@@ -82,7 +82,7 @@ TEST_F(ShiftedPair, ReconstructionAndPatchMatchingAreMinimalAtTheTruth) {
 TEST_F(ShiftedPair, SmoothnessAndConsistencyVanishForEqualConstantFields) {
   const std::vector<double> d = Constant(3.7);
   const EdgeWeightMaps weights = ComputeEdgeWeightMaps(left_);
-  EXPECT_EQ(DisparitySmoothnessForward(weights, d.data(), 1.0, static_cast<double*>(nullptr), nullptr), 0.0);
+  EXPECT_EQ(DisparitySmoothnessForward(weights, d.data(), 1.0, static_cast<double*>(nullptr)), 0.0);
   for (View view : {View::kLeft, View::kRight}) {
     EXPECT_EQ(LrConsistencyForward(view, kW, kH, d.data(), d.data(), 1.0, static_cast<double*>(nullptr), nullptr), 0.0);
   }
@@ -122,25 +122,24 @@ TEST(DisparitySmoothness, HandComputedFourByTwo) {
   for (int y = 0; y < 2; ++y) image.at(0, y, 2) = image.at(0, y, 3) = 1.0f;
   const std::vector<double> d = {0, 1, 3, 3, 1, 1, 1, 1};
   const double e = std::exp(-1.0);
-  SmoothnessCache cache;
+  const EdgeWeightMaps weights = ComputeEdgeWeightMaps(image);
   std::vector<double> loss(8);
-  EXPECT_NEAR(DisparitySmoothnessForward(ComputeEdgeWeightMaps(image), d.data(), 1.0, loss.data(), &cache),
+  EXPECT_NEAR(DisparitySmoothnessForward(weights, d.data(), 1.0, loss.data()),
               (6.0 + 2.0 * e) / 8.0, 1e-15);
   EXPECT_NEAR(loss[0], 1.0 + 1.0, 1e-15);  // x: |1 - 0| * 1, y: |1 - 0| * 1
   EXPECT_NEAR(loss[1], 2.0 * e, 1e-15);    // x: |3 - 1| / e, y: 0
   EXPECT_NEAR(loss[3], 2.0, 1e-15);        // last column: y only
   EXPECT_NEAR(loss[4], 0.0, 1e-15);        // last row: x only, equal neighbours
   std::vector<double> grad(8, 0.0);
-  DisparitySmoothnessBackward(cache, 8.0, grad.data());
+  DisparitySmoothnessBackward(weights, d.data(), 1.0, 8.0, grad.data());
   const std::vector<double> expected = {-2, 1 - e, 1 + e, 1, 1, 0, -1, -1};
   for (int k = 0; k < 8; ++k) EXPECT_NEAR(grad[k], expected[k], 1e-15) << k;
   // Width fractions: d = 0.25 * value; the loss scales by 4 and so does the gradient.
   std::vector<double> fractions(8), grad_f(8, 0.0);
   for (int k = 0; k < 8; ++k) fractions[k] = d[k] / 4.0;
-  EXPECT_NEAR(DisparitySmoothnessForward(ComputeEdgeWeightMaps(image), fractions.data(), 4.0,
-                                         static_cast<double*>(nullptr), &cache),
+  EXPECT_NEAR(DisparitySmoothnessForward(weights, fractions.data(), 4.0, static_cast<double*>(nullptr)),
               (6.0 + 2.0 * e) / 8.0, 1e-15);
-  DisparitySmoothnessBackward(cache, 8.0, grad_f.data());
+  DisparitySmoothnessBackward(weights, fractions.data(), 4.0, 8.0, grad_f.data());
   for (int k = 0; k < 8; ++k) EXPECT_NEAR(grad_f[k], 4.0 * expected[k], 1e-14) << k;
 }
 

@@ -124,10 +124,10 @@ GradientCheckRow CheckSmoothnessGradient(const LossCheckConfig& config) {
     for (View view : kViews) {
       const std::vector<double>& d = p.disparity[Index(view)];
       std::vector<double> grad(d.size(), 0.0), ref_grad(d.size(), 0.0);
-      SmoothnessCache cache;
-      const double value = DisparitySmoothnessForward(ComputeEdgeWeightMaps(p.colour(view)), d.data(),
-                                                      1.0, static_cast<double*>(nullptr), &cache);
-      DisparitySmoothnessBackward(cache, 1.0, grad.data());
+      const EdgeWeightMaps weights = ComputeEdgeWeightMaps(p.colour(view));
+      const double value =
+          DisparitySmoothnessForward(weights, d.data(), 1.0, static_cast<double*>(nullptr));
+      DisparitySmoothnessBackward(weights, d.data(), 1.0, 1.0, grad.data());
       double ref_value = 0.0;
       AddSmoothnessReference(p.colour(view), d.data(), 1.0, &ref_value, ref_grad.data());
       CompareValue(value, ref_value, &row);

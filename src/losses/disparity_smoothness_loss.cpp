@@ -26,76 +26,65 @@ EdgeWeightMaps ComputeEdgeWeightMaps(const Image& image) {
 }
 
 template <typename T>
-double DisparitySmoothnessForward(const EdgeWeightMaps& weights, const T* disparity,
-                                  double pixels_per_unit, T* loss_map, SmoothnessCache* cache) {
+double DisparitySmoothnessRow(const EdgeWeightMaps& weights, const T* disparity,
+                              double pixels_per_unit, int y, T* loss_row) {
   const int width = weights.width, height = weights.height;
-  const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  std::vector<double>* row_sums = ScratchRowSums();
-  double* dx = nullptr;
-  double* dy = nullptr;
-  if (cache != nullptr) {
-    cache->width = width;
-    cache->height = height;
-    cache->pixels_per_unit = pixels_per_unit;
-    cache->dx.resize(pixels);
-    cache->dy.resize(pixels);
-    dx = cache->dx.data();
-    dy = cache->dy.data();
-    row_sums = &cache->row_sums;
+  double row_sum = 0.0;
+  for (int x = 0; x < width; ++x) {
+    const std::size_t k = static_cast<std::size_t>(y) * width + x;
+    const double d = static_cast<double>(disparity[k]) * pixels_per_unit;
+    double l = 0.0;
+    if (x + 1 < width) l += std::abs(static_cast<double>(disparity[k + 1]) * pixels_per_unit - d) * weights.x[k];
+    if (y + 1 < height) l += std::abs(static_cast<double>(disparity[k + width]) * pixels_per_unit - d) * weights.y[k];
+    row_sum += l;
+    if (loss_row != nullptr) loss_row[x] = static_cast<T>(l);
   }
-  const double sum = ParallelRowSum(height, row_sums, [&](int y) {
-    double row_sum = 0.0;
-    for (int x = 0; x < width; ++x) {
-      const std::size_t k = static_cast<std::size_t>(y) * width + x;
-      const double d = static_cast<double>(disparity[k]) * pixels_per_unit;
-      double l = 0.0, gx = 0.0, gy = 0.0;
-      if (x + 1 < width) {
-        const double diff = static_cast<double>(disparity[k + 1]) * pixels_per_unit - d;
-        l += std::abs(diff) * weights.x[k];
-        gx = SignOf(diff) * weights.x[k];
-      }
-      if (y + 1 < height) {
-        const double diff = static_cast<double>(disparity[k + width]) * pixels_per_unit - d;
-        l += std::abs(diff) * weights.y[k];
-        gy = SignOf(diff) * weights.y[k];
-      }
-      row_sum += l;
-      if (loss_map != nullptr) loss_map[k] = static_cast<T>(l);
-      if (dx != nullptr) {
-        dx[k] = gx;
-        dy[k] = gy;
-      }
-    }
-    return row_sum;
-  });
-  return sum / static_cast<double>(pixels);
+  return row_sum;
 }
 
-// Gathered per pixel (it is the neighbour of (x-1, y) and (x, y-1)), so that each
-// thread writes only its own rows.
 template <typename T>
-void DisparitySmoothnessBackward(const SmoothnessCache& cache, double dloss, T* grad_disparity) {
-  const int width = cache.width, height = cache.height;
-  const double factor =
-      dloss * cache.pixels_per_unit / (static_cast<double>(width) * static_cast<double>(height));
-  const double* dx = cache.dx.data();
-  const double* dy = cache.dy.data();
-#pragma omp parallel for schedule(static)
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const std::size_t k = static_cast<std::size_t>(y) * width + x;
-      double g = -dx[k] - dy[k];
-      if (x > 0) g += dx[k - 1];
-      if (y > 0) g += dy[k - width];
-      grad_disparity[k] += static_cast<T>(factor * g);
-    }
+void DisparitySmoothnessBackwardRow(const EdgeWeightMaps& weights, const T* disparity,
+                                    double pixels_per_unit, int y, double factor, T* grad_disparity) {
+  const int width = weights.width, height = weights.height;
+  const auto at = [&](std::size_t k) { return static_cast<double>(disparity[k]) * pixels_per_unit; };
+  for (int x = 0; x < width; ++x) {
+    const std::size_t k = static_cast<std::size_t>(y) * width + x;
+    const double d = at(k);
+    double g = 0.0;
+    if (x + 1 < width) g -= SignOf(at(k + 1) - d) * weights.x[k];
+    if (x > 0) g += SignOf(d - at(k - 1)) * weights.x[k - 1];
+    if (y + 1 < height) g -= SignOf(at(k + width) - d) * weights.y[k];
+    if (y > 0) g += SignOf(d - at(k - width)) * weights.y[k - width];
+    grad_disparity[k] += static_cast<T>(factor * g);
   }
 }
 
-#define ZDEPTH_INSTANTIATE(T)                                                                     \
-  template double DisparitySmoothnessForward<T>(const EdgeWeightMaps&, const T*, double, T*,      \
-                                                SmoothnessCache*);                                \
-  template void DisparitySmoothnessBackward<T>(const SmoothnessCache&, double, T*);
+template <typename T>
+double DisparitySmoothnessForward(const EdgeWeightMaps& weights, const T* disparity,
+                                  double pixels_per_unit, T* loss_map) {
+  const double sum = ParallelRowSum(weights.height, ScratchRowSums(), [&](int y) {
+    return DisparitySmoothnessRow(weights, disparity, pixels_per_unit, y,
+                                  loss_map != nullptr ? loss_map + static_cast<std::size_t>(y) * weights.width : nullptr);
+  });
+  return sum / (static_cast<double>(weights.width) * weights.height);
+}
+
+template <typename T>
+void DisparitySmoothnessBackward(const EdgeWeightMaps& weights, const T* disparity,
+                                 double pixels_per_unit, double dloss, T* grad_disparity) {
+  const double factor = dloss * pixels_per_unit / (static_cast<double>(weights.width) * weights.height);
+#pragma omp parallel for schedule(static)
+  for (int y = 0; y < weights.height; ++y) {
+    DisparitySmoothnessBackwardRow(weights, disparity, pixels_per_unit, y, factor, grad_disparity);
+  }
+}
+
+#define ZDEPTH_INSTANTIATE(T)                                                                        \
+  template double DisparitySmoothnessForward<T>(const EdgeWeightMaps&, const T*, double, T*);        \
+  template void DisparitySmoothnessBackward<T>(const EdgeWeightMaps&, const T*, double, double, T*); \
+  template double DisparitySmoothnessRow<T>(const EdgeWeightMaps&, const T*, double, int, T*);       \
+  template void DisparitySmoothnessBackwardRow<T>(const EdgeWeightMaps&, const T*, double, int,      \
+                                                  double, T*);
 ZDEPTH_INSTANTIATE(float)
 ZDEPTH_INSTANTIATE(double)
 #undef ZDEPTH_INSTANTIATE

@@ -17,7 +17,6 @@
 // Shapes: disparity, loss_map, grad (H, W), row-major. |.| at exactly 0 has derivative
 // 0 here (sign(0) = 0).
 
-#include <cstddef>
 #include <vector>
 
 #include "src/image/edge_weight.h"
@@ -36,25 +35,29 @@ struct EdgeWeightMaps {
 
 EdgeWeightMaps ComputeEdgeWeightMaps(const Image& image);
 
-// What backward needs: the derivative of l(x, y) with respect to its forward neighbour,
-// sign(d(x+1) - d(x)) w_x and sign(d(x, y+1) - d(x, y)) w_y, (H, W) each.
-struct SmoothnessCache {
-  int width = 0;
-  int height = 0;
-  std::vector<double> dx;        // (H, W)
-  std::vector<double> dy;        // (H, W)
-  std::vector<double> row_sums;  // (H)
-  double pixels_per_unit = 1.0;
-};
-
-// Returns L_DS. disparity (H, W); loss_map (H, W) or null: l(x, y); cache or null (forward only).
+// Returns L_DS. disparity (H, W); loss_map (H, W) or null: l(x, y). Backward needs only
+// the forward's inputs (the signs of the differences), so there is no cache.
 template <typename T>
 double DisparitySmoothnessForward(const EdgeWeightMaps& weights, const T* disparity,
-                                  double pixels_per_unit, T* loss_map, SmoothnessCache* cache);
+                                  double pixels_per_unit, T* loss_map);
 
-// grad_disparity (H, W) += dloss * d L_DS / d disparity.
+// grad_disparity (H, W) += dloss * d L_DS / d disparity. Gathered per pixel (a pixel is
+// the forward neighbour of (x-1, y) and (x, y-1)):
+//   d L_DS / d d(x, y) = (1/(H W)) [ -sign(d(x+1,y) - d(x,y)) w_x(x,y) + sign(d(x,y) - d(x-1,y)) w_x(x-1,y)
+//                                    -sign(d(x,y+1) - d(x,y)) w_y(x,y) + sign(d(x,y) - d(x,y-1)) w_y(x,y-1) ]
 template <typename T>
-void DisparitySmoothnessBackward(const SmoothnessCache& cache, double dloss, T* grad_disparity);
+void DisparitySmoothnessBackward(const EdgeWeightMaps& weights, const T* disparity,
+                                 double pixels_per_unit, double dloss, T* grad_disparity);
+
+// Row y of the forward (returns the row's sum; loss_row (W) or null) and of the backward (adds
+// factor * sum of the bracket above to grad_disparity's row y; factor = dloss / (H W)
+// times pixels_per_unit), shared with the fused multi-scale loss.
+template <typename T>
+double DisparitySmoothnessRow(const EdgeWeightMaps& weights, const T* disparity,
+                              double pixels_per_unit, int y, T* loss_row);
+template <typename T>
+void DisparitySmoothnessBackwardRow(const EdgeWeightMaps& weights, const T* disparity,
+                                    double pixels_per_unit, int y, double factor, T* grad_disparity);
 
 }  // namespace zdepth
 

@@ -50,6 +50,16 @@ template <typename T>
 void LrConsistencyBackward(const LrConsistencyCache& cache, double dloss, T* grad_disparity,
                            T* grad_other);
 
+// Row y of the forward (returns the row's sum; loss_row (W) and out_row (W, that row's
+// cache entries) or null) and of the backward (factor = dloss * pixels_per_unit / (H W); writes rows y
+// of both gradients), shared with the fused multi-scale loss.
+template <typename T>
+double LrConsistencyRow(View view, int width, const T* disparity, const T* other,
+                        double pixels_per_unit, int y, T* loss_row, LrConsistencyCache::Pixel* out_row);
+template <typename T>
+void LrConsistencyBackwardRow(const LrConsistencyCache::Pixel* row, int width, int y, double factor,
+                              T* grad_disparity, T* grad_other);
+
 }  // namespace zdepth
 
 #endif  // ZDEPTH_SRC_LOSSES_LR_CONSISTENCY_LOSS_H_

@@ -11,52 +11,64 @@
 namespace zdepth {
 
 template <typename T>
+double PatchMatchingRow(const Image& target_grey, const Image& source_grey, View view, int patch_size,
+                        double epsilon, const T* disparity, double pixels_per_unit, int y,
+                        T* loss_row, double* dloss_dd_row) {
+  const int width = target_grey.width;
+  const double direction = SampleDirection(view);
+  double row_sum = 0.0;
+  double shift[kZnccLanes];
+  ShiftedZncc z[kZnccLanes];
+  for (int x0 = 0; x0 < width; x0 += kZnccLanes) {
+    const int lanes = std::min(kZnccLanes, width - x0);
+    const std::size_t k0 = static_cast<std::size_t>(y) * width + x0;
+    // The source patch sits at x + i + direction * d, i.e. shift = -direction * d.
+    for (int p = 0; p < lanes; ++p) shift[p] = -direction * (static_cast<double>(disparity[k0 + p]) * pixels_per_unit);
+    ShiftedPatchZnccBlock(target_grey, source_grey, x0, y, patch_size, lanes, shift, epsilon,
+                          dloss_dd_row != nullptr, z);
+    for (int p = 0; p < lanes; ++p) {
+      const double l = PatchMatchingLoss(z[p].stats.zncc);
+      row_sum += l;
+      if (loss_row != nullptr) loss_row[x0 + p] = static_cast<T>(l);
+      // d l / d d = -1/2 dC/dshift * dshift/dd = 1/2 * direction * dC/dshift.
+      if (dloss_dd_row != nullptr) dloss_dd_row[x0 + p] = 0.5 * direction * z[p].dzncc_dshift;
+    }
+  }
+  return row_sum;
+}
+
+template <typename T>
 double PatchMatchingForward(const Image& target_grey, const Image& source_grey, View view,
                             int patch_size, double epsilon, const T* disparity,
                             double pixels_per_unit, T* loss_map, PatchMatchingCache* cache) {
-  const int width = target_grey.width, height = target_grey.height;
-  const int n = patch_size;
-  if (source_grey.width != width || source_grey.height != height || target_grey.channels != 1 ||
-      source_grey.channels != 1) {
-    throw std::invalid_argument("PatchMatchingForward: needs two grey images of one size");
+  if (source_grey.width != target_grey.width || source_grey.height != target_grey.height ||
+      target_grey.channels != 1 || source_grey.channels != 1 || target_grey.width < 2) {
+    throw std::invalid_argument("PatchMatchingForward: needs two grey images of one size, width >= 2");
   }
-  if (n < 1 || n % 2 == 0 || n > kMaxPatchSize) {
+  if (patch_size < 1 || patch_size % 2 == 0 || patch_size > kMaxPatchSize) {
     throw std::invalid_argument("PatchMatchingForward: patch size must be odd, 1.." +
                                 std::to_string(kMaxPatchSize));
   }
-  const double direction = SampleDirection(view);
   std::vector<double>* row_sums = ScratchRowSums();
   double* dloss_dd = nullptr;
   if (cache != nullptr) {
     dloss_dd = cache->Prepare(target_grey.plane_size(), pixels_per_unit);
     row_sums = &cache->row_sums;
   }
-  const double sum = ParallelRowSum(height, row_sums, [&](int y) {
-    double row_sum = 0.0;
-    double shift[kZnccLanes];
-    ShiftedZncc z[kZnccLanes];
-    for (int x0 = 0; x0 < width; x0 += kZnccLanes) {
-      const int lanes = std::min(kZnccLanes, width - x0);
-      const std::size_t k0 = static_cast<std::size_t>(y) * width + x0;
-      // The source patch sits at x + i + direction * d, i.e. shift = -direction * d.
-      for (int p = 0; p < lanes; ++p) shift[p] = -direction * (static_cast<double>(disparity[k0 + p]) * pixels_per_unit);
-      ShiftedPatchZnccBlock(target_grey, source_grey, x0, y, n, lanes, shift, epsilon, dloss_dd != nullptr, z);
-      for (int p = 0; p < lanes; ++p) {
-        const double l = PatchMatchingLoss(z[p].stats.zncc);
-        row_sum += l;
-        if (loss_map != nullptr) loss_map[k0 + p] = static_cast<T>(l);
-        // d l / d d = -1/2 dC/dshift * dshift/dd = 1/2 * direction * dC/dshift.
-        if (dloss_dd != nullptr) dloss_dd[k0 + p] = 0.5 * direction * z[p].dzncc_dshift;
-      }
-    }
-    return row_sum;
+  const std::size_t width = target_grey.width;
+  const double sum = ParallelRowSum(target_grey.height, row_sums, [&](int y) {
+    return PatchMatchingRow(target_grey, source_grey, view, patch_size, epsilon, disparity,
+                            pixels_per_unit, y, loss_map != nullptr ? loss_map + y * width : nullptr,
+                            dloss_dd != nullptr ? dloss_dd + y * width : nullptr);
   });
   return sum / static_cast<double>(target_grey.plane_size());
 }
 
 #define ZDEPTH_INSTANTIATE(T)                                                                  \
   template double PatchMatchingForward<T>(const Image&, const Image&, View, int, double,       \
-                                          const T*, double, T*, PatchMatchingCache*);
+                                          const T*, double, T*, PatchMatchingCache*);          \
+  template double PatchMatchingRow<T>(const Image&, const Image&, View, int, double, const T*,  \
+                                      double, int, T*, double*);
 ZDEPTH_INSTANTIATE(float)
 ZDEPTH_INSTANTIATE(double)
 #undef ZDEPTH_INSTANTIATE

@@ -39,6 +39,15 @@ double PatchMatchingForward(const Image& target_grey, const Image& source_grey, 
                             int patch_size, double epsilon, const T* disparity,
                             double pixels_per_unit, T* loss_map, PatchMatchingCache* cache);
 
+// The forward's work for row y, shared with the fused multi-scale loss: returns the sum
+// of l(x, y) over the row and writes loss_row (W) and dloss_dd_row (W, d l / d d in
+// pixels) where non-null. Inputs as PatchMatchingForward (disparity the whole (H, W)
+// map), already validated.
+template <typename T>
+double PatchMatchingRow(const Image& target_grey, const Image& source_grey, View view, int patch_size,
+                        double epsilon, const T* disparity, double pixels_per_unit, int y,
+                        T* loss_row, double* dloss_dd_row);
+
 // grad_disparity (H, W) += dloss * d L_PM / d disparity.
 template <typename T>
 void PatchMatchingBackward(const PatchMatchingCache& cache, double dloss, T* grad_disparity) {

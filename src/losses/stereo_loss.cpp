@@ -81,6 +81,59 @@ std::string ValidateStereoLossOptions(const StereoLossOptions& options) {
   return "";
 }
 
+namespace {
+
+// The per-row scratch of one thread: the local derivatives of L_PM and L_VR and the
+// L_DC cache entries of the row being finished (sized to the widest row, reused).
+struct RowScratch {
+  std::vector<double> pm, vr;
+  std::vector<LrConsistencyCache::Pixel> dc;
+  void Reserve(int width) {
+    if (static_cast<int>(pm.size()) >= width) return;
+    pm.resize(width);
+    vr.resize(width);
+    dc.resize(width);
+  }
+};
+
+// Row y of scale s, both views, every term: the row sums into sums[term * 2 + view] and,
+// if grad is non-null, the row's gradient. factor[t]: d L_total / d (mean of term t of
+// one view at this scale) times pixels_per_unit / (H W), the chain rule of each layer.
+template <typename T>
+void FinishRow(const StereoScale& level, int s, int y, const T* disparity, T* grad,
+               const StereoLossOptions& options, const std::array<double, 4>& factor,
+               double pixels_per_unit, T* lpm_left_full, RowScratch* scratch, double* sums) {
+  const int width = level.width();
+  const std::size_t plane = level.left.plane_size(), row = static_cast<std::size_t>(y) * width;
+  const bool backward = grad != nullptr;
+  for (int v = 0; v < 2; ++v) {
+    const View view = v == 0 ? View::kLeft : View::kRight;
+    const View other = v == 0 ? View::kRight : View::kLeft;
+    const T* d = disparity + v * plane;
+    const T* d_other = disparity + (1 - v) * plane;
+    T* lpm_row = (s == 0 && view == View::kLeft && lpm_left_full != nullptr) ? lpm_left_full + row : nullptr;
+    sums[0 * 2 + v] = PatchMatchingRow(level.grey(view), level.grey(other), view, options.patch_sizes[s],
+                                       options.zncc_epsilon, d, pixels_per_unit, y, lpm_row,
+                                       backward ? scratch->pm.data() : nullptr);
+    sums[1 * 2 + v] = ViewReconstructionRow(level.colour(view), level.colour(other), view, d,
+                                            pixels_per_unit, y, static_cast<T*>(nullptr),
+                                            backward ? scratch->vr.data() : nullptr);
+    sums[2 * 2 + v] = DisparitySmoothnessRow(level.edges(view), d, pixels_per_unit, y, static_cast<T*>(nullptr));
+    sums[3 * 2 + v] = LrConsistencyRow(view, width, d, d_other, pixels_per_unit, y, static_cast<T*>(nullptr),
+                                       backward ? scratch->dc.data() : nullptr);
+    if (!backward) continue;
+    T* g = grad + v * plane;
+    T* g_row = g + row;
+    for (int x = 0; x < width; ++x) {
+      g_row[x] += static_cast<T>(factor[0] * scratch->pm[x] + factor[1] * scratch->vr[x]);
+    }
+    DisparitySmoothnessBackwardRow(level.edges(view), d, pixels_per_unit, y, factor[2], g);
+    LrConsistencyBackwardRow(scratch->dc.data(), width, y, factor[3], g, grad + (1 - v) * plane);
+  }
+}
+
+}  // namespace
+
 template <typename T>
 LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
                                     const std::array<const T*, kPyramidLevels>& disparity,
@@ -92,52 +145,55 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
   thread_local StereoLossWorkspace own_workspace;
   StereoLossWorkspace& ws = workspace != nullptr ? *workspace : own_workspace;
 
-  LossTerms terms;
+  // Rows of all scales in one index: row_start[s] .. row_start[s + 1].
+  std::array<int, kPyramidLevels + 1> row_start{};
+  std::array<std::array<double, 4>, kPyramidLevels> factor{};
+  const double weights[4] = {options.weight_pm * Sign(options, LossTerm::kPatchMatching),
+                             options.weight_vr * Sign(options, LossTerm::kViewReconstruction),
+                             options.weight_ds * Sign(options, LossTerm::kSmoothness),
+                             options.weight_dc * Sign(options, LossTerm::kConsistency)};
   for (int s = 0; s < kPyramidLevels; ++s) {
     const StereoScale& level = pyramid.scales[s];
-    const int width = level.width(), height = level.height();
-    const std::size_t plane = static_cast<std::size_t>(width) * height;
-    CheckFinite(disparity[s], s, width, height);
-    const double pixels_per_unit = width;  // d = fraction * W_s
-    const bool backward = grad[s] != nullptr;
-    ScaleLossTerms& out = terms.per_scale[s];
-
-    // Forward: [view] left = 0, right = 1; channel v of disparity[s] is view v.
-    for (int v = 0; v < 2; ++v) {
-      const View view = v == 0 ? View::kLeft : View::kRight;
-      const View other = v == 0 ? View::kRight : View::kLeft;
-      const T* d = disparity[s] + v * plane;
-      const T* d_other = disparity[s] + (1 - v) * plane;
-      StereoLossWorkspace::View2& cache = ws.caches[s][v];
-      T* lpm_map = (s == 0 && view == View::kLeft) ? lpm_left_full : nullptr;
-      out.pm += 0.5 * PatchMatchingForward(level.grey(view), level.grey(other), view,
-                                           options.patch_sizes[s], options.zncc_epsilon, d,
-                                           pixels_per_unit, lpm_map, backward ? &cache.pm : nullptr);
-      out.vr += 0.5 * ViewReconstructionForward(level.colour(view), level.colour(other), view, d,
-                                                pixels_per_unit, static_cast<T*>(nullptr),
-                                                backward ? &cache.vr : nullptr);
-      out.ds += 0.5 * DisparitySmoothnessForward(level.edges(view), d, pixels_per_unit,
-                                                 static_cast<T*>(nullptr), backward ? &cache.ds : nullptr);
-      out.dc += 0.5 * LrConsistencyForward(view, width, height, d, d_other, pixels_per_unit,
-                                           static_cast<T*>(nullptr), backward ? &cache.dc : nullptr);
+    if (level.width() < 2 || level.right.width != level.width() || level.right.height != level.height()) {
+      throw std::invalid_argument("StereoLoss: pyramid scale " + std::to_string(s) + " is malformed");
     }
+    CheckFinite(disparity[s], s, level.width(), level.height());
+    row_start[s + 1] = row_start[s] + level.height();
+    const double per_mean = scale / kViewsAndScales * level.width() / static_cast<double>(level.left.plane_size());
+    for (int t = 0; t < 4; ++t) factor[s][t] = weights[t] * per_mean;
+  }
+  const int rows = row_start[kPyramidLevels];
+  ws.row_sums.resize(rows);
+
+#pragma omp parallel
+  {
+    thread_local RowScratch scratch;
+    scratch.Reserve(pyramid.scales[0].width());
+#pragma omp for schedule(dynamic, 2)
+    for (int r = 0; r < rows; ++r) {
+      int s = 0;
+      while (r >= row_start[s + 1]) ++s;
+      const StereoScale& level = pyramid.scales[s];
+      FinishRow(level, s, r - row_start[s], disparity[s], grad[s], options, factor[s],
+                static_cast<double>(level.width()), lpm_left_full, &scratch, ws.row_sums[r].data());
+    }
+  }
+
+  LossTerms terms;
+  for (int s = 0; s < kPyramidLevels; ++s) {
+    std::array<double, 8> sum{};
+    for (int r = row_start[s]; r < row_start[s + 1]; ++r)
+      for (int i = 0; i < 8; ++i) sum[i] += ws.row_sums[r][i];
+    const double pixels = static_cast<double>(pyramid.scales[s].left.plane_size());
+    ScaleLossTerms& out = terms.per_scale[s];  // mean over pixels, then over the two views
+    out.pm = 0.5 * (sum[0] + sum[1]) / pixels;
+    out.vr = 0.5 * (sum[2] + sum[3]) / pixels;
+    out.ds = 0.5 * (sum[4] + sum[5]) / pixels;
+    out.dc = 0.5 * (sum[6] + sum[7]) / pixels;
     terms.pm += out.pm / kPyramidLevels;
     terms.vr += out.vr / kPyramidLevels;
     terms.ds += out.ds / kPyramidLevels;
     terms.dc += out.dc / kPyramidLevels;
-
-    if (!backward) continue;
-    // Backward: each (scale, view) mean enters L_total with weight w / (2 * 4).
-    const double base = scale / kViewsAndScales;
-    for (int v = 0; v < 2; ++v) {
-      T* g = grad[s] + v * plane;
-      T* g_other = grad[s] + (1 - v) * plane;
-      const StereoLossWorkspace::View2& cache = ws.caches[s][v];
-      PatchMatchingBackward(cache.pm, base * options.weight_pm * Sign(options, LossTerm::kPatchMatching), g);
-      ViewReconstructionBackward(cache.vr, base * options.weight_vr * Sign(options, LossTerm::kViewReconstruction), g);
-      DisparitySmoothnessBackward(cache.ds, base * options.weight_ds * Sign(options, LossTerm::kSmoothness), g);
-      LrConsistencyBackward(cache.dc, base * options.weight_dc * Sign(options, LossTerm::kConsistency), g, g_other);
-    }
   }
   terms.total = options.weight_pm * terms.pm + options.weight_vr * terms.vr +
                 options.weight_ds * terms.ds + options.weight_dc * terms.dc;

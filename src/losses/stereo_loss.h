@@ -23,11 +23,20 @@
 //
 // Arithmetic is in double for both instantiations (float for training, double for the
 // gradient checks): T is the storage type of the network's tensors, so the float path
-// runs exactly the code the double checks verify. Parallel over rows with OpenMP;
-// results do not depend on the thread count.
+// runs exactly the code the double checks verify.
+//
+// Forward and backward are fused: L_total is a fixed linear combination of the per-scale,
+// per-view means, so each term's upstream gradient (scale * w / 8) is known before the
+// forward, and every row of every scale is finished (all terms, both views, values and
+// gradients) by one thread, from the layers' row kernels. One OpenMP parallel loop over
+// all rows of all scales per call; rows write only their own gradient rows (L_DS's
+// backward is gathered, L_DC's taps lie on the same row), so there are no races, and the
+// partial sums are added in row order: results do not depend on the thread count.
+// Called from inside a parallel region (e.g. a loop over batch items), it runs serially.
 
 #include <array>
 #include <string>
+#include <vector>
 
 #include "src/image/patch_statistics.h"
 #include "src/image/pyramid.h"
@@ -70,16 +79,11 @@ struct LossTerms {
   std::array<ScaleLossTerms, kPyramidLevels> per_scale;
 };
 
-// Caches reused across calls (sized on first use, no reallocation after). One per
-// thread that calls StereoLossForwardBackward concurrently.
+// Storage reused across calls (sized on first use, no reallocation after): the partial
+// sums of every row of every scale. One per thread that calls StereoLossForwardBackward
+// concurrently.
 struct StereoLossWorkspace {
-  struct View2 {
-    PatchMatchingCache pm;
-    ViewReconstructionCache vr;
-    SmoothnessCache ds;
-    LrConsistencyCache dc;
-  };
-  std::array<std::array<View2, 2>, kPyramidLevels> caches;  // [scale][left, right]
+  std::vector<std::array<double, 8>> row_sums;  // [row of any scale][term pm, vr, ds, dc][view]
 };
 
 // pyramid:         BuildStereoPyramid of the item's (left, right) pair

@@ -9,45 +9,59 @@
 namespace zdepth {
 
 namespace {
-constexpr int kMaxChannels = 4;
+constexpr int kMaxChannels = 4;  // WarpAbsErrorWithSlope reads one target pixel of these
 }  // namespace
+
+template <typename T>
+double ViewReconstructionRow(const Image& target, const Image& source, View view, const T* disparity,
+                             double pixels_per_unit, int y, T* loss_row, double* dloss_dd_row) {
+  const int width = target.width, channels = target.channels;
+  const double direction = SampleDirection(view);
+  double pixel[kMaxChannels];
+  double row_sum = 0.0;
+  for (int x = 0; x < width; ++x) {
+    const std::size_t k = static_cast<std::size_t>(y) * width + x;
+    for (int c = 0; c < channels; ++c) pixel[c] = target.row(c, y)[x];
+    const double source_x =
+        static_cast<double>(x) + direction * (static_cast<double>(disparity[k]) * pixels_per_unit);
+    const WarpErrorAndSlope e = WarpAbsErrorWithSlope(source, pixel, y, source_x);
+    row_sum += e.error;
+    if (loss_row != nullptr) loss_row[x] = static_cast<T>(e.error);
+    if (dloss_dd_row != nullptr) dloss_dd_row[x] = direction * e.slope;
+  }
+  return row_sum;
+}
 
 template <typename T>
 double ViewReconstructionForward(const Image& target, const Image& source, View view,
                                  const T* disparity, double pixels_per_unit, T* loss_map,
                                  ViewReconstructionCache* cache) {
-  const int width = target.width, height = target.height, channels = target.channels;
-  if (source.width != width || source.height != height || source.channels != channels ||
-      channels < 1 || channels > kMaxChannels) {
-    throw std::invalid_argument("ViewReconstructionForward: needs two images of one size, 1-4 channels");
+  if (source.width != target.width || source.height != target.height ||
+      source.channels != target.channels || target.channels < 1 || target.channels > kMaxChannels ||
+      target.width < 2) {
+    throw std::invalid_argument(
+        "ViewReconstructionForward: needs two images of one size, width >= 2, 1-4 channels");
   }
-  const double direction = SampleDirection(view);
   std::vector<double>* row_sums = ScratchRowSums();
   double* dloss_dd = nullptr;
   if (cache != nullptr) {
     dloss_dd = cache->Prepare(target.plane_size(), pixels_per_unit);
     row_sums = &cache->row_sums;
   }
-  const double sum = ParallelRowSum(height, row_sums, [&](int y) {
-    double pixel[kMaxChannels];
-    double row_sum = 0.0;
-    for (int x = 0; x < width; ++x) {
-      const std::size_t k = static_cast<std::size_t>(y) * width + x;
-      for (int c = 0; c < channels; ++c) pixel[c] = target.row(c, y)[x];
-      const double source_x = static_cast<double>(x) + direction * (static_cast<double>(disparity[k]) * pixels_per_unit);
-      const WarpErrorAndSlope e = WarpAbsErrorWithSlope(source, pixel, y, source_x);
-      row_sum += e.error;
-      if (loss_map != nullptr) loss_map[k] = static_cast<T>(e.error);
-      if (dloss_dd != nullptr) dloss_dd[k] = direction * e.slope;
-    }
-    return row_sum;
+  const std::size_t width = target.width;
+  const double sum = ParallelRowSum(target.height, row_sums, [&](int y) {
+    return ViewReconstructionRow(target, source, view, disparity, pixels_per_unit, y,
+                                 loss_map != nullptr ? loss_map + y * width : nullptr,
+                                 dloss_dd != nullptr ? dloss_dd + y * width : nullptr);
   });
   return sum / static_cast<double>(target.plane_size());
 }
 
 #define ZDEPTH_INSTANTIATE(T)                                                                 \
   template double ViewReconstructionForward<T>(const Image&, const Image&, View, const T*,    \
-                                               double, T*, ViewReconstructionCache*);
+                                               double, T*, ViewReconstructionCache*);         \
+  template double ViewReconstructionRow<T>(const Image&, const Image&, View, const T*, double, int, \
+                                           T*, double*);
 ZDEPTH_INSTANTIATE(float)
 ZDEPTH_INSTANTIATE(double)
 #undef ZDEPTH_INSTANTIATE

@@ -30,6 +30,11 @@ double ViewReconstructionForward(const Image& target, const Image& source, View 
                                  const T* disparity, double pixels_per_unit, T* loss_map,
                                  ViewReconstructionCache* cache);
 
+// The forward's work for row y (see PatchMatchingRow): loss_row, dloss_dd_row (W) or null.
+template <typename T>
+double ViewReconstructionRow(const Image& target, const Image& source, View view, const T* disparity,
+                             double pixels_per_unit, int y, T* loss_row, double* dloss_dd_row);
+
 // grad_disparity (H, W) += dloss * d L_VR / d disparity.
 template <typename T>
 void ViewReconstructionBackward(const ViewReconstructionCache& cache, double dloss, T* grad_disparity) {
