@@ -5,7 +5,8 @@
 //   build/benchmarks/stereo_loss_benchmark [--benchmark_filter=...]
 //
 // Counters: items/s (pairs per second). The pyramid (area resampling, grey, edge
-// weights) is built once per pair per step and timed separately.
+// weights) is built once per pair per step and timed separately. Thread count:
+// OMP_NUM_THREADS (default: all cores).
 
 #include <benchmark/benchmark.h>
 
@@ -99,15 +100,17 @@ BENCHMARK(BM_StereoLossForwardBackward)
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 
+// Rebuilt in place every step, as a trainer keeping one pyramid per batch slot does.
 void BM_BuildStereoPyramid(benchmark::State& state) {
   Image right;
   const Image left = TexturedPair(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)), 1, 16, &right);
+  StereoPyramid p;
   for (auto _ : state) {
-    StereoPyramid p = BuildStereoPyramid(left, right);
-    benchmark::DoNotOptimize(p.scales[0].left.data.data());
+    BuildStereoPyramid(left, right, &p);
+    benchmark::DoNotOptimize(p.left[0].data.data());
   }
   state.SetItemsProcessed(state.iterations());
-  state.SetLabel("one pair");
+  state.SetLabel("one pair, storage reused");
 }
 BENCHMARK(BM_BuildStereoPyramid)->Args({512, 256})->Unit(benchmark::kMillisecond)->UseRealTime();
 

@@ -29,7 +29,7 @@ struct Disparities {
   std::array<std::vector<T>, kPyramidLevels> value, grad;
   Disparities(const StereoPyramid& p, double left_fraction, double right_fraction) {
     for (int s = 0; s < kPyramidLevels; ++s) {
-      const std::size_t plane = p.scales[s].left.plane_size();
+      const std::size_t plane = p.left[s].plane_size();
       value[s].assign(2 * plane, static_cast<T>(right_fraction));
       std::fill(value[s].begin(), value[s].begin() + plane, static_cast<T>(left_fraction));
       grad[s].assign(2 * plane, T(0));
@@ -193,15 +193,15 @@ TEST(StereoPyramidBuild, SizesAndErrors) {
   const Image a = testing::TexturedImage(128, 64, 3, 1);
   const StereoPyramid p = BuildStereoPyramid(a, a);
   for (int s = 0; s < kPyramidLevels; ++s) {
-    EXPECT_EQ(p.scales[s].width(), 128 >> s);
-    EXPECT_EQ(p.scales[s].height(), 64 >> s);
-    EXPECT_EQ(p.scales[s].left_grey.channels, 1);
+    EXPECT_EQ(p.width(s), 128 >> s);
+    EXPECT_EQ(p.height(s), 64 >> s);
+    EXPECT_EQ(p.left_grey[s].channels, 1);
     // Edge weight between two pixels of the level, from the colour image (Eq. 6).
-    const Image& c = p.scales[s].left;
+    const Image& c = p.left[s];
     double grad = 0.0;
     for (int ch = 0; ch < 3; ++ch) grad += std::abs(c.at(ch, 1, 2) - c.at(ch, 1, 1)) / 3.0;
-    EXPECT_NEAR(p.scales[s].left_edges.x[1 * c.width + 1], std::exp(-grad), 1e-12);
-    EXPECT_EQ(p.scales[s].left_edges.x[1 * c.width + c.width - 1], 0.0);  // no right neighbour
+    EXPECT_NEAR(p.left_edges[s].x[1 * c.width + 1], std::exp(-grad), 1e-12);
+    EXPECT_EQ(p.left_edges[s].x[1 * c.width + c.width - 1], 0.0);  // no right neighbour
   }
   EXPECT_THROW(BuildStereoPyramid(a, testing::TexturedImage(128, 60, 3, 1)), std::invalid_argument);
   EXPECT_THROW(BuildStereoPyramid(a, testing::TexturedImage(128, 64, 1, 1)), std::invalid_argument);

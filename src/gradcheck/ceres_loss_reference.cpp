@@ -121,8 +121,7 @@ LossTerms StereoLossReference(const StereoPyramid& pyramid,
   LossTerms terms;
   const double mean = 1.0 / (2.0 * kPyramidLevels);  // over views and scales
   for (int s = 0; s < kPyramidLevels; ++s) {
-    const StereoScale& level = pyramid.scales[s];
-    const int w = level.width(), h = level.height();
+    const int w = pyramid.width(s), h = pyramid.height(s);
     const std::size_t plane = static_cast<std::size_t>(w) * h;
     // The functors take pixels: d = fraction * W_s, and d L / d fraction = W_s d L / d d.
     std::vector<double> pixels(2 * plane), grad_pixels(2 * plane, 0.0);
@@ -137,11 +136,11 @@ LossTerms StereoLossReference(const StereoPyramid& pyramid,
       double pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0;
       std::vector<double> g_pm(plane, 0.0), g_vr(plane, 0.0), g_ds(plane, 0.0), g_dc(plane, 0.0),
           g_dc_other(plane, 0.0);
-      AddPatchMatchingReference(level.grey(view), level.grey(other), view, options.patch_sizes[s],
+      AddPatchMatchingReference(pyramid.grey(view, s), pyramid.grey(other, s), view, options.patch_sizes[s],
                                 options.zncc_epsilon, d, 1.0, &pm, g_pm.data());
-      AddViewReconstructionReference(level.colour(view), level.colour(other), view, d, 1.0, &vr,
+      AddViewReconstructionReference(pyramid.colour(view, s), pyramid.colour(other, s), view, d, 1.0, &vr,
                                      g_vr.data());
-      AddSmoothnessReference(level.colour(view), d, 1.0, &ds, g_ds.data());
+      AddSmoothnessReference(pyramid.colour(view, s), d, 1.0, &ds, g_ds.data());
       AddConsistencyReference(view, w, h, d, d_other, 1.0, &dc, g_dc.data(), g_dc_other.data());
       terms.pm += mean * pm;
       terms.vr += mean * vr;

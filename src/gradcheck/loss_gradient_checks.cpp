@@ -175,7 +175,7 @@ GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flip
     std::array<const double*, kPyramidLevels> disparity_ptr;
     std::array<double*, kPyramidLevels> grad_ptr, ref_grad_ptr;
     for (int s = 0; s < kPyramidLevels; ++s) {
-      const std::size_t size = 2 * pyramid.scales[s].left.plane_size();
+      const std::size_t size = 2 * pyramid.left[s].plane_size();
       disparity[s] = RandomValues(size, -0.02, 0.32, &rng);
       grad[s].assign(size, 0.0);
       ref_grad[s].assign(size, 0.0);

@@ -40,6 +40,8 @@ struct Image {
 
 // Grey = mean of the colour channels, as the paper authors' released patch cost does.
 Image ToGrey(const Image& image);
+// The same into *grey, reusing its storage (grey must not be image).
+void ToGrey(const Image& image, Image* grey);
 
 // Mean over all samples of all channels.
 double MeanIntensity(const Image& image);

@@ -18,9 +18,14 @@ constexpr int kPyramidLevels = 4;
 
 // Area resampling to width x height (downsampling averages; upsampling is bilinear).
 Image ResizeArea(const Image& image, int width, int height);
+// The same into *out, reusing its storage (out must not be image).
+void ResizeArea(const Image& image, int width, int height, Image* out);
 
 // levels >= 1; every level must keep at least 2 x 2 pixels.
 std::vector<Image> BuildPyramid(const Image& image, int levels = kPyramidLevels);
+// The same into *pyramid, reusing the storage of its images (a trainer rebuilding the
+// pyramids of every step allocates nothing once sized); image must not be one of them.
+void BuildPyramid(const Image& image, int levels, std::vector<Image>* pyramid);
 
 inline double DisparityScale(int from_width, int to_width) {
   return static_cast<double>(to_width) / static_cast<double>(from_width);

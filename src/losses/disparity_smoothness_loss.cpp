@@ -8,20 +8,26 @@
 
 namespace zdepth {
 
-EdgeWeightMaps ComputeEdgeWeightMaps(const Image& image) {
-  EdgeWeightMaps maps;
-  maps.width = image.width;
-  maps.height = image.height;
-  maps.x.assign(image.plane_size(), 0.0);
-  maps.y.assign(image.plane_size(), 0.0);
+void ComputeEdgeWeightMaps(const Image& image, EdgeWeightMaps* maps) {
+  maps->width = image.width;
+  maps->height = image.height;
+  maps->x.resize(image.plane_size());
+  maps->y.resize(image.plane_size());
+  double* wx = maps->x.data();
+  double* wy = maps->y.data();
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
-      if (x + 1 < image.width) maps.x[k] = EdgeWeight(image, x, y, Axis::kX);
-      if (y + 1 < image.height) maps.y[k] = EdgeWeight(image, x, y, Axis::kY);
+      wx[k] = x + 1 < image.width ? EdgeWeight(image, x, y, Axis::kX) : 0.0;
+      wy[k] = y + 1 < image.height ? EdgeWeight(image, x, y, Axis::kY) : 0.0;
     }
   }
+}
+
+EdgeWeightMaps ComputeEdgeWeightMaps(const Image& image) {
+  EdgeWeightMaps maps;
+  ComputeEdgeWeightMaps(image, &maps);
   return maps;
 }
 

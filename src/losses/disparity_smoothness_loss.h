@@ -34,6 +34,8 @@ struct EdgeWeightMaps {
 };
 
 EdgeWeightMaps ComputeEdgeWeightMaps(const Image& image);
+// The same into *maps, reusing its storage.
+void ComputeEdgeWeightMaps(const Image& image, EdgeWeightMaps* maps);
 
 // Returns L_DS. disparity (H, W); loss_map (H, W) or null: l(x, y). Backward needs only
 // the forward's inputs (the signs of the differences), so there is no cache.

@@ -100,11 +100,11 @@ struct RowScratch {
 // if grad is non-null, the row's gradient. factor[t]: d L_total / d (mean of term t of
 // one view at this scale) times pixels_per_unit / (H W), the chain rule of each layer.
 template <typename T>
-void FinishRow(const StereoScale& level, int s, int y, const T* disparity, T* grad,
+void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T* grad,
                const StereoLossOptions& options, const std::array<double, 4>& factor,
                double pixels_per_unit, T* lpm_left_full, RowScratch* scratch, double* sums) {
-  const int width = level.width();
-  const std::size_t plane = level.left.plane_size(), row = static_cast<std::size_t>(y) * width;
+  const int width = pyramid.width(s);
+  const std::size_t plane = pyramid.left[s].plane_size(), row = static_cast<std::size_t>(y) * width;
   const bool backward = grad != nullptr;
   for (int v = 0; v < 2; ++v) {
     const View view = v == 0 ? View::kLeft : View::kRight;
@@ -112,13 +112,13 @@ void FinishRow(const StereoScale& level, int s, int y, const T* disparity, T* gr
     const T* d = disparity + v * plane;
     const T* d_other = disparity + (1 - v) * plane;
     T* lpm_row = (s == 0 && view == View::kLeft && lpm_left_full != nullptr) ? lpm_left_full + row : nullptr;
-    sums[0 * 2 + v] = PatchMatchingRow(level.grey(view), level.grey(other), view, options.patch_sizes[s],
+    sums[0 * 2 + v] = PatchMatchingRow(pyramid.grey(view, s), pyramid.grey(other, s), view, options.patch_sizes[s],
                                        options.zncc_epsilon, d, pixels_per_unit, y, lpm_row,
                                        backward ? scratch->pm.data() : nullptr);
-    sums[1 * 2 + v] = ViewReconstructionRow(level.colour(view), level.colour(other), view, d,
+    sums[1 * 2 + v] = ViewReconstructionRow(pyramid.colour(view, s), pyramid.colour(other, s), view, d,
                                             pixels_per_unit, y, static_cast<T*>(nullptr),
                                             backward ? scratch->vr.data() : nullptr);
-    sums[2 * 2 + v] = DisparitySmoothnessRow(level.edges(view), d, pixels_per_unit, y, static_cast<T*>(nullptr));
+    sums[2 * 2 + v] = DisparitySmoothnessRow(pyramid.edges(view, s), d, pixels_per_unit, y, static_cast<T*>(nullptr));
     sums[3 * 2 + v] = LrConsistencyRow(view, width, d, d_other, pixels_per_unit, y, static_cast<T*>(nullptr),
                                        backward ? scratch->dc.data() : nullptr);
     if (!backward) continue;
@@ -127,7 +127,7 @@ void FinishRow(const StereoScale& level, int s, int y, const T* disparity, T* gr
     for (int x = 0; x < width; ++x) {
       g_row[x] += static_cast<T>(factor[0] * scratch->pm[x] + factor[1] * scratch->vr[x]);
     }
-    DisparitySmoothnessBackwardRow(level.edges(view), d, pixels_per_unit, y, factor[2], g);
+    DisparitySmoothnessBackwardRow(pyramid.edges(view, s), d, pixels_per_unit, y, factor[2], g);
     LrConsistencyBackwardRow(scratch->dc.data(), width, y, factor[3], g, grad + (1 - v) * plane);
   }
 }
@@ -152,14 +152,15 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
                              options.weight_vr * Sign(options, LossTerm::kViewReconstruction),
                              options.weight_ds * Sign(options, LossTerm::kSmoothness),
                              options.weight_dc * Sign(options, LossTerm::kConsistency)};
+  if (pyramid.levels() != kPyramidLevels) throw std::invalid_argument("StereoLoss: the pyramid needs 4 levels");
   for (int s = 0; s < kPyramidLevels; ++s) {
-    const StereoScale& level = pyramid.scales[s];
-    if (level.width() < 2 || level.right.width != level.width() || level.right.height != level.height()) {
+    const int width = pyramid.width(s), height = pyramid.height(s);
+    if (width < 2 || pyramid.right[s].width != width || pyramid.right[s].height != height) {
       throw std::invalid_argument("StereoLoss: pyramid scale " + std::to_string(s) + " is malformed");
     }
-    CheckFinite(disparity[s], s, level.width(), level.height());
-    row_start[s + 1] = row_start[s] + level.height();
-    const double per_mean = scale / kViewsAndScales * level.width() / static_cast<double>(level.left.plane_size());
+    CheckFinite(disparity[s], s, width, height);
+    row_start[s + 1] = row_start[s] + height;
+    const double per_mean = scale / kViewsAndScales * width / (static_cast<double>(width) * height);
     for (int t = 0; t < 4; ++t) factor[s][t] = weights[t] * per_mean;
   }
   const int rows = row_start[kPyramidLevels];
@@ -168,14 +169,13 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
 #pragma omp parallel
   {
     thread_local RowScratch scratch;
-    scratch.Reserve(pyramid.scales[0].width());
+    scratch.Reserve(pyramid.width(0));
 #pragma omp for schedule(dynamic, 2)
     for (int r = 0; r < rows; ++r) {
       int s = 0;
       while (r >= row_start[s + 1]) ++s;
-      const StereoScale& level = pyramid.scales[s];
-      FinishRow(level, s, r - row_start[s], disparity[s], grad[s], options, factor[s],
-                static_cast<double>(level.width()), lpm_left_full, &scratch, ws.row_sums[r].data());
+      FinishRow(pyramid, s, r - row_start[s], disparity[s], grad[s], options, factor[s],
+                static_cast<double>(pyramid.width(s)), lpm_left_full, &scratch, ws.row_sums[r].data());
     }
   }
 
@@ -184,7 +184,7 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
     std::array<double, 8> sum{};
     for (int r = row_start[s]; r < row_start[s + 1]; ++r)
       for (int i = 0; i < 8; ++i) sum[i] += ws.row_sums[r][i];
-    const double pixels = static_cast<double>(pyramid.scales[s].left.plane_size());
+    const double pixels = static_cast<double>(pyramid.left[s].plane_size());
     ScaleLossTerms& out = terms.per_scale[s];  // mean over pixels, then over the two views
     out.pm = 0.5 * (sum[0] + sum[1]) / pixels;
     out.vr = 0.5 * (sum[2] + sum[3]) / pixels;

@@ -2,11 +2,10 @@
 
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 namespace zdepth {
 
-StereoPyramid BuildStereoPyramid(const Image& left, const Image& right) {
+void BuildStereoPyramid(const Image& left, const Image& right, StereoPyramid* pyramid) {
   if (left.empty() || right.empty()) throw std::invalid_argument("BuildStereoPyramid: empty image");
   if (left.width != right.width || left.height != right.height || left.channels != right.channels) {
     throw std::invalid_argument(
@@ -14,18 +13,21 @@ StereoPyramid BuildStereoPyramid(const Image& left, const Image& right) {
         "x" + std::to_string(left.channels) + ", right is " + std::to_string(right.width) + "x" +
         std::to_string(right.height) + "x" + std::to_string(right.channels));
   }
-  const std::vector<Image> lefts = BuildPyramid(left, kPyramidLevels);
-  const std::vector<Image> rights = BuildPyramid(right, kPyramidLevels);
-  StereoPyramid pyramid;
+  BuildPyramid(left, kPyramidLevels, &pyramid->left);
+  BuildPyramid(right, kPyramidLevels, &pyramid->right);
+  for (auto* v : {&pyramid->left_grey, &pyramid->right_grey}) v->resize(kPyramidLevels);
+  for (auto* v : {&pyramid->left_edges, &pyramid->right_edges}) v->resize(kPyramidLevels);
   for (int s = 0; s < kPyramidLevels; ++s) {
-    StereoScale& scale = pyramid.scales[s];
-    scale.left = lefts[s];
-    scale.right = rights[s];
-    scale.left_grey = ToGrey(scale.left);
-    scale.right_grey = ToGrey(scale.right);
-    scale.left_edges = ComputeEdgeWeightMaps(scale.left);
-    scale.right_edges = ComputeEdgeWeightMaps(scale.right);
+    ToGrey(pyramid->left[s], &pyramid->left_grey[s]);
+    ToGrey(pyramid->right[s], &pyramid->right_grey[s]);
+    ComputeEdgeWeightMaps(pyramid->left[s], &pyramid->left_edges[s]);
+    ComputeEdgeWeightMaps(pyramid->right[s], &pyramid->right_edges[s]);
   }
+}
+
+StereoPyramid BuildStereoPyramid(const Image& left, const Image& right) {
+  StereoPyramid pyramid;
+  BuildStereoPyramid(left, right, &pyramid);
   return pyramid;
 }
 
