@@ -203,6 +203,15 @@ TEST(StereoPyramidBuild, SizesAndErrors) {
     EXPECT_NEAR(p.left_edges[s].x[1 * c.width + 1], std::exp(-grad), 1e-12);
     EXPECT_EQ(p.left_edges[s].x[1 * c.width + c.width - 1], 0.0);  // no right neighbour
   }
+  // Rebuilt in place from a bigger pair: the same as built fresh.
+  StereoPyramid reused = BuildStereoPyramid(testing::TexturedImage(256, 128, 3, 7), testing::TexturedImage(256, 128, 3, 8));
+  BuildStereoPyramid(a, a, &reused);
+  for (int s = 0; s < kPyramidLevels; ++s) {
+    EXPECT_EQ(reused.right[s].data, p.right[s].data);
+    EXPECT_EQ(reused.right_grey[s].data, p.right_grey[s].data);
+    EXPECT_EQ(reused.right_edges[s].y, p.right_edges[s].y);
+    EXPECT_EQ(reused.width(s), p.width(s));
+  }
   EXPECT_THROW(BuildStereoPyramid(a, testing::TexturedImage(128, 60, 3, 1)), std::invalid_argument);
   EXPECT_THROW(BuildStereoPyramid(a, testing::TexturedImage(128, 64, 1, 1)), std::invalid_argument);
   EXPECT_THROW(BuildStereoPyramid(testing::TexturedImage(12, 12, 3, 1), testing::TexturedImage(12, 12, 3, 1)),
