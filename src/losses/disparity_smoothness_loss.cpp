@@ -15,7 +15,7 @@ void ComputeEdgeWeightMaps(const Image& image, EdgeWeightMaps* maps) {
   maps->y.resize(image.plane_size());
   double* wx = maps->x.data();
   double* wy = maps->y.data();
-#pragma omp parallel for schedule(static)
+  // Serial: a few ms per pair; a trainer builds its items' pyramids in parallel.
   for (int y = 0; y < image.height; ++y) {
     for (int x = 0; x < image.width; ++x) {
       const std::size_t k = static_cast<std::size_t>(y) * image.width + x;
