@@ -43,58 +43,51 @@ double PerPixel(double weight, int width, int height) {
   return weight / (static_cast<double>(width) * static_cast<double>(height));
 }
 
+// visit(x, y, k = y * width + x) for every pixel, row-major.
+template <typename Visit>
+void ForEachPixel(int width, int height, const Visit& visit) {
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) visit(x, y, y * width + x);
+}
+
 }  // namespace
 
 void AddPatchMatchingReference(const Image& target_grey, const Image& source_grey, View view,
                                int patch_size, double epsilon, const double* disparity,
                                double weight, double* value, double* grad) {
   const auto source = std::make_shared<const Image>(source_grey);
-  const int w = target_grey.width, h = target_grey.height;
-  const double per_pixel = PerPixel(weight, w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int k = y * w + x;
-      *value += EvaluateAndScatter(
-          ZnccPatchCost::Create(view, target_grey, source, x, y, patch_size, epsilon),
-          {disparity[k]}, per_pixel, {grad + k});
-    }
-  }
+  const double per_pixel = PerPixel(weight, target_grey.width, target_grey.height);
+  ForEachPixel(target_grey.width, target_grey.height, [&](int x, int y, int k) {
+    *value += EvaluateAndScatter(ZnccPatchCost::Create(view, target_grey, source, x, y, patch_size, epsilon),
+                                 {disparity[k]}, per_pixel, {grad + k});
+  });
 }
 
 void AddViewReconstructionReference(const Image& target, const Image& source_image, View view,
                                     const double* disparity, double weight, double* value,
                                     double* grad) {
   const auto source = std::make_shared<const Image>(source_image);
-  const int w = target.width, h = target.height;
-  const double per_pixel = PerPixel(weight, w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int k = y * w + x;
-      *value += EvaluateAndScatter(ViewReconstructionCost::Create(view, target, source, x, y),
-                                   {disparity[k]}, per_pixel, {grad + k});
-    }
-  }
+  const double per_pixel = PerPixel(weight, target.width, target.height);
+  ForEachPixel(target.width, target.height, [&](int x, int y, int k) {
+    *value += EvaluateAndScatter(ViewReconstructionCost::Create(view, target, source, x, y),
+                                 {disparity[k]}, per_pixel, {grad + k});
+  });
 }
 
 void AddSmoothnessReference(const Image& image, const double* disparity, double weight,
                             double* value, double* grad) {
   const int w = image.width, h = image.height;
   const double per_pixel = PerPixel(weight, w, h);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
-      const int k = y * w + x;
-      if (x + 1 < w) {
-        *value += EvaluateAndScatter(EdgeAwareSmoothnessCost::Create(image, x, y, Axis::kX),
-                                     {disparity[k], disparity[k + 1]}, per_pixel,
-                                     {grad + k, grad + k + 1});
-      }
-      if (y + 1 < h) {
-        *value += EvaluateAndScatter(EdgeAwareSmoothnessCost::Create(image, x, y, Axis::kY),
-                                     {disparity[k], disparity[k + w]}, per_pixel,
-                                     {grad + k, grad + k + w});
-      }
+  ForEachPixel(w, h, [&](int x, int y, int k) {
+    if (x + 1 < w) {
+      *value += EvaluateAndScatter(EdgeAwareSmoothnessCost::Create(image, x, y, Axis::kX),
+                                   {disparity[k], disparity[k + 1]}, per_pixel, {grad + k, grad + k + 1});
     }
-  }
+    if (y + 1 < h) {
+      *value += EvaluateAndScatter(EdgeAwareSmoothnessCost::Create(image, x, y, Axis::kY),
+                                   {disparity[k], disparity[k + w]}, per_pixel, {grad + k, grad + k + w});
+    }
+  });
 }
 
 void AddConsistencyReference(View view, int width, int height, const double* disparity,
@@ -102,16 +95,12 @@ void AddConsistencyReference(View view, int width, int height, const double* dis
                              double* grad_other) {
   const double direction = SampleDirection(view);
   const double per_pixel = PerPixel(weight, width, height);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const int k = y * width + x;
-      const int i0 = LrConsistencyCost::TapFor(x, width, disparity[k], direction);
-      const int row = y * width;
-      *value += EvaluateAndScatter(LrConsistencyCost::Create(x, width, disparity[k], direction),
-                                   {disparity[k], other[row + i0], other[row + i0 + 1]}, per_pixel,
-                                   {grad + k, grad_other + row + i0, grad_other + row + i0 + 1});
-    }
-  }
+  ForEachPixel(width, height, [&](int x, int y, int k) {
+    const int tap = y * width + LrConsistencyCost::TapFor(x, width, disparity[k], direction);
+    *value += EvaluateAndScatter(LrConsistencyCost::Create(x, width, disparity[k], direction),
+                                 {disparity[k], other[tap], other[tap + 1]}, per_pixel,
+                                 {grad + k, grad_other + tap, grad_other + tap + 1});
+  });
 }
 
 LossTerms StereoLossReference(const StereoPyramid& pyramid,

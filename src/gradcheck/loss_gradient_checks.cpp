@@ -44,8 +44,7 @@ void CompareValue(double analytic, double reference, GradientCheckRow* row) {
   CompareGradients(&analytic, &reference, 1, row);
 }
 
-// One random pair of size (w, h) and both views' random pixel disparities; calls
-// check(images, disparity[view], other) for each view.
+// One random pair and both views' random pixel disparities.
 struct PairData {
   Image left, right, left_grey, right_grey;
   std::vector<double> disparity[2];  // (H, W) pixels, [left, right]
@@ -63,103 +62,97 @@ PairData RandomPair(int w, int h, std::mt19937* rng) {
   return p;
 }
 
-constexpr View kViews[] = {View::kLeft, View::kRight};
 View Other(View v) { return v == View::kLeft ? View::kRight : View::kLeft; }
 int Index(View v) { return v == View::kLeft ? 0 : 1; }
+
+// An analytic and a reference gradient of one comparison, zeroed.
+struct Gradients {
+  explicit Gradients(std::size_t size) : analytic(size, 0.0), reference(size, 0.0) {}
+  void FoldInto(double value, double ref_value, GradientCheckRow* row) const {
+    CompareValue(value, ref_value, row);
+    CompareGradients(analytic.data(), reference.data(), analytic.size(), row);
+  }
+  std::vector<double> analytic, reference;
+};
+
+// check(pair, view, &row) for both views of one random pair of each of kTermSizes.
+template <typename Check>
+GradientCheckRow CheckOnRandomPairs(const std::string& name, const LossCheckConfig& config,
+                                    unsigned seed_offset, const Check& check) {
+  GradientCheckRow row = NewRow(name, config);
+  std::mt19937 rng(config.seed + seed_offset);
+  for (const auto& [w, h] : kTermSizes) {
+    const PairData p = RandomPair(w, h, &rng);
+    for (View view : {View::kLeft, View::kRight}) check(p, view, &row);
+  }
+  return row;
+}
 
 }  // namespace
 
 GradientCheckRow CheckPatchMatchingGradient(const LossCheckConfig& config) {
-  GradientCheckRow row = NewRow("pm", config);
-  std::mt19937 rng(config.seed);
-  for (const auto& [w, h] : kTermSizes) {
-    const PairData p = RandomPair(w, h, &rng);
+  return CheckOnRandomPairs("pm", config, 0, [](const PairData& p, View view, GradientCheckRow* row) {
+    const std::vector<double>& d = p.disparity[Index(view)];
     for (int n : {5, 7, 9}) {
-      for (View view : kViews) {
-        const std::vector<double>& d = p.disparity[Index(view)];
-        std::vector<double> grad(d.size(), 0.0), ref_grad(d.size(), 0.0);
-        PatchMatchingCache cache;
-        const double value = PatchMatchingForward(p.grey(view), p.grey(Other(view)), view, n,
-                                                  kZnccEpsilon, d.data(), 1.0,
-                                                  static_cast<double*>(nullptr), &cache);
-        PatchMatchingBackward(cache, 1.0, grad.data());
-        double ref_value = 0.0;
-        AddPatchMatchingReference(p.grey(view), p.grey(Other(view)), view, n, kZnccEpsilon, d.data(),
-                                  1.0, &ref_value, ref_grad.data());
-        CompareValue(value, ref_value, &row);
-        CompareGradients(grad.data(), ref_grad.data(), grad.size(), &row);
-      }
+      Gradients g(d.size());
+      PatchMatchingCache cache;
+      const double value = PatchMatchingForward(p.grey(view), p.grey(Other(view)), view, n, kZnccEpsilon,
+                                                d.data(), 1.0, static_cast<double*>(nullptr), &cache);
+      PatchMatchingBackward(cache, 1.0, g.analytic.data());
+      double ref_value = 0.0;
+      AddPatchMatchingReference(p.grey(view), p.grey(Other(view)), view, n, kZnccEpsilon, d.data(), 1.0,
+                                &ref_value, g.reference.data());
+      g.FoldInto(value, ref_value, row);
     }
-  }
-  return row;
+  });
 }
 
 GradientCheckRow CheckViewReconstructionGradient(const LossCheckConfig& config) {
-  GradientCheckRow row = NewRow("vr", config);
-  std::mt19937 rng(config.seed + 1);
-  for (const auto& [w, h] : kTermSizes) {
-    const PairData p = RandomPair(w, h, &rng);
-    for (View view : kViews) {
-      const std::vector<double>& d = p.disparity[Index(view)];
-      std::vector<double> grad(d.size(), 0.0), ref_grad(d.size(), 0.0);
-      ViewReconstructionCache cache;
-      const double value = ViewReconstructionForward(p.colour(view), p.colour(Other(view)), view,
-                                                     d.data(), 1.0, static_cast<double*>(nullptr), &cache);
-      ViewReconstructionBackward(cache, 1.0, grad.data());
-      double ref_value = 0.0;
-      AddViewReconstructionReference(p.colour(view), p.colour(Other(view)), view, d.data(), 1.0,
-                                     &ref_value, ref_grad.data());
-      CompareValue(value, ref_value, &row);
-      CompareGradients(grad.data(), ref_grad.data(), grad.size(), &row);
-    }
-  }
-  return row;
+  return CheckOnRandomPairs("vr", config, 1, [](const PairData& p, View view, GradientCheckRow* row) {
+    const std::vector<double>& d = p.disparity[Index(view)];
+    Gradients g(d.size());
+    ViewReconstructionCache cache;
+    const double value = ViewReconstructionForward(p.colour(view), p.colour(Other(view)), view, d.data(),
+                                                   1.0, static_cast<double*>(nullptr), &cache);
+    ViewReconstructionBackward(cache, 1.0, g.analytic.data());
+    double ref_value = 0.0;
+    AddViewReconstructionReference(p.colour(view), p.colour(Other(view)), view, d.data(), 1.0, &ref_value,
+                                   g.reference.data());
+    g.FoldInto(value, ref_value, row);
+  });
 }
 
 GradientCheckRow CheckSmoothnessGradient(const LossCheckConfig& config) {
-  GradientCheckRow row = NewRow("ds", config);
-  std::mt19937 rng(config.seed + 2);
-  for (const auto& [w, h] : kTermSizes) {
-    const PairData p = RandomPair(w, h, &rng);
-    for (View view : kViews) {
-      const std::vector<double>& d = p.disparity[Index(view)];
-      std::vector<double> grad(d.size(), 0.0), ref_grad(d.size(), 0.0);
-      const EdgeWeightMaps weights = ComputeEdgeWeightMaps(p.colour(view));
-      const double value =
-          DisparitySmoothnessForward(weights, d.data(), 1.0, static_cast<double*>(nullptr));
-      DisparitySmoothnessBackward(weights, d.data(), 1.0, 1.0, grad.data());
-      double ref_value = 0.0;
-      AddSmoothnessReference(p.colour(view), d.data(), 1.0, &ref_value, ref_grad.data());
-      CompareValue(value, ref_value, &row);
-      CompareGradients(grad.data(), ref_grad.data(), grad.size(), &row);
-    }
-  }
-  return row;
+  return CheckOnRandomPairs("ds", config, 2, [](const PairData& p, View view, GradientCheckRow* row) {
+    const std::vector<double>& d = p.disparity[Index(view)];
+    Gradients g(d.size());
+    const EdgeWeightMaps weights = ComputeEdgeWeightMaps(p.colour(view));
+    const double value = DisparitySmoothnessForward(weights, d.data(), 1.0, static_cast<double*>(nullptr));
+    DisparitySmoothnessBackward(weights, d.data(), 1.0, 1.0, g.analytic.data());
+    double ref_value = 0.0;
+    AddSmoothnessReference(p.colour(view), d.data(), 1.0, &ref_value, g.reference.data());
+    g.FoldInto(value, ref_value, row);
+  });
 }
 
 GradientCheckRow CheckConsistencyGradient(const LossCheckConfig& config) {
-  GradientCheckRow row = NewRow("dc", config);
-  std::mt19937 rng(config.seed + 3);
-  for (const auto& [w, h] : kTermSizes) {
-    const PairData p = RandomPair(w, h, &rng);
-    for (View view : kViews) {
-      const std::vector<double>& d = p.disparity[Index(view)];
-      const std::vector<double>& other = p.disparity[Index(Other(view))];
-      std::vector<double> grad(d.size(), 0.0), grad_other(d.size(), 0.0);
-      std::vector<double> ref_grad(d.size(), 0.0), ref_grad_other(d.size(), 0.0);
-      LrConsistencyCache cache;
-      const double value = LrConsistencyForward(view, w, h, d.data(), other.data(), 1.0,
-                                                static_cast<double*>(nullptr), &cache);
-      LrConsistencyBackward(cache, 1.0, grad.data(), grad_other.data());
-      double ref_value = 0.0;
-      AddConsistencyReference(view, w, h, d.data(), other.data(), 1.0, &ref_value, ref_grad.data(),
-                              ref_grad_other.data());
-      CompareValue(value, ref_value, &row);
-      CompareGradients(grad.data(), ref_grad.data(), grad.size(), &row);
-      CompareGradients(grad_other.data(), ref_grad_other.data(), grad.size(), &row);
-    }
-  }
-  return row;
+  return CheckOnRandomPairs("dc", config, 3, [](const PairData& p, View view, GradientCheckRow* row) {
+    const std::vector<double>& d = p.disparity[Index(view)];
+    const std::vector<double>& other = p.disparity[Index(Other(view))];
+    const int w = p.left.width, h = p.left.height;
+    // [this view's map, the other view's map], side by side.
+    Gradients g(2 * d.size());
+    double* grad = g.analytic.data();
+    double* ref_grad = g.reference.data();
+    LrConsistencyCache cache;
+    const double value = LrConsistencyForward(view, w, h, d.data(), other.data(), 1.0,
+                                              static_cast<double*>(nullptr), &cache);
+    LrConsistencyBackward(cache, 1.0, grad, grad + d.size());
+    double ref_value = 0.0;
+    AddConsistencyReference(view, w, h, d.data(), other.data(), 1.0, &ref_value, ref_grad,
+                            ref_grad + d.size());
+    g.FoldInto(value, ref_value, row);
+  });
 }
 
 GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flipped) {

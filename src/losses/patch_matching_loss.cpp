@@ -6,7 +6,6 @@
 #include <string>
 
 #include "src/image/patch_statistics.h"
-#include "src/losses/row_reduction.h"
 
 namespace zdepth {
 
@@ -49,19 +48,11 @@ double PatchMatchingForward(const Image& target_grey, const Image& source_grey, 
     throw std::invalid_argument("PatchMatchingForward: patch size must be odd, 1.." +
                                 std::to_string(kMaxPatchSize));
   }
-  std::vector<double>* row_sums = ScratchRowSums();
-  double* dloss_dd = nullptr;
-  if (cache != nullptr) {
-    dloss_dd = cache->Prepare(target_grey.plane_size(), pixels_per_unit);
-    row_sums = &cache->row_sums;
-  }
-  const std::size_t width = target_grey.width;
-  const double sum = ParallelRowSum(target_grey.height, row_sums, [&](int y) {
-    return PatchMatchingRow(target_grey, source_grey, view, patch_size, epsilon, disparity,
-                            pixels_per_unit, y, loss_map != nullptr ? loss_map + y * width : nullptr,
-                            dloss_dd != nullptr ? dloss_dd + y * width : nullptr);
-  });
-  return sum / static_cast<double>(target_grey.plane_size());
+  return PixelwiseForward(target_grey.width, target_grey.height, pixels_per_unit, loss_map, cache,
+                          [&](int y, T* loss_row, double* dloss_dd_row) {
+                            return PatchMatchingRow(target_grey, source_grey, view, patch_size, epsilon,
+                                                    disparity, pixels_per_unit, y, loss_row, dloss_dd_row);
+                          });
 }
 
 #define ZDEPTH_INSTANTIATE(T)                                                                  \

@@ -9,6 +9,8 @@
 #include <cstddef>
 #include <vector>
 
+#include "src/losses/row_reduction.h"
+
 namespace zdepth {
 
 struct PixelwiseDerivativeCache {
@@ -23,6 +25,26 @@ struct PixelwiseDerivativeCache {
     return dloss_dd.data();
   }
 };
+
+// The forward loop of such a layer: row(y, loss_row, dloss_dd_row) -> the sum of row y
+// (loss_row, dloss_dd_row: (W) or null), over the rows in parallel; returns the mean.
+// cache null: forward only.
+template <typename T, typename Row>
+double PixelwiseForward(int width, int height, double pixels_per_unit, T* loss_map,
+                        PixelwiseDerivativeCache* cache, const Row& row) {
+  const std::size_t w = static_cast<std::size_t>(width), pixels = w * height;
+  std::vector<double>* row_sums = ScratchRowSums();
+  double* dloss_dd = nullptr;
+  if (cache != nullptr) {
+    dloss_dd = cache->Prepare(pixels, pixels_per_unit);
+    row_sums = &cache->row_sums;
+  }
+  const double sum = ParallelRowSum(height, row_sums, [&](int y) {
+    return row(y, loss_map != nullptr ? loss_map + y * w : nullptr,
+               dloss_dd != nullptr ? dloss_dd + y * w : nullptr);
+  });
+  return sum / static_cast<double>(pixels);
+}
 
 // grad (H, W) += dloss * d mean / d disparity.
 template <typename T>

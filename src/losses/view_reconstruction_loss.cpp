@@ -4,7 +4,6 @@
 #include <stdexcept>
 
 #include "src/image/warp_error.h"
-#include "src/losses/row_reduction.h"
 
 namespace zdepth {
 
@@ -42,19 +41,11 @@ double ViewReconstructionForward(const Image& target, const Image& source, View 
     throw std::invalid_argument(
         "ViewReconstructionForward: needs two images of one size, width >= 2, 1-4 channels");
   }
-  std::vector<double>* row_sums = ScratchRowSums();
-  double* dloss_dd = nullptr;
-  if (cache != nullptr) {
-    dloss_dd = cache->Prepare(target.plane_size(), pixels_per_unit);
-    row_sums = &cache->row_sums;
-  }
-  const std::size_t width = target.width;
-  const double sum = ParallelRowSum(target.height, row_sums, [&](int y) {
-    return ViewReconstructionRow(target, source, view, disparity, pixels_per_unit, y,
-                                 loss_map != nullptr ? loss_map + y * width : nullptr,
-                                 dloss_dd != nullptr ? dloss_dd + y * width : nullptr);
-  });
-  return sum / static_cast<double>(target.plane_size());
+  return PixelwiseForward(target.width, target.height, pixels_per_unit, loss_map, cache,
+                          [&](int y, T* loss_row, double* dloss_dd_row) {
+                            return ViewReconstructionRow(target, source, view, disparity, pixels_per_unit,
+                                                         y, loss_row, dloss_dd_row);
+                          });
 }
 
 #define ZDEPTH_INSTANTIATE(T)                                                                 \
