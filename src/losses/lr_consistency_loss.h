@@ -51,8 +51,8 @@ void LrConsistencyBackward(const LrConsistencyCache& cache, double dloss, T* gra
                            T* grad_other);
 
 // Row y of the forward (returns the row's sum; loss_row (W) and out_row (W, that row's
-// cache entries) or null) and of the backward (factor = dloss * pixels_per_unit / (H W); writes rows y
-// of both gradients), shared with the fused multi-scale loss.
+// cache entries) or null) and of the backward (factor = dloss * pixels_per_unit / (H W);
+// writes rows y of both gradients), shared with the fused multi-scale loss.
 template <typename T>
 double LrConsistencyRow(View view, int width, const T* disparity, const T* other,
                         double pixels_per_unit, int y, T* loss_row, LrConsistencyCache::Pixel* out_row);

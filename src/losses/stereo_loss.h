@@ -32,7 +32,8 @@
 // all rows of all scales per call; rows write only their own gradient rows (L_DS's
 // backward is gathered, L_DC's taps lie on the same row), so there are no races, and the
 // partial sums are added in row order: results do not depend on the thread count.
-// Called from inside a parallel region (e.g. a loop over batch items), it runs serially.
+// Called from inside a parallel region (e.g. a loop over batch items), it runs serially
+// (OpenMP's default: no nested parallelism), with per-thread workspaces.
 
 #include <array>
 #include <string>
