@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "cost_functions/confidence_cost.h"
 #include "cost_functions/edge_aware_smoothness_cost.h"
 #include "cost_functions/lr_consistency_cost.h"
 #include "cost_functions/photometric_l1_cost.h"
@@ -65,6 +66,22 @@ struct Tally {
   int with_derivative = 0, off_rejected = 0;  // the off-derivative twin, where J != 0
 };
 
+// GradientChecker's relative error has no floor: where both derivatives are below
+// kNegligible (e.g. a border patch whose unclamped samples all sit on flat pixels, with
+// J ~ 1e-13 left by cancellation) it compares rounding noise with rounding noise. Such a
+// point passes if the two agree in absolute terms.
+constexpr double kNegligible = 1e-10;
+bool Negligible(const ceres::GradientChecker::ProbeResults& results) {
+  for (size_t b = 0; b < results.jacobians.size(); ++b) {
+    const auto& user = results.jacobians[b];
+    const auto& numeric = results.numeric_jacobians[b];
+    for (int i = 0; i < user.size(); ++i) {
+      if (std::abs(user.data()[i]) > kNegligible || std::abs(numeric.data()[i]) > kNegligible) return false;
+    }
+  }
+  return true;
+}
+
 Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsigned seed) {
   std::mt19937 rng(seed);
   Tally t;
@@ -79,7 +96,7 @@ Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsig
     for (const double& v : p.parameters) blocks.push_back(&v);
     ceres::GradientChecker::ProbeResults results;
     const ceres::GradientChecker checker(p.cost.get(), kNoManifolds, numeric);
-    const bool ok = checker.Probe(blocks.data(), kRelativePrecision, &results);
+    const bool ok = checker.Probe(blocks.data(), kRelativePrecision, &results) || Negligible(results);
     ++t.probed;
     t.passed += ok;
     EXPECT_TRUE(ok) << "point " << k << " at (" << p.x << ", " << p.y << "):\n" << results.error_log;
@@ -113,7 +130,16 @@ double SubPixel(std::mt19937& rng, int lo, int hi) {
 
 // Pixel and disparity for category k % 4: textured, near-flat / flat, high contrast,
 // border (pixel at the edge, samples leaving the image).
-void PickPixel(int k, std::mt19937& rng, int* x, int* y, double* d) {
+struct Pick {
+  int x, y;
+  double d;
+};
+
+Pick PickPixel(int k, std::mt19937& rng) {
+  Pick p;
+  int* x = &p.x;
+  int* y = &p.y;
+  double* d = &p.d;
   std::uniform_int_distribution<int> row(3, kHeight - 4), edge_row(0, 2);
   switch (k % 4) {
     case 0: *x = std::uniform_int_distribution<int>(12, kBand - 1)(rng); *y = row(rng); *d = SubPixel(rng, 0, 8); break;
@@ -126,6 +152,7 @@ void PickPixel(int k, std::mt19937& rng, int* x, int* y, double* d) {
       *d = left_edge ? SubPixel(rng, 1, 6) : SubPixel(rng, -6, -1);  // samples beyond the edge
     }
   }
+  return p;
 }
 
 class CostFunctionGradients : public ::testing::Test {
@@ -157,9 +184,7 @@ TEST_F(CostFunctionGradients, ZnccPatchCostAtEveryPatchSize) {
     SCOPED_TRACE("patch size " + std::to_string(n));
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           return Point{std::unique_ptr<ceres::CostFunction>(
                            ZnccPatchCost::Create(left_grey_, right_grey_, x, y, n)),
                        {d}, x, y};
@@ -168,12 +193,38 @@ TEST_F(CostFunctionGradients, ZnccPatchCostAtEveryPatchSize) {
   }
 }
 
+// The right view: the right patch at (x, y) against the left image at x + i + d_r.
+TEST_F(CostFunctionGradients, ZnccPatchCostRightViewAtEveryPatchSize) {
+  for (int n : {5, 7, 9, 11}) {
+    SCOPED_TRACE("patch size " + std::to_string(n));
+    ExpectAllPassAndOffCaught(CheckAll(
+        [&](int k, std::mt19937& rng) {
+          auto [x, y, d] = PickPixel(k, rng);
+          d = -d;  // the right view samples x + d_r: mirror the border case's sign
+          return Point{std::unique_ptr<ceres::CostFunction>(
+                           ZnccPatchCost::Create(View::kRight, *right_grey_, left_grey_, x, y, n)),
+                       {d}, x, y};
+        },
+        200 + n));
+  }
+}
+
+TEST_F(CostFunctionGradients, ConfidenceCost) {
+  ExpectAllPassAndOffCaught(CheckAll(
+      [&](int, std::mt19937& rng) {
+        std::uniform_real_distribution<double> u(0.0, 1.0);
+        const double target = u(rng);
+        double p = u(rng);
+        if (std::abs(p - (1.0 - target)) < 1e-3) p += 0.01;  // |.| has its kink there
+        return Point{std::unique_ptr<ceres::CostFunction>(ConfidenceCost::Create(target)), {p}, 0, 0};
+      },
+      11));
+}
+
 TEST_F(CostFunctionGradients, PhotometricL1Cost) {
   ExpectAllPassAndOffCaught(CheckAll(
       [&](int k, std::mt19937& rng) {
-        int x, y;
-        double d;
-        PickPixel(k, rng, &x, &y, &d);
+        auto [x, y, d] = PickPixel(k, rng);
         return Point{std::unique_ptr<ceres::CostFunction>(
                          PhotometricL1Cost::Create(*left_rgb_, right_rgb_, x, y)),
                      {d}, x, y};
@@ -185,9 +236,7 @@ TEST_F(CostFunctionGradients, ViewReconstructionCostBothViews) {
   for (View view : {View::kLeft, View::kRight}) {
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           // The right view samples x + d_r: mirror the border case's sign.
           if (view == View::kRight) d = -d;
           const auto& target = view == View::kLeft ? left_rgb_ : right_rgb_;
@@ -204,9 +253,7 @@ TEST_F(CostFunctionGradients, EdgeAwareSmoothnessCostBothAxes) {
   for (Axis axis : {Axis::kX, Axis::kY}) {
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           if (axis == Axis::kX) x = std::min(x, kWidth - 2);
           if (axis == Axis::kY) y = std::min(y, kHeight - 2);
           std::uniform_real_distribution<double> step(-3.0, 3.0);
@@ -224,9 +271,7 @@ TEST_F(CostFunctionGradients, LrConsistencyCostBothViews) {
   for (double direction : {-1.0, 1.0}) {
     ExpectAllPassAndOffCaught(CheckAll(
         [&](int k, std::mt19937& rng) {
-          int x, y;
-          double d;
-          PickPixel(k, rng, &x, &y, &d);
+          auto [x, y, d] = PickPixel(k, rng);
           if (direction > 0) d = -d;
           std::uniform_real_distribution<double> other(0.0, 10.0);
           double o0 = other(rng), o1 = other(rng);
@@ -243,9 +288,7 @@ TEST_F(CostFunctionGradients, LrConsistencyCostBothViews) {
 TEST_F(CostFunctionGradients, SqrtResidualOfEachFunctorKind) {
   ExpectAllPassAndOffCaught(CheckAll(
       [&](int k, std::mt19937& rng) {
-        int x, y;
-        double d;
-        PickPixel(k, rng, &x, &y, &d);
+        auto [x, y, d] = PickPixel(k, rng);
         using Wrapped = SqrtResidual<ZnccPatchCost>;
         return Point{std::unique_ptr<ceres::CostFunction>(new ceres::AutoDiffCostFunction<Wrapped, 1, 1>(
                          new Wrapped(ZnccPatchCost(left_grey_, right_grey_, x, y, 7), 0.5, 1e-6))),
@@ -254,9 +297,7 @@ TEST_F(CostFunctionGradients, SqrtResidualOfEachFunctorKind) {
       9));
   ExpectAllPassAndOffCaught(CheckAll(
       [&](int k, std::mt19937& rng) {
-        int x, y;
-        double d;
-        PickPixel(k, rng, &x, &y, &d);
+        auto [x, y, d] = PickPixel(k, rng);
         using Wrapped = SqrtResidual<LrConsistencyCost>;
         const LrConsistencyCost lr(x, kWidth, LrConsistencyCost::TapFor(x, kWidth, d, -1.0), -1.0);
         return Point{std::unique_ptr<ceres::CostFunction>(new ceres::AutoDiffCostFunction<Wrapped, 1, 1, 1, 1>(

@@ -1,0 +1,212 @@
+#include "src/losses/stereo_loss.h"
+
+#include <cmath>
+#include <cstddef>
+#include <sstream>
+#include <stdexcept>
+
+namespace zdepth {
+
+namespace {
+
+constexpr double kViewsAndScales = 2.0 * kPyramidLevels;  // the means of the multi-scale total
+
+// A non-finite disparity (a diverged network) would reach the sampler's integer taps;
+// report where instead.
+template <typename T>
+void CheckFinite(const T* disparity, int scale, int width, int height) {
+  const std::size_t plane = static_cast<std::size_t>(width) * height;
+  for (std::size_t k = 0; k < 2 * plane; ++k) {
+    if (!std::isfinite(static_cast<double>(disparity[k]))) {
+      std::ostringstream message;
+      message << "StereoLoss: non-finite disparity " << static_cast<double>(disparity[k]) << " at scale "
+              << scale << ", " << (k < plane ? "left" : "right") << " view, pixel ("
+              << (k % plane) % width << ", " << (k % plane) / width << ")";
+      throw std::invalid_argument(message.str());
+    }
+  }
+}
+
+double Sign(const StereoLossOptions& options, LossTerm term) {
+  return options.flipped_backward == term ? -1.0 : 1.0;
+}
+
+}  // namespace
+
+std::string LossTermName(LossTerm term) {
+  switch (term) {
+    case LossTerm::kPatchMatching: return "pm";
+    case LossTerm::kViewReconstruction: return "vr";
+    case LossTerm::kSmoothness: return "ds";
+    case LossTerm::kConsistency: return "dc";
+    case LossTerm::kNone: break;
+  }
+  return "none";
+}
+
+bool ParseLossTerm(const std::string& name, LossTerm* term) {
+  for (LossTerm t : {LossTerm::kNone, LossTerm::kPatchMatching, LossTerm::kViewReconstruction,
+                     LossTerm::kSmoothness, LossTerm::kConsistency}) {
+    if (LossTermName(t) == name) {
+      *term = t;
+      return true;
+    }
+  }
+  return false;
+}
+
+std::string ValidateStereoLossOptions(const StereoLossOptions& options) {
+  const std::pair<const char*, double> weights[] = {{"w_p (patch matching)", options.weight_pm},
+                                                    {"w_v (view reconstruction)", options.weight_vr},
+                                                    {"w_d (smoothness)", options.weight_ds},
+                                                    {"w_c (consistency)", options.weight_dc}};
+  std::ostringstream message;
+  for (const auto& [name, w] : weights) {
+    if (!std::isfinite(w) || w < 0.0) {
+      message << "loss weight " << name << " must be finite and >= 0, got " << w;
+      return message.str();
+    }
+  }
+  for (int s = 0; s < kPyramidLevels; ++s) {
+    const int n = options.patch_sizes[s];
+    if (n < 1 || n % 2 == 0 || n > kMaxPatchSize) {
+      message << "patch size of scale " << s << " must be odd in 1.." << kMaxPatchSize << ", got " << n;
+      return message.str();
+    }
+  }
+  if (!std::isfinite(options.zncc_epsilon) || options.zncc_epsilon <= 0.0) {
+    message << "ZNCC epsilon must be finite and > 0, got " << options.zncc_epsilon;
+    return message.str();
+  }
+  return "";
+}
+
+namespace {
+
+// The per-row scratch of one thread: the local derivatives of L_PM and L_VR and the
+// L_DC cache entries of the row being finished (sized to the widest row, reused).
+struct RowScratch {
+  std::vector<double> pm, vr;
+  std::vector<LrConsistencyCache::Pixel> dc;
+  void Reserve(int width) {
+    if (static_cast<int>(pm.size()) >= width) return;
+    pm.resize(width);
+    vr.resize(width);
+    dc.resize(width);
+  }
+};
+
+// Row y of scale s, both views, every term: the row sums into sums[term * 2 + view] and,
+// if grad is non-null, the row's gradient. factor[t]: d L_total / d (mean of term t of
+// one view at this scale) times pixels_per_unit / (H W), the chain rule of each layer.
+template <typename T>
+void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T* grad,
+               const StereoLossOptions& options, const std::array<double, 4>& factor,
+               double pixels_per_unit, T* lpm_left_full, RowScratch* scratch, double* sums) {
+  const int width = pyramid.width(s);
+  const std::size_t plane = pyramid.left[s].plane_size(), row = static_cast<std::size_t>(y) * width;
+  const bool backward = grad != nullptr;
+  for (int v = 0; v < 2; ++v) {
+    const View view = v == 0 ? View::kLeft : View::kRight;
+    const View other = v == 0 ? View::kRight : View::kLeft;
+    const T* d = disparity + v * plane;
+    const T* d_other = disparity + (1 - v) * plane;
+    T* lpm_row = (s == 0 && view == View::kLeft && lpm_left_full != nullptr) ? lpm_left_full + row : nullptr;
+    sums[0 * 2 + v] = PatchMatchingRow(pyramid.grey(view, s), pyramid.grey(other, s), view, options.patch_sizes[s],
+                                       options.zncc_epsilon, d, pixels_per_unit, y, lpm_row,
+                                       backward ? scratch->pm.data() : nullptr);
+    sums[1 * 2 + v] = ViewReconstructionRow(pyramid.colour(view, s), pyramid.colour(other, s), view, d,
+                                            pixels_per_unit, y, static_cast<T*>(nullptr),
+                                            backward ? scratch->vr.data() : nullptr);
+    sums[2 * 2 + v] = DisparitySmoothnessRow(pyramid.edges(view, s), d, pixels_per_unit, y, static_cast<T*>(nullptr));
+    sums[3 * 2 + v] = LrConsistencyRow(view, width, d, d_other, pixels_per_unit, y, static_cast<T*>(nullptr),
+                                       backward ? scratch->dc.data() : nullptr);
+    if (!backward) continue;
+    T* g = grad + v * plane;
+    T* g_row = g + row;
+    for (int x = 0; x < width; ++x) {
+      g_row[x] += static_cast<T>(factor[0] * scratch->pm[x] + factor[1] * scratch->vr[x]);
+    }
+    DisparitySmoothnessBackwardRow(pyramid.edges(view, s), d, pixels_per_unit, y, factor[2], g);
+    LrConsistencyBackwardRow(scratch->dc.data(), width, y, factor[3], g, grad + (1 - v) * plane);
+  }
+}
+
+}  // namespace
+
+template <typename T>
+LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
+                                    const std::array<const T*, kPyramidLevels>& disparity,
+                                    const std::array<T*, kPyramidLevels>& grad, double scale,
+                                    const StereoLossOptions& options, T* lpm_left_full,
+                                    StereoLossWorkspace* workspace) {
+  const std::string invalid = ValidateStereoLossOptions(options);
+  if (!invalid.empty()) throw std::invalid_argument("StereoLoss: " + invalid);
+  thread_local StereoLossWorkspace own_workspace;
+  StereoLossWorkspace& ws = workspace != nullptr ? *workspace : own_workspace;
+
+  // Rows of all scales in one index: row_start[s] .. row_start[s + 1].
+  std::array<int, kPyramidLevels + 1> row_start{};
+  std::array<std::array<double, 4>, kPyramidLevels> factor{};
+  const double weights[4] = {options.weight_pm * Sign(options, LossTerm::kPatchMatching),
+                             options.weight_vr * Sign(options, LossTerm::kViewReconstruction),
+                             options.weight_ds * Sign(options, LossTerm::kSmoothness),
+                             options.weight_dc * Sign(options, LossTerm::kConsistency)};
+  if (pyramid.levels() != kPyramidLevels) throw std::invalid_argument("StereoLoss: the pyramid needs 4 levels");
+  for (int s = 0; s < kPyramidLevels; ++s) {
+    const int width = pyramid.width(s), height = pyramid.height(s);
+    if (width < 2 || pyramid.right[s].width != width || pyramid.right[s].height != height) {
+      throw std::invalid_argument("StereoLoss: pyramid scale " + std::to_string(s) + " is malformed");
+    }
+    CheckFinite(disparity[s], s, width, height);
+    row_start[s + 1] = row_start[s] + height;
+    const double per_mean = scale / kViewsAndScales * width / (static_cast<double>(width) * height);
+    for (int t = 0; t < 4; ++t) factor[s][t] = weights[t] * per_mean;
+  }
+  const int rows = row_start[kPyramidLevels];
+  ws.row_sums.resize(rows);
+
+#pragma omp parallel
+  {
+    thread_local RowScratch scratch;
+    scratch.Reserve(pyramid.width(0));
+#pragma omp for schedule(dynamic, 2)
+    for (int r = 0; r < rows; ++r) {
+      int s = 0;
+      while (r >= row_start[s + 1]) ++s;
+      FinishRow(pyramid, s, r - row_start[s], disparity[s], grad[s], options, factor[s],
+                static_cast<double>(pyramid.width(s)), lpm_left_full, &scratch, ws.row_sums[r].data());
+    }
+  }
+
+  LossTerms terms;
+  for (int s = 0; s < kPyramidLevels; ++s) {
+    std::array<double, 8> sum{};
+    for (int r = row_start[s]; r < row_start[s + 1]; ++r)
+      for (int i = 0; i < 8; ++i) sum[i] += ws.row_sums[r][i];
+    const double pixels = static_cast<double>(pyramid.left[s].plane_size());
+    ScaleLossTerms& out = terms.per_scale[s];  // mean over pixels, then over the two views
+    out.pm = 0.5 * (sum[0] + sum[1]) / pixels;
+    out.vr = 0.5 * (sum[2] + sum[3]) / pixels;
+    out.ds = 0.5 * (sum[4] + sum[5]) / pixels;
+    out.dc = 0.5 * (sum[6] + sum[7]) / pixels;
+    terms.pm += out.pm / kPyramidLevels;
+    terms.vr += out.vr / kPyramidLevels;
+    terms.ds += out.ds / kPyramidLevels;
+    terms.dc += out.dc / kPyramidLevels;
+  }
+  terms.total = options.weight_pm * terms.pm + options.weight_vr * terms.vr +
+                options.weight_ds * terms.ds + options.weight_dc * terms.dc;
+  return terms;
+}
+
+template LossTerms StereoLossForwardBackward<float>(const StereoPyramid&,
+                                                    const std::array<const float*, kPyramidLevels>&,
+                                                    const std::array<float*, kPyramidLevels>&, double,
+                                                    const StereoLossOptions&, float*, StereoLossWorkspace*);
+template LossTerms StereoLossForwardBackward<double>(const StereoPyramid&,
+                                                     const std::array<const double*, kPyramidLevels>&,
+                                                     const std::array<double*, kPyramidLevels>&, double,
+                                                     const StereoLossOptions&, double*, StereoLossWorkspace*);
+
+}  // namespace zdepth
