@@ -3,7 +3,9 @@
 // benchmarks/compare_pytorch.sh can put the two side by side.
 //
 //   trainer_benchmark --mode fwd   --height 256 --width 512 --batch 1
-//   trainer_benchmark --mode train --height 256 --width 512 --batch 4
+//   trainer_benchmark --mode train --height 256 --width 512 --batch 4   (DepthNet, mean-disparity loss)
+//   trainer_benchmark --mode step  --height 256 --width 512 --batch 4   (the full training step:
+//                     DepthNet + ConfidenceNet + all losses + Adam, src/trainer/trainer.h)
 //   ... --profile    also prints the per-layer table (wall time per conv, forward/backward)
 
 #include <gflags/gflags.h>
@@ -18,8 +20,11 @@
 #include <vector>
 
 #include "src/nn/depth_net.h"
+#include "src/trainer/trainer.h"
 
-DEFINE_string(mode, "fwd", "fwd: DepthNet forward; train: DepthNet forward + backward");
+DEFINE_string(mode, "fwd",
+              "fwd: DepthNet forward; train: DepthNet forward + backward of the mean disparity; "
+              "step: full training step (both networks, all losses, Adam)");
 DEFINE_int32(height, 256, "input height (multiple of 128)");
 DEFINE_int32(width, 512, "input width (multiple of 128)");
 DEFINE_int32(batch, 1, "images per step");
@@ -58,17 +63,95 @@ void PrintProfile(const LayerProfiler& profiler, int steps) {
   }
 }
 
+struct Timing {
+  std::vector<double> times;
+  double median = 0.0, min = 0.0;
+  double faults_per_step = 0.0;  // minor page faults: 0 once every buffer is reused
+};
+
+template <typename F>
+Timing TimeSteps(F&& step, LayerProfiler* a, LayerProfiler* b) {
+  for (int i = 0; i < FLAGS_warm; ++i) step();
+  for (LayerProfiler* p : {a, b})
+    if (p != nullptr) {
+      p->Enable(FLAGS_profile);
+      p->UseCpuClock(FLAGS_cpu_clock);
+    }
+  Timing t;
+  rusage before{};
+  getrusage(RUSAGE_SELF, &before);
+  for (int i = 0; i < FLAGS_reps; ++i) {
+    const double t0 = omp_get_wtime();
+    step();
+    t.times.push_back(omp_get_wtime() - t0);
+  }
+  rusage after{};
+  getrusage(RUSAGE_SELF, &after);
+  t.faults_per_step = static_cast<double>(after.ru_minflt - before.ru_minflt) / FLAGS_reps;
+  std::vector<double> sorted = t.times;
+  std::sort(sorted.begin(), sorted.end());
+  t.median = sorted[sorted.size() / 2];
+  t.min = sorted.front();
+  return t;
+}
+
+void PrintJson(const Timing& t, double macs_per_image, double flop) {
+  std::printf("{\"mode\": \"%s\", \"W\": %d, \"H\": %d, \"batch\": %d, \"threads\": %d, \"macs_per_image_G\": %.6f, "
+              "\"median_s\": %.4f, \"min_s\": %.4f, \"times\": [",
+              FLAGS_mode.c_str(), FLAGS_width, FLAGS_height, FLAGS_batch, omp_get_max_threads(), macs_per_image / 1e9,
+              t.median, t.min);
+  for (std::size_t i = 0; i < t.times.size(); ++i) std::printf("%s%.4f", i ? ", " : "", t.times[i]);
+  std::printf("], \"imgs_per_s\": %.3f, \"GFLOPs_per_s\": %.1f, \"peak_rss_MB\": %.1f, \"page_faults_per_step\": %.0f}\n",
+              FLAGS_batch / t.median, flop / t.median / 1e9, PeakRssMb(), t.faults_per_step);
+}
+
+std::vector<float> RandomValues(std::size_t n, std::uint64_t seed) {
+  std::mt19937 rng(static_cast<unsigned>(seed));
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  std::vector<float> v(n);
+  for (float& x : v) x = u(rng);
+  return v;
+}
+
 int Run() {
-  if (FLAGS_mode != "fwd" && FLAGS_mode != "train") LOG(FATAL) << "--mode must be fwd or train, got " << FLAGS_mode;
+  if (FLAGS_mode != "fwd" && FLAGS_mode != "train" && FLAGS_mode != "step")
+    LOG(FATAL) << "--mode must be fwd, train or step, got " << FLAGS_mode;
   if (FLAGS_reps < 1 || FLAGS_warm < 0 || FLAGS_batch < 1) LOG(FATAL) << "--reps >= 1, --warm >= 0, --batch >= 1";
   if (FLAGS_threads > 0) omp_set_num_threads(FLAGS_threads);
+  const int n = FLAGS_batch, h = FLAGS_height, w = FLAGS_width;
+  if (FLAGS_mode == "step") {
+    // Random views like the peer's torch.rand pair: the same arithmetic as real images.
+    std::vector<Image> lefts(n), rights(n);
+    for (int b = 0; b < n; ++b) {
+      lefts[b] = Image(w, h, 3);
+      rights[b] = Image(w, h, 3);
+      lefts[b].data = RandomValues(lefts[b].data.size(), FLAGS_seed + 2 * b);
+      rights[b].data = RandomValues(rights[b].data.size(), FLAGS_seed + 2 * b + 1);
+    }
+    std::vector<const Image*> lp, rp;
+    for (int b = 0; b < n; ++b) {
+      lp.push_back(&lefts[b]);
+      rp.push_back(&rights[b]);
+    }
+    StereoBatch batch;
+    batch.Set(lp, rp);
+    TrainerOptions options;
+    options.seed = FLAGS_seed;
+    options.total_steps = FLAGS_warm + FLAGS_reps;
+    Trainer trainer(options);
+    const Timing t = TimeSteps([&] { trainer.Step(batch); }, &trainer.depth_net().profiler(),
+                               &trainer.confidence_net().profiler());
+    const double macs = trainer.depth_net().MacsPerImage(h, w) + trainer.confidence_net().MacsPerImage(h, w);
+    PrintJson(t, macs, 6.0 * macs * n);
+    if (FLAGS_profile) {
+      PrintProfile(trainer.depth_net().profiler(), FLAGS_reps);
+      PrintProfile(trainer.confidence_net().profiler(), FLAGS_reps);
+    }
+    return 0;
+  }
   DepthNet<float> net;
   net.parameters().InitGlorot(FLAGS_seed);
-  const int n = FLAGS_batch, h = FLAGS_height, w = FLAGS_width;
-  std::vector<float> input(static_cast<std::size_t>(n) * 3 * h * w);
-  std::mt19937 rng(static_cast<unsigned>(FLAGS_seed));
-  std::uniform_real_distribution<float> u(0.0f, 1.0f);
-  for (float& v : input) v = u(rng);
+  const std::vector<float> input = RandomValues(static_cast<std::size_t>(n) * 3 * h * w, FLAGS_seed);
   const bool train = FLAGS_mode == "train";
   auto step = [&] {
     net.Forward(input.data(), n, h, w);
@@ -81,26 +164,9 @@ int Run() {
     }
     net.Backward();
   };
-  for (int i = 0; i < FLAGS_warm; ++i) step();
-  std::vector<double> times;
-  net.profiler().Enable(FLAGS_profile);
-  net.profiler().UseCpuClock(FLAGS_cpu_clock);
-  for (int i = 0; i < FLAGS_reps; ++i) {
-    const double t0 = omp_get_wtime();
-    step();
-    times.push_back(omp_get_wtime() - t0);
-  }
-  std::vector<double> sorted = times;
-  std::sort(sorted.begin(), sorted.end());
-  const double median = sorted[sorted.size() / 2];
+  const Timing t = TimeSteps(step, &net.profiler(), nullptr);
   const double macs = net.MacsPerImage(h, w);
-  const double flop = (train ? 6.0 : 2.0) * macs * n;
-  std::printf("{\"mode\": \"%s\", \"W\": %d, \"H\": %d, \"batch\": %d, \"threads\": %d, \"macs_per_image_G\": %.6f, "
-              "\"median_s\": %.4f, \"min_s\": %.4f, \"times\": [",
-              FLAGS_mode.c_str(), w, h, n, omp_get_max_threads(), macs / 1e9, median, sorted.front());
-  for (std::size_t i = 0; i < times.size(); ++i) std::printf("%s%.4f", i ? ", " : "", times[i]);
-  std::printf("], \"imgs_per_s\": %.3f, \"GFLOPs_per_s\": %.1f, \"peak_rss_MB\": %.1f}\n", n / median,
-              flop / median / 1e9, PeakRssMb());
+  PrintJson(t, macs, (train ? 6.0 : 2.0) * macs * n);
   if (FLAGS_profile) PrintProfile(net.profiler(), FLAGS_reps);
   return 0;
 }

@@ -5,6 +5,12 @@
 // random data (src/gradcheck/loss_gradient_checks.h). A negative control runs the total
 // with one term's backward sign flipped, and must be reported as failing.
 //
+// Layers: every layer's dInput, dWeight and dBias (conv stride 1 and 2 with border padding,
+// upsample, concat, ELU, sigmoid, scale) and DepthNet end to end (tiny channels, a random
+// subset of its weights) against central finite differences, tolerance 1e-6
+// (src/nn/layer_gradcheck.h); their negative control is ELU's backward with the "+ 1" of
+// dy/dx = y + 1 dropped, which must fail too.
+//
 // Prints one row per check (name, entries compared, max abs err, max rel err, tolerance,
 // verdict); exits 1 if any check fails or the negative control is not caught.
 //
@@ -22,6 +28,7 @@
 
 #include "src/common/gradient_comparison.h"
 #include "src/gradcheck/loss_gradient_checks.h"
+#include "src/nn/layer_gradcheck.h"
 
 DEFINE_string(output, "results/gradcheck/summary.json", "JSON summary to write");
 DEFINE_uint32(seed, 5, "seed of the random images, disparities and confidence maps");
@@ -29,11 +36,12 @@ DEFINE_double(tolerance, 1e-8, "maximum relative error of the loss-term checks")
 DEFINE_double(floor, 1e-13, "absolute floor of the relative error's denominator (loss terms)");
 DEFINE_string(negative_control, "dc",
               "term whose backward sign is flipped in the negative control: pm, vr, ds or dc");
+DEFINE_uint64(layer_seed, 7, "seed of the layer and DepthNet finite-difference checks");
 
 namespace zdepth {
 namespace {
 
-// A check: its JSON section ("terms"; the trainer's layer checks go to "layers"), its
+// A check: its JSON section ("terms" or "layers"; "rows" only lists it among the rows), its
 // key there, and the function that runs it.
 struct Check {
   std::string section;
@@ -41,7 +49,7 @@ struct Check {
   std::function<GradientCheckRow()> run;
 };
 
-std::vector<Check> RegisteredChecks(const LossCheckConfig& config) {
+std::vector<Check> RegisteredChecks(const LossCheckConfig& config, const nn::LayerCheckOptions& layers) {
   return {
       {"terms", "pm", [=] { return CheckPatchMatchingGradient(config); }},
       {"terms", "vr", [=] { return CheckViewReconstructionGradient(config); }},
@@ -49,6 +57,14 @@ std::vector<Check> RegisteredChecks(const LossCheckConfig& config) {
       {"terms", "dc", [=] { return CheckConsistencyGradient(config); }},
       {"terms", "conf", [=] { return CheckConfidenceGradient(config); }},
       {"terms", "total", [=] { return CheckTotalGradient(config); }},
+      {"layers", "conv_s1", [=] { return nn::CheckConvStride1(layers); }},
+      {"layers", "conv_s2", [=] { return nn::CheckConvStride2(layers); }},
+      {"layers", "upsample", [=] { return nn::CheckUpsample(layers); }},
+      {"layers", "concat", [=] { return nn::CheckConcat(layers); }},
+      {"layers", "elu", [=] { return nn::CheckElu(layers); }},
+      {"layers", "sigmoid", [=] { return nn::CheckSigmoid(layers); }},
+      {"rows", "scale", [=] { return nn::CheckScale(layers); }},
+      {"layers", "depthnet", [=] { return nn::CheckDepthNet(layers); }},
   };
 }
 
@@ -95,15 +111,18 @@ std::string Section(const std::vector<Result>& results, const std::string& secti
 }
 
 bool WriteSummary(const std::string& path, const std::vector<Result>& results,
-                  const GradientCheckRow& control, bool caught) {
+                  const GradientCheckRow& control, const GradientCheckRow& layer_control, bool caught) {
   std::string rows;
   for (const Result& r : results) rows += "    " + JsonRow(r.row, false) + ",\n";
-  rows += "    " + JsonRow(control, true) + "\n";
+  rows += "    " + JsonRow(control, true) + ",\n";
+  rows += "    " + JsonRow(layer_control, true) + "\n";
   const std::string json = "{\n  \"terms\": " + Section(results, "terms") +
                            ",\n  \"layers\": " + Section(results, "layers") +
                            ",\n  \"negative_control_caught\": " + (caught ? "true" : "false") +
                            ",\n  \"negative_control\": {\"flipped_term\": \"" + FLAGS_negative_control +
                            "\", \"max_rel_error\": " + JsonNumber(control.max_rel_error) + "}" +
+                           ",\n  \"layer_negative_control\": {\"check\": \"" + layer_control.name +
+                           "\", \"max_rel_error\": " + JsonNumber(layer_control.max_rel_error) + "}" +
                            ",\n  \"seed\": " + std::to_string(FLAGS_seed) + ",\n  \"rows\": [\n" + rows + "  ]\n}\n";
   const std::string tmp = path + ".tmp";
   {
@@ -129,25 +148,30 @@ int Run() {
   config.tolerance = FLAGS_tolerance;
   config.floor = FLAGS_floor;
 
+  nn::LayerCheckOptions layers;
+  layers.seed = FLAGS_layer_seed;
+
   PrintHeader();
   std::vector<Result> results;
   bool all_passed = true;
-  for (const Check& check : RegisteredChecks(config)) {
+  for (const Check& check : RegisteredChecks(config, layers)) {
     const GradientCheckRow row = check.run();
     PrintRow(row, row.passed() ? "pass" : "FAIL");
     all_passed &= row.passed();
     results.push_back({check, row});
   }
   const GradientCheckRow control = CheckTotalGradient(config, flipped);
-  const bool caught = !control.passed();
-  PrintRow(control, caught ? "caught (expected to fail)" : "NOT CAUGHT");
+  PrintRow(control, control.passed() ? "NOT CAUGHT" : "caught (expected to fail)");
+  const GradientCheckRow layer_control = nn::CheckWrongEluBackward(layers);
+  PrintRow(layer_control, layer_control.passed() ? "NOT CAUGHT" : "caught (expected to fail)");
+  const bool caught = !control.passed() && !layer_control.passed();
 
-  if (!WriteSummary(FLAGS_output, results, control, caught)) {
+  if (!WriteSummary(FLAGS_output, results, control, layer_control, caught)) {
     std::cerr << "gradcheck: cannot write '" << FLAGS_output << "'\n";
     return 1;
   }
   const bool ok = all_passed && caught;
-  std::printf("gradcheck: %s; wrote %s\n", ok ? "all checks passed, negative control caught" : "FAILED",
+  std::printf("gradcheck: %s; wrote %s\n", ok ? "all checks passed, negative controls caught" : "FAILED",
               FLAGS_output.c_str());
   return ok ? 0 : 1;
 }

@@ -1,0 +1,31 @@
+#include "src/trainer/stereo_batch.h"
+
+#include <cstring>
+#include <stdexcept>
+#include <string>
+
+namespace zdepth {
+
+void StereoBatch::Set(const std::vector<const Image*>& lefts, const std::vector<const Image*>& rights) {
+  if (lefts.empty() || lefts.size() != rights.size())
+    throw std::invalid_argument("StereoBatch: need as many right views as left views (>= 1), got " +
+                                std::to_string(lefts.size()) + " and " + std::to_string(rights.size()));
+  const Image& first = *lefts[0];
+  const int n = static_cast<int>(lefts.size());
+  for (int b = 0; b < n; ++b)
+    for (const Image* view : {lefts[b], rights[b]})
+      if (view->width != first.width || view->height != first.height || view->channels != first.channels)
+        throw std::invalid_argument("StereoBatch: item " + std::to_string(b) + " is " + std::to_string(view->width) +
+                                    "x" + std::to_string(view->height) + "x" + std::to_string(view->channels) +
+                                    ", item 0 is " + std::to_string(first.width) + "x" +
+                                    std::to_string(first.height) + "x" + std::to_string(first.channels));
+  left.Reshape({n, first.channels, first.height, first.width});
+  pyramids.resize(n);
+  for (int b = 0; b < n; ++b) {
+    // Image is planar (C, H, W), exactly one NCHW batch item.
+    std::memcpy(left.data() + b * left.shape.image(), lefts[b]->data.data(), left.shape.image() * sizeof(float));
+    BuildStereoPyramid(*lefts[b], *rights[b], &pyramids[b]);
+  }
+}
+
+}  // namespace zdepth

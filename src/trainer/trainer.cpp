@@ -1,0 +1,100 @@
+#include "src/trainer/trainer.h"
+
+#include <algorithm>
+#include <stdexcept>
+
+#include "src/losses/confidence_loss.h"
+#include "src/nn/checkpoint.h"
+
+namespace zdepth {
+
+namespace {
+nn::HalfwayDecaySchedule Schedule(const TrainerOptions& o) {
+  return nn::HalfwayDecaySchedule{o.learning_rate, o.total_steps, o.decay_factor};
+}
+}  // namespace
+
+Trainer::Trainer(const TrainerOptions& options)
+    : options_(options),
+      depth_(options.depth),
+      confidence_(options.confidence),
+      depth_adam_(depth_.parameter_count(), Schedule(options)),
+      confidence_adam_(confidence_.parameter_count(), Schedule(options)) {
+  const std::string bad = ValidateStereoLossOptions(options.loss);
+  if (!bad.empty()) throw std::invalid_argument("Trainer: " + bad);
+  Schedule(options)(1);  // validates the schedule's numbers
+  depth_.parameters().InitGlorot(options.seed);
+  confidence_.parameters().InitGlorot(options.seed + 1);
+}
+
+StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
+  const int n = batch.size(), h = batch.height(), w = batch.width();
+  if (n < 1 || static_cast<int>(batch.pyramids.size()) != n)
+    throw std::invalid_argument("Trainer: batch without items or pyramids");
+  depth_.Forward(batch.left.data(), n, h, w);
+  if (options_.train_confidence) confidence_.Forward(batch.left.data(), n, h, w);
+  lpm_.Reshape({n, 1, h, w});
+  for (int s = 0; s < nn::kDisparityScales; ++s) depth_.disparity_gradient(s).Zero();
+  StepReport report;
+  const double per_item = 1.0 / n;
+  for (int b = 0; b < n; ++b) {
+    std::array<const float*, kPyramidLevels> disparity;
+    std::array<float*, kPyramidLevels> grad;
+    for (int s = 0; s < nn::kDisparityScales; ++s) {
+      const std::size_t item = depth_.disparity(s).shape.image();
+      disparity[s] = depth_.disparity(s).data() + b * item;
+      grad[s] = with_gradients ? depth_.disparity_gradient(s).data() + b * item : nullptr;
+    }
+    const LossTerms t = StereoLossForwardBackward<float>(batch.pyramids[b], disparity, grad, per_item, options_.loss,
+                                                         lpm_.data() + b * lpm_.shape.image(), &loss_workspace_);
+    report.depth.pm += per_item * t.pm;
+    report.depth.vr += per_item * t.vr;
+    report.depth.ds += per_item * t.ds;
+    report.depth.dc += per_item * t.dc;
+    report.depth.total += per_item * t.total;
+    for (int s = 0; s < kPyramidLevels; ++s) {
+      report.depth.per_scale[s].pm += per_item * t.per_scale[s].pm;
+      report.depth.per_scale[s].vr += per_item * t.per_scale[s].vr;
+      report.depth.per_scale[s].ds += per_item * t.per_scale[s].ds;
+      report.depth.per_scale[s].dc += per_item * t.per_scale[s].dc;
+    }
+  }
+  if (options_.train_confidence) {
+    nn::Tensor<float>& g = confidence_.confidence_gradient();
+    g.Zero();
+    const std::size_t plane = lpm_.shape.image();
+    for (int b = 0; b < n; ++b)
+      report.confidence += per_item * ConfidenceLoss(lpm_.data() + b * plane, confidence_.confidence().data() + b * plane,
+                                                     plane, with_gradients ? g.data() + b * plane : nullptr, per_item);
+  }
+  return report;
+}
+
+StepReport Trainer::Step(const StereoBatch& batch) {
+  StepReport report = Losses(batch, true);
+  depth_.parameters().ZeroGradients();
+  depth_.Backward();
+  report.learning_rate = depth_adam_.Step(&depth_.parameters());
+  if (options_.train_confidence) {
+    confidence_.parameters().ZeroGradients();
+    confidence_.Backward();
+    confidence_adam_.Step(&confidence_.parameters());
+  }
+  return report;
+}
+
+StepReport Trainer::Evaluate(const StereoBatch& batch) { return Losses(batch, false); }
+
+void Trainer::Save(const std::string& path) {
+  nn::SaveCheckpoint(path, {{"depthnet", depth_.config().Describe(), &depth_.parameters(), &depth_adam_},
+                            {"confidencenet", confidence_.config().Describe(), &confidence_.parameters(),
+                             &confidence_adam_}});
+}
+
+void Trainer::Load(const std::string& path) {
+  nn::LoadCheckpoint(path, {{"depthnet", depth_.config().Describe(), &depth_.parameters(), &depth_adam_},
+                            {"confidencenet", confidence_.config().Describe(), &confidence_.parameters(),
+                             &confidence_adam_}});
+}
+
+}  // namespace zdepth

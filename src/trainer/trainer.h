@@ -1,0 +1,77 @@
+#ifndef ZDEPTH_SRC_TRAINER_TRAINER_H_
+#define ZDEPTH_SRC_TRAINER_TRAINER_H_
+
+// One training step of the paper's system (Section 3, Fig. "overview"):
+//   disparities = DepthNet(I_l)                      4 scales, left and right channels
+//   L_total     = StereoLossForwardBackward(...)     Eq. 2, mean over the batch
+//   P           = ConfidenceNet(I_l)
+//   L_conf      = mean |(1 - L_PM) - P|              Eq. 9, L_PM the full-scale left-view
+//                                                    patch cost: a copy, no gradient to DepthNet
+//   backward through both networks, one Adam update of each (Implementation Details:
+//   beta 0.9 / 0.999, learning rate 1e-4, decayed after half of the steps).
+// Everything in float with the trainer's fast kernels; the losses' per-item calls run their
+// rows in parallel, so a step is deterministic for a seed, whatever the thread count.
+
+#include <cstdint>
+#include <string>
+
+#include "src/losses/stereo_loss.h"
+#include "src/nn/adam.h"
+#include "src/nn/confidence_net.h"
+#include "src/nn/depth_net.h"
+#include "src/nn/learning_rate_schedule.h"
+#include "src/nn/tensor.h"
+#include "src/trainer/stereo_batch.h"
+
+namespace zdepth {
+
+struct TrainerOptions {
+  nn::DepthNetConfig depth = nn::DepthNetConfig::Paper();
+  nn::ConfidenceNetConfig confidence = nn::ConfidenceNetConfig::Paper();
+  StereoLossOptions loss;
+  double learning_rate = 1e-4;      // paper
+  std::int64_t total_steps = 1;     // the schedule decays after total_steps / 2
+  double decay_factor = 0.5;        // the paper gives none; an assumption (flag)
+  std::uint64_t seed = 1;           // Glorot initialisation of both networks
+  bool train_confidence = true;
+};
+
+struct StepReport {
+  LossTerms depth;             // mean over the batch items
+  double confidence = 0.0;     // L_conf, mean over the batch items
+  double learning_rate = 0.0;  // of this step's update
+};
+
+class Trainer {
+ public:
+  explicit Trainer(const TrainerOptions& options);
+
+  // Forward, losses, backward and one Adam update of each network. The batch's sides must
+  // be multiples of 128. Throws std::invalid_argument for bad inputs or options.
+  StepReport Step(const StereoBatch& batch);
+
+  // Losses of the current weights on a batch, no update.
+  StepReport Evaluate(const StereoBatch& batch);
+
+  nn::DepthNet<float>& depth_net() { return depth_; }
+  nn::ConfidenceNet<float>& confidence_net() { return confidence_; }
+  const TrainerOptions& options() const { return options_; }
+
+  // Both networks and both optimizers in one checkpoint (src/nn/checkpoint.h).
+  void Save(const std::string& path);
+  void Load(const std::string& path);
+
+ private:
+  StepReport Losses(const StereoBatch& batch, bool with_gradients);
+
+  TrainerOptions options_;
+  nn::DepthNet<float> depth_;
+  nn::ConfidenceNet<float> confidence_;
+  nn::Adam<float> depth_adam_, confidence_adam_;
+  nn::Tensor<float> lpm_;  // (N, 1, H, W): per-pixel L_PM of the left view, the confidence target
+  StereoLossWorkspace loss_workspace_;
+};
+
+}  // namespace zdepth
+
+#endif  // ZDEPTH_SRC_TRAINER_TRAINER_H_
