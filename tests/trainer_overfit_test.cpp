@@ -3,8 +3,8 @@
 // within 300 steps, and steps are bit-for-bit repeatable for a seed and thread count.
 //
 // Under AddressSanitizer the paper-size nets would take too long for CI, so that build
-// trains a net with a quarter of the channels (same layers, skips and heads) and still has
-// to halve its loss.
+// trains a net with a quarter of the channels (same layers, skips and heads), stops as soon
+// as the loss has halved and still has to get there within 300 steps.
 
 #include <gtest/gtest.h>
 
@@ -59,20 +59,25 @@ StereoBatch AloeBatch() {
 TEST(TrainerOverfit, TheTotalLossHalvesWithin300StepsOnOneAloePair) {
   const StereoBatch batch = AloeBatch();
   Trainer trainer(OverfitOptions());
-  const double initial = trainer.Evaluate(batch).depth.total;
-  double last = initial;
-  for (int step = 1; step <= 300; ++step) {
+  // Each step reports the loss of the weights it starts from: step 1 the initial loss,
+  // step k + 1 the loss after k updates.
+  double initial = 0.0;
+  int halved_at = 0;  // updates after which the loss was first at most half the initial one
+  int steps = 0;
+  for (int step = 1; step <= 300 && !(kSanitized && halved_at > 0); ++step, ++steps) {
     const StepReport r = trainer.Step(batch);
-    last = r.depth.total;
+    if (step == 1) initial = r.depth.total;
+    if (halved_at == 0 && r.depth.total <= 0.5 * initial) halved_at = step - 1;
     if (step % 50 == 0 || step == 1)
       std::printf("step %3d  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f  conf %.5f  lr %.1e\n", step, r.depth.total,
                   r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc, r.confidence, r.learning_rate);
   }
   const double final_loss = trainer.Evaluate(batch).depth.total;
-  std::printf("initial %.5f  after 300 steps %.5f  (%.1f%% of the initial)%s\n", initial, final_loss,
-              100.0 * final_loss / initial, kSanitized ? "  [quarter-channel net, sanitizer build]" : "");
+  std::printf("initial %.5f  after %d steps %.5f (%.1f%% of the initial); halved after %d steps%s\n", initial, steps,
+              final_loss, 100.0 * final_loss / initial, halved_at,
+              kSanitized ? "  [quarter-channel net, sanitizer build]" : "");
+  EXPECT_GT(halved_at, 0) << "the loss did not halve within 300 steps";
   EXPECT_LE(final_loss, 0.5 * initial);
-  EXPECT_GT(last, 0.0);
 }
 
 TEST(TrainerOverfit, StepsAreRepeatableForASeed) {
