@@ -109,13 +109,16 @@ TapGrid ForwardTaps(const Conv2dShape& s) {
   return taps;
 }
 
-RowSource ImageRows(const float* data, int channels, int height, int width) {
+// An NCHW tensor of `images` images as kernel rows.
+RowSource ImageRows(const float* data, int channels, int height, int width, int images = 1) {
   RowSource src;
   src.data = data;
   src.channel_stride = static_cast<std::ptrdiff_t>(height) * width;
   src.row_stride = width;
   src.channels = channels;
   src.rows = height;
+  src.image_stride = src.channel_stride * channels;
+  src.images = images;
   return src;
 }
 
@@ -127,20 +130,20 @@ RowTarget ImageTarget(float* data, int channels, int height, int width) {
   t.channels = channels;
   t.rows = height;
   t.cols = width;
+  t.image_stride = t.channel_stride * channels;
   return t;
 }
 
-// The rows the forward taps read for image n: the tensor itself (stride 1) or its columns
-// split into even and odd planes in ws->staging (stride 2).
-RowSource InputRows(const Conv2dShape& s, const float* in, int n, ConvWorkspace* ws) {
+// The rows the forward taps read: the input itself (stride 1) or its columns split into
+// even and odd planes in ws->staging (stride 2), all images.
+RowSource InputRows(const Conv2dShape& s, const float* in, ConvWorkspace* ws) {
   const int Ci = s.in_channels, H = s.in_height, W = s.in_width;
-  const float* image = in + static_cast<std::size_t>(n) * Ci * H * W;
   if (s.stride == 2) {
-    ws->staging.Resize(static_cast<std::size_t>(Ci) * H * W);
-    DeinterleaveColumns(image, Ci, H, W, ws->staging.data());
-    image = ws->staging.data();
+    ws->staging.Resize(s.in_count());
+    DeinterleaveColumns(in, s.batch * Ci, H, W, ws->staging.data());
+    in = ws->staging.data();
   }
-  return ImageRows(image, Ci, H, W);
+  return ImageRows(in, Ci, H, W, s.batch);
 }
 
 // A matrix (channels x cols) seen as one row per channel, with a single centred tap.
@@ -320,10 +323,8 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   if (UseDirectRows(s)) {
     const kernels::TileShape tile = kernels::ChooseTile(Co, Wo);
     const TapGrid taps = ForwardTaps(s);
-    for (int n = 0; n < s.batch; ++n)
-      kernels::RowConvolution(InputRows(s, in, n, ws), taps, kernels::AOperand::Strided(weight, Ci * T, 1), tile, bias,
-                              s.activation, scale, false,
-                              ImageTarget(out + static_cast<std::size_t>(n) * Co * Ho * Wo, Co, Ho, Wo));
+    kernels::RowConvolution(InputRows(s, in, ws), taps, kernels::AOperand::Strided(weight, Ci * T, 1), tile, bias,
+                            s.activation, scale, false, ImageTarget(out, Co, Ho, Wo));
     return;
   }
   const int K = Ci * T;
@@ -345,11 +346,8 @@ bool UseDirectWeightRows(const Conv2dShape& s) {
 }
 
 void WeightGradientDirect(const Conv2dShape& s, const float* in, const float* g, float* dweight, ConvWorkspace* ws) {
-  const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
-  const TapGrid taps = ForwardTaps(s);
-  for (int n = 0; n < s.batch; ++n)
-    kernels::RowWeightGradient(InputRows(s, in, n, ws), taps, g + n * s.out_channels * out_plane, s.out_channels,
-                               s.out_height(), s.out_width(), dweight);
+  kernels::RowWeightGradient(InputRows(s, in, ws), ForwardTaps(s), g, s.out_channels, s.out_height(), s.out_width(),
+                             dweight);
 }
 
 // dW (Co x K) += g (Co x P) columns_t (P x K), all images' pixels in one reduction.
@@ -373,7 +371,6 @@ void InputGradientStride1(const Conv2dShape& s, const float* weight, const float
                           ConvWorkspace* ws) {
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel, k = s.kernel, p = s.pad();
   const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
-  const std::size_t out_plane = static_cast<std::size_t>(Ho) * Wo;
   TapGrid back;
   back.ty = back.tx = k;
   for (int t = 0; t < k; ++t) {
@@ -386,18 +383,14 @@ void InputGradientStride1(const Conv2dShape& s, const float* weight, const float
   kernels::PackA(Ci, Co, T, tile.mr,
                  [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(c) * Ci + m) * T + t]; },
                  ws->packed.data());
-  for (int n = 0; n < s.batch; ++n)
-    kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), back,
-                            kernels::AOperand::Packed(ws->packed.data()), tile, nullptr,
-                            Activation::kIdentity, 1.0f, accumulate,
-                            ImageTarget(din + static_cast<std::size_t>(n) * Ci * H * W, Ci, H, W));
+  kernels::RowConvolution(ImageRows(g, Co, Ho, Wo, s.batch), back, kernels::AOperand::Packed(ws->packed.data()), tile,
+                          nullptr, Activation::kIdentity, 1.0f, accumulate, ImageTarget(din, Ci, H, W));
 }
 
 void InputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
                           ConvWorkspace* ws) {
   const int Ci = s.in_channels, Co = s.out_channels, k = s.kernel;
   const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
-  const std::size_t out_plane = static_cast<std::size_t>(Ho) * Wo;
   Phase phases[4];
   kernels::TileShape tiles[4];
   std::size_t offsets[5] = {0};
@@ -417,35 +410,32 @@ void InputGradientStride2(const Conv2dShape& s, const float* weight, const float
                    },
                    ws->packed.data() + offsets[r]);
   }
-  ws->gradient.Resize(static_cast<std::size_t>(Ci) * phases[0].rows * phases[0].cols);
-  for (int n = 0; n < s.batch; ++n) {
-    float* dimage = din + static_cast<std::size_t>(n) * Ci * H * W;
-    for (int r = 0; r < 4; ++r) {
-      const Phase& ph = phases[r];
-      const int ry = r / 2, rx = r % 2;
-      if (ph.rows == 0 || ph.cols == 0) continue;
-      float* buffer = ws->gradient.data();
-      const std::size_t phase_plane = static_cast<std::size_t>(ph.rows) * ph.cols;
-      if (ph.taps.taps() == 0) {
-        std::fill(buffer, buffer + Ci * phase_plane, 0.0f);
-      } else {
-        kernels::RowConvolution(ImageRows(g + n * Co * out_plane, Co, Ho, Wo), ph.taps,
-                                kernels::AOperand::Packed(ws->packed.data() + offsets[r]), tiles[r], nullptr,
-                                Activation::kIdentity, 1.0f, false,
-                                ImageTarget(buffer, Ci, ph.rows, ph.cols));
-      }
-#pragma omp parallel for schedule(static)
-      for (int i = 0; i < Ci; ++i)
-        for (int a = 0; a < ph.rows; ++a) {
-          const float* src = buffer + i * phase_plane + static_cast<std::size_t>(a) * ph.cols;
-          float* dst = dimage + (static_cast<std::size_t>(i) * H + 2 * a + ry) * W + rx;
-          if (accumulate) {
-            for (int b = 0; b < ph.cols; ++b) dst[2 * b] += src[b];
-          } else {
-            for (int b = 0; b < ph.cols; ++b) dst[2 * b] = src[b];
-          }
-        }
+  ws->gradient.Resize(static_cast<std::size_t>(s.batch) * Ci * phases[0].rows * phases[0].cols);
+  float* buffer = ws->gradient.data();
+  for (int r = 0; r < 4; ++r) {
+    const Phase& ph = phases[r];
+    const int ry = r / 2, rx = r % 2;
+    if (ph.rows == 0 || ph.cols == 0) continue;
+    const std::size_t phase_plane = static_cast<std::size_t>(ph.rows) * ph.cols;
+    if (ph.taps.taps() == 0) {
+      std::fill(buffer, buffer + s.batch * Ci * phase_plane, 0.0f);
+    } else {
+      kernels::RowConvolution(ImageRows(g, Co, Ho, Wo, s.batch), ph.taps,
+                              kernels::AOperand::Packed(ws->packed.data() + offsets[r]), tiles[r], nullptr,
+                              Activation::kIdentity, 1.0f, false, ImageTarget(buffer, Ci, ph.rows, ph.cols));
     }
+    const int planes = s.batch * Ci;
+#pragma omp parallel for schedule(static)
+    for (int plane = 0; plane < planes; ++plane)
+      for (int a = 0; a < ph.rows; ++a) {
+        const float* src = buffer + plane * phase_plane + static_cast<std::size_t>(a) * ph.cols;
+        float* dst = din + (static_cast<std::size_t>(plane) * H + 2 * a + ry) * W + rx;
+        if (accumulate) {
+          for (int b = 0; b < ph.cols; ++b) dst[2 * b] += src[b];
+        } else {
+          for (int b = 0; b < ph.cols; ++b) dst[2 * b] = src[b];
+        }
+      }
   }
 }
 

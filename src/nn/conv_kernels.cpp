@@ -98,7 +98,8 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
       static_cast<int>(std::max<std::size_t>(1, std::min<std::size_t>(mblocks, kABlockBytes / block_bytes)));
   const int mgroups = (mblocks + max_blocks - 1) / max_blocks;
   const int group_blocks = (mblocks + mgroups - 1) / mgroups;
-  const std::int64_t per_group = static_cast<std::int64_t>(out.rows) * tiles;
+  const std::int64_t per_image = static_cast<std::int64_t>(out.rows) * tiles;
+  const std::int64_t per_group = per_image * src.images;
   const std::int64_t items = mgroups * per_group;
   const int threads = items >= 2 ? omp_get_max_threads() : 1;
 
@@ -116,8 +117,10 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
       const bool first = chunk == 0, last = chunk == nchunks - 1;
       for (std::int64_t item = begin; item < end; ++item) {
         const int group = static_cast<int>(item / per_group);
-        const int rem = static_cast<int>(item % per_group);
+        const int n = static_cast<int>((item % per_group) / per_image);
+        const int rem = static_cast<int>(item % per_image);
         const int y = rem / tiles, x0 = (rem % tiles) * NR;
+        float* out_image = out.data + n * out.image_stride;
         int ty0 = 0, ty1 = 0;
         bool any = false;
         for (int ty = 0; ty < taps.ty; ++ty) {
@@ -138,13 +141,13 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
         __mmask16 store_mask[NV];
         for (int v = 0; v < NV; ++v) store_mask[v] = LaneRange(0, out.cols - x0 - 16 * v);
         const int len = std::min(NR, out.cols - x0);
-        const float* s0 = src.data + c0 * src.channel_stride + x0;
+        const float* s0 = src.data + n * src.image_stride + c0 * src.channel_stride + x0;
         const int mb1 = std::min(mblocks, (group + 1) * group_blocks);
         for (int mb = group * group_blocks; mb < mb1; ++mb) {
           alignas(64) __m512 acc[MR * NV];
           const int rows_here = std::min(MR, M - mb * MR);
           for (int i = 0; i < MR; ++i) {
-            float* orow = out.data + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
+            float* orow = out_image + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
             for (int v = 0; v < NV; ++v)
               acc[i * NV + v] = (i < rows_here && (!first || accumulate))
                                     ? _mm512_maskz_loadu_ps(store_mask[v], orow + 16 * v)
@@ -168,7 +171,7 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
             TileKernel<MR, NV, true>(a_rows, step, cc, T, ty0, ty1, TX, s0, src.channel_stride, row_off, col_off,
                                      masks, acc);
           for (int i = 0; i < rows_here; ++i) {
-            float* orow = out.data + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
+            float* orow = out_image + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
             const __m512 b = (last && bias != nullptr) ? _mm512_set1_ps(bias[mb * MR + i]) : _mm512_setzero_ps();
             for (int v = 0; v < NV; ++v)
               _mm512_mask_storeu_ps(orow + 16 * v, store_mask[v], _mm512_add_ps(acc[i * NV + v], b));
@@ -349,34 +352,44 @@ void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g
   const std::size_t plane = static_cast<std::size_t>(rows) * cols;
 
 #pragma omp parallel
-  for (int y0 = 0; y0 < rows; y0 += block_rows) {
-    const int y1 = std::min(rows, y0 + block_rows);
-    // Each item owns 4 x 6 entries of dW: no two threads add to the same entry, and every
-    // entry sums its row blocks in order.
-#pragma omp for schedule(static)
-    for (int item = 0; item < items; ++item) {
-      const int mg = item / kgroups, kg = item % kgroups;
-      DotTaps tp;
-      for (int i = 0; i < MW; ++i) {
-        const int mi = mg * MW + i;
-        tp.g[i] = mi < m ? g + mi * plane : nullptr;
-      }
-      for (int j = 0; j < NT; ++j) {
-        const int k = kg * NT + j;
-        tp.valid[j] = k < K;
-        const int kk = std::min(k, K - 1), c = kk / T, t = kk % T, ty = t / TX, tx = t % TX;
-        tp.base[j] = src.data + c * src.channel_stride + taps.plane_offset[tx] + taps.dx[tx];
-        tp.tx[j] = tx;
-        tp.dy[j] = taps.dy[ty];
-      }
-      __m512 acc[MW * NT];
-      for (int a = 0; a < MW * NT; ++a) acc[a] = _mm512_setzero_ps();
-      for (int y = y0; y < y1; ++y) DotRow(src, taps.ystep, y, cols, masks, tp, acc);
-      for (int i = 0; i < MW; ++i) {
-        const int mi = mg * MW + i;
-        if (mi >= m) break;
-        for (int j = 0; j < NT; ++j)
-          if (tp.valid[j]) dweight[static_cast<std::size_t>(mi) * K + kg * NT + j] += _mm512_reduce_add_ps(acc[i * NT + j]);
+  {
+    // A fixed contiguous share of the items per thread for the whole call: each dW entry is
+    // summed by one thread over images and row blocks in order, and no barrier is needed.
+    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+    const int begin = static_cast<int>(static_cast<std::int64_t>(items) * id / nt);
+    const int end = static_cast<int>(static_cast<std::int64_t>(items) * (id + 1) / nt);
+    for (int n = 0; n < src.images; ++n) {
+      RowSource image = src;
+      image.data = src.data + n * src.image_stride;
+      const float* g_image = g + static_cast<std::size_t>(n) * m * plane;
+      for (int y0 = 0; y0 < rows; y0 += block_rows) {
+        const int y1 = std::min(rows, y0 + block_rows);
+        for (int item = begin; item < end; ++item) {
+          const int mg = item / kgroups, kg = item % kgroups;
+          DotTaps tp;
+          for (int i = 0; i < MW; ++i) {
+            const int mi = mg * MW + i;
+            tp.g[i] = mi < m ? g_image + mi * plane : nullptr;
+          }
+          for (int j = 0; j < NT; ++j) {
+            const int k = kg * NT + j;
+            tp.valid[j] = k < K;
+            const int kk = std::min(k, K - 1), c = kk / T, t = kk % T, ty = t / TX, tx = t % TX;
+            tp.base[j] = image.data + c * image.channel_stride + taps.plane_offset[tx] + taps.dx[tx];
+            tp.tx[j] = tx;
+            tp.dy[j] = taps.dy[ty];
+          }
+          __m512 acc[MW * NT];
+          for (int a = 0; a < MW * NT; ++a) acc[a] = _mm512_setzero_ps();
+          for (int y = y0; y < y1; ++y) DotRow(image, taps.ystep, y, cols, masks, tp, acc);
+          for (int i = 0; i < MW; ++i) {
+            const int mi = mg * MW + i;
+            if (mi >= m) break;
+            for (int j = 0; j < NT; ++j)
+              if (tp.valid[j])
+                dweight[static_cast<std::size_t>(mi) * K + kg * NT + j] += _mm512_reduce_add_ps(acc[i * NT + j]);
+          }
+        }
       }
     }
   }

@@ -12,8 +12,11 @@
 //   row-major (m, c, ty, tx) weight tensor itself (forward) or packed in blocks of MR output
 //   channels, [m / MR][c][ty][tx][MR] (transposed layouts); a register tile holds MR x 16 NV
 //   outputs of one row, and the reduction runs over (c, ty, tx) in cache-sized chunks.
-// RowWeightGradient: dW(m, c, ty, tx) += sum_{y, x} g(m, y, x) src(c, ystep y + dy[ty], x + dx[tx])
+// RowWeightGradient: dW(m, c, ty, tx) += sum_{n, y, x} g(n, m, y, x) src(n, c, ystep y + dy[ty], x + dx[tx])
 //   (the same source geometry), as 16-lane dot products over the row, 4 x 6 at a time.
+// Both take all images of a batch in one parallel region, each thread owning a fixed share
+// of the outputs for the whole call: no barrier inside, and results do not depend on the
+// thread count.
 //
 // Only built with AVX-512 (the project's -march=native on the target machines); without it,
 // conv2d.h falls back to the reference loops.
@@ -27,13 +30,16 @@ namespace zdepth::nn::kernels {
 constexpr int kMaxTapSide = 16;
 constexpr int kMaxRowColumns = 8192;
 
-// Rows of one image: element (c, r, j) at data[c * channel_stride + r * row_stride + j].
+// Rows of `images` images: element (n, c, r, j) at
+// data[n * image_stride + c * channel_stride + r * row_stride + j].
 struct RowSource {
   const float* data = nullptr;
   std::ptrdiff_t channel_stride = 0;
   std::ptrdiff_t row_stride = 0;
   int channels = 0;
   int rows = 0;
+  std::ptrdiff_t image_stride = 0;
+  int images = 1;
 };
 
 // The taps as seen from an output pixel (y, x): source row ystep * y + dy[ty] (dy monotone in
@@ -48,7 +54,8 @@ struct TapGrid {
   int taps() const { return ty * tx; }
 };
 
-// Output rows: element (m, y, x) at data[m * channel_stride + y * row_stride + x].
+// Output rows: element (n, m, y, x) at data[n * image_stride + m * channel_stride + y * row_stride + x]
+// for the source's images.
 struct RowTarget {
   float* data = nullptr;
   std::ptrdiff_t channel_stride = 0;
@@ -56,6 +63,7 @@ struct RowTarget {
   int channels = 0;
   int rows = 0;
   int cols = 0;
+  std::ptrdiff_t image_stride = 0;
 };
 
 // MR output channels x 16 NV columns per register tile.
@@ -102,7 +110,8 @@ struct AOperand {
 void RowConvolution(const RowSource& src, const TapGrid& taps, const AOperand& a, TileShape tile, const float* bias,
                     Activation act, float act_scale, bool accumulate, const RowTarget& out);
 
-// g: (m, rows, cols) contiguous; dweight: [m][src.channels][taps] accumulated into.
+// g: (src.images, m, rows, cols) contiguous; dweight: [m][src.channels][taps] accumulated into,
+// summed over the images.
 void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g, int m, int rows, int cols,
                        float* dweight);
 
