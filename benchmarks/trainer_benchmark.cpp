@@ -6,6 +6,7 @@
 //   trainer_benchmark --mode train --height 256 --width 512 --batch 4   (DepthNet, mean-disparity loss)
 //   trainer_benchmark --mode step  --height 256 --width 512 --batch 4   (the full training step:
 //                     DepthNet + ConfidenceNet + all losses + Adam, src/trainer/trainer.h)
+//   trainer_benchmark --mode count --height 256 --width 512            (parameters and MACs)
 //   ... --profile    also prints the per-layer table (wall time per conv, forward/backward)
 
 #include <gflags/gflags.h>
@@ -19,12 +20,13 @@
 #include <string>
 #include <vector>
 
+#include "src/nn/confidence_net.h"
 #include "src/nn/depth_net.h"
 #include "src/trainer/trainer.h"
 
 DEFINE_string(mode, "fwd",
               "fwd: DepthNet forward; train: DepthNet forward + backward of the mean disparity; "
-              "step: full training step (both networks, all losses, Adam)");
+              "step: full training step (both networks, all losses, Adam); count: sizes only");
 DEFINE_int32(height, 256, "input height (multiple of 128)");
 DEFINE_int32(width, 512, "input width (multiple of 128)");
 DEFINE_int32(batch, 1, "images per step");
@@ -114,11 +116,20 @@ std::vector<float> RandomValues(std::size_t n, std::uint64_t seed) {
 }
 
 int Run() {
-  if (FLAGS_mode != "fwd" && FLAGS_mode != "train" && FLAGS_mode != "step")
-    LOG(FATAL) << "--mode must be fwd, train or step, got " << FLAGS_mode;
+  if (FLAGS_mode != "fwd" && FLAGS_mode != "train" && FLAGS_mode != "step" && FLAGS_mode != "count")
+    LOG(FATAL) << "--mode must be fwd, train, step or count, got " << FLAGS_mode;
   if (FLAGS_reps < 1 || FLAGS_warm < 0 || FLAGS_batch < 1) LOG(FATAL) << "--reps >= 1, --warm >= 0, --batch >= 1";
   if (FLAGS_threads > 0) omp_set_num_threads(FLAGS_threads);
   const int n = FLAGS_batch, h = FLAGS_height, w = FLAGS_width;
+  if (FLAGS_mode == "count") {
+    const DepthNet<float> depth;
+    const ConfidenceNet<float> conf;
+    std::printf("{\"W\": %d, \"H\": %d, \"depthnet_params\": %zu, \"conf_params\": %zu, \"depthnet_GMACs\": %.9f, "
+                "\"conf_GMACs\": %.9f}\n",
+                w, h, depth.parameter_count(), conf.parameter_count(), depth.MacsPerImage(h, w) / 1e9,
+                conf.MacsPerImage(h, w) / 1e9);
+    return 0;
+  }
   if (FLAGS_mode == "step") {
     // Random views like the peer's torch.rand pair: the same arithmetic as real images.
     std::vector<Image> lefts(n), rights(n);
