@@ -56,12 +56,12 @@ for ((r = 1; r <= rounds; ++r)); do
     # shellcheck disable=SC2086
     line=$("$ours" $our_args --threads 2)
     echo "{\"round\": $r, \"config\": \"$name\", \"who\": \"ours\", \"load1\": $load, \"result\": $line}" >>"$runs"
-    echo "  round $r $name ours: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s")')"
+    echo "  round $r $name ours: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
     load=$(cut -d' ' -f1 /proc/loadavg)
     # shellcheck disable=SC2086
     line=$(env "${peer_env[@]}" "$python" "$peer" $peer_args --threads 2 | tail -n 1)
     echo "{\"round\": $r, \"config\": \"$name\", \"who\": \"peer\", \"load1\": $load, \"result\": $line}" >>"$runs"
-    echo "  round $r $name peer: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s")')"
+    echo "  round $r $name peer: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
   done
 done
 echo "compare_pytorch.sh: load after: $(cut -d' ' -f1-3 /proc/loadavg)"

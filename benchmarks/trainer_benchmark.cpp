@@ -13,6 +13,7 @@
 #include <glog/logging.h>
 #include <omp.h>
 #include <sys/resource.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <cstdio>
@@ -39,6 +40,27 @@ DEFINE_uint64(seed, 1, "weight and input seed");
 
 namespace zdepth::nn {
 namespace {
+
+// Busy CPU time of the whole machine (jiffies of /proc/stat's first line, idle and iowait
+// excluded): with our own CPU time it gives how many cores other processes used while we
+// measured, the peer's "other_cores".
+double MachineBusySeconds() {
+  std::FILE* f = std::fopen("/proc/stat", "r");
+  if (f == nullptr) return 0.0;
+  unsigned long long v[8] = {};
+  const int got = std::fscanf(f, "cpu %llu %llu %llu %llu %llu %llu %llu %llu", &v[0], &v[1], &v[2], &v[3], &v[4],
+                              &v[5], &v[6], &v[7]);
+  std::fclose(f);
+  if (got != 8) return 0.0;
+  const unsigned long long busy = v[0] + v[1] + v[2] + v[5] + v[6] + v[7];
+  return static_cast<double>(busy) / static_cast<double>(sysconf(_SC_CLK_TCK));
+}
+
+double OwnCpuSeconds() {
+  rusage usage{};
+  getrusage(RUSAGE_SELF, &usage);
+  return usage.ru_utime.tv_sec + usage.ru_stime.tv_sec + 1e-6 * (usage.ru_utime.tv_usec + usage.ru_stime.tv_usec);
+}
 
 double PeakRssMb() {
   rusage usage{};
@@ -69,6 +91,7 @@ struct Timing {
   std::vector<double> times;
   double median = 0.0, min = 0.0;
   double faults_per_step = 0.0;  // minor page faults: 0 once every buffer is reused
+  double self_cores = 0.0, other_cores = 0.0;  // cores used by us / by other processes
 };
 
 template <typename F>
@@ -82,11 +105,15 @@ Timing TimeSteps(F&& step, LayerProfiler* a, LayerProfiler* b) {
   Timing t;
   rusage before{};
   getrusage(RUSAGE_SELF, &before);
+  const double busy0 = MachineBusySeconds(), own0 = OwnCpuSeconds(), wall0 = omp_get_wtime();
   for (int i = 0; i < FLAGS_reps; ++i) {
     const double t0 = omp_get_wtime();
     step();
     t.times.push_back(omp_get_wtime() - t0);
   }
+  const double wall = omp_get_wtime() - wall0, own = OwnCpuSeconds() - own0;
+  t.self_cores = own / wall;
+  t.other_cores = (MachineBusySeconds() - busy0 - own) / wall;
   rusage after{};
   getrusage(RUSAGE_SELF, &after);
   t.faults_per_step = static_cast<double>(after.ru_minflt - before.ru_minflt) / FLAGS_reps;
@@ -103,8 +130,10 @@ void PrintJson(const Timing& t, double macs_per_image, double flop) {
               FLAGS_mode.c_str(), FLAGS_width, FLAGS_height, FLAGS_batch, omp_get_max_threads(), macs_per_image / 1e9,
               t.median, t.min);
   for (std::size_t i = 0; i < t.times.size(); ++i) std::printf("%s%.4f", i ? ", " : "", t.times[i]);
-  std::printf("], \"imgs_per_s\": %.3f, \"GFLOPs_per_s\": %.1f, \"peak_rss_MB\": %.1f, \"page_faults_per_step\": %.0f}\n",
-              FLAGS_batch / t.median, flop / t.median / 1e9, PeakRssMb(), t.faults_per_step);
+  std::printf("], \"imgs_per_s\": %.3f, \"GFLOPs_per_s\": %.1f, \"peak_rss_MB\": %.1f, \"page_faults_per_step\": %.0f, "
+              "\"self_cores\": %.2f, \"other_cores\": %.2f}\n",
+              FLAGS_batch / t.median, flop / t.median / 1e9, PeakRssMb(), t.faults_per_step, t.self_cores,
+              t.other_cores);
 }
 
 std::vector<float> RandomValues(std::size_t n, std::uint64_t seed) {
@@ -150,8 +179,14 @@ int Run() {
     options.seed = FLAGS_seed;
     options.total_steps = FLAGS_warm + FLAGS_reps;
     Trainer trainer(options);
-    const Timing t = TimeSteps([&] { trainer.Step(batch); }, &trainer.depth_net().profiler(),
-                               &trainer.confidence_net().profiler());
+    // The batch (input tensor, each pair's 4-scale pyramid) is rebuilt every step, as for a
+    // new batch in training; the peer resamples its images inside its loss too.
+    const Timing t = TimeSteps(
+        [&] {
+          batch.Set(lp, rp);
+          trainer.Step(batch);
+        },
+        &trainer.depth_net().profiler(), &trainer.confidence_net().profiler());
     const double macs = trainer.depth_net().MacsPerImage(h, w) + trainer.confidence_net().MacsPerImage(h, w);
     PrintJson(t, macs, 6.0 * macs * n);
     if (FLAGS_profile) {

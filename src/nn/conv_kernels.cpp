@@ -82,6 +82,51 @@ inline void TileKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, 
     for (int v = 0; v < NV; ++v) acc_io[i * NV + v] = acc[i][v];
 }
 
+// The same for a single tap (the im2col path: a 1 x 1 "convolution" over the columns'
+// rows): one pointer step per channel, no tap loops, which otherwise cost as much as the
+// 24 FMAs of a channel.
+template <int MR, int NV, bool kMasked>
+inline void SingleTapKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, const float* s0,
+                            std::ptrdiff_t channel_stride, const __mmask16* masks, __m512* acc_io) {
+  __m512 acc[MR][NV];
+#pragma GCC unroll 16
+  for (int i = 0; i < MR; ++i)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) acc[i][v] = acc_io[i * NV + v];
+  const float* rows[MR];
+  for (int i = 0; i < MR; ++i) rows[i] = a_rows[i];
+  const float* sp = s0;
+  std::ptrdiff_t j = 0;
+  for (int c = 0; c < cc; ++c, sp += channel_stride, j += step) {
+    __m512 b0, b1, b2, b3;
+    if constexpr (kMasked) {
+      b0 = _mm512_maskz_loadu_ps(masks[0], sp);
+      b1 = b2 = b3 = b0;
+      if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(masks[1], sp + 16);
+      if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(masks[2], sp + 32);
+      if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(masks[3], sp + 48);
+    } else {
+      b0 = _mm512_loadu_ps(sp);
+      b1 = b2 = b3 = b0;
+      if constexpr (NV > 1) b1 = _mm512_loadu_ps(sp + 16);
+      if constexpr (NV > 2) b2 = _mm512_loadu_ps(sp + 32);
+      if constexpr (NV > 3) b3 = _mm512_loadu_ps(sp + 48);
+    }
+#pragma GCC unroll 16
+    for (int i = 0; i < MR; ++i) {
+      const __m512 ai = _mm512_set1_ps(rows[i][j]);
+      acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
+      if constexpr (NV > 1) acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
+      if constexpr (NV > 2) acc[i][2] = _mm512_fmadd_ps(ai, b2, acc[i][2]);
+      if constexpr (NV > 3) acc[i][3] = _mm512_fmadd_ps(ai, b3, acc[i][3]);
+    }
+  }
+#pragma GCC unroll 16
+  for (int i = 0; i < MR; ++i)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) acc_io[i * NV + v] = acc[i][v];
+}
+
 template <int MR, int NV>
 void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& a, const float* bias, Activation act,
                      float act_scale, bool accumulate, const RowTarget& out) {
@@ -164,12 +209,20 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
               a_rows[i] = a.data + std::min(mb * MR + i, M - 1) * a.row_stride + c0 * T * a.column_stride;
             step = a.column_stride;
           }
-          if (any && full)
+          if (!any) {
+          } else if (T == 1) {
+            const float* s1 = s0 + row_off[0] + col_off[0];
+            if (full)
+              SingleTapKernel<MR, NV, false>(a_rows, step, cc, s1, src.channel_stride, masks, acc);
+            else
+              SingleTapKernel<MR, NV, true>(a_rows, step, cc, s1, src.channel_stride, masks, acc);
+          } else if (full) {
             TileKernel<MR, NV, false>(a_rows, step, cc, T, ty0, ty1, TX, s0, src.channel_stride, row_off, col_off,
                                       masks, acc);
-          else if (any)
+          } else {
             TileKernel<MR, NV, true>(a_rows, step, cc, T, ty0, ty1, TX, s0, src.channel_stride, row_off, col_off,
                                      masks, acc);
+          }
           for (int i = 0; i < rows_here; ++i) {
             float* orow = out_image + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
             const __m512 b = (last && bias != nullptr) ? _mm512_set1_ps(bias[mb * MR + i]) : _mm512_setzero_ps();

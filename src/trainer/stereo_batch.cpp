@@ -21,6 +21,8 @@ void StereoBatch::Set(const std::vector<const Image*>& lefts, const std::vector<
                                     std::to_string(first.height) + "x" + std::to_string(first.channels));
   left.Reshape({n, first.channels, first.height, first.width});
   pyramids.resize(n);
+  // One item per thread (the pyramid code runs serially inside a parallel region).
+#pragma omp parallel for schedule(static)
   for (int b = 0; b < n; ++b) {
     // Image is planar (C, H, W), exactly one NCHW batch item.
     std::memcpy(left.data() + b * left.shape.image(), lefts[b]->data.data(), left.shape.image() * sizeof(float));
