@@ -13,40 +13,45 @@ int TotalChannels(const P* parts, int count) {
 }
 }  // namespace
 
+// Channel offset of part k in the concatenation.
+template <typename P>
+int ChannelOffset(const P* parts, int k) {
+  int offset = 0;
+  for (int i = 0; i < k; ++i) offset += parts[i].channels;
+  return offset;
+}
+
 template <typename T>
 void ConcatForward(const ConcatPart<const T>* parts, int count, int batch, std::size_t plane, T* out) {
   const int total = TotalChannels(parts, count);
-  for (int n = 0; n < batch; ++n) {
-    T* dst = out + static_cast<std::size_t>(n) * total * plane;
+  // One (image, part) copy per iteration; the copies are large (decoder planes).
+#pragma omp parallel for collapse(2) schedule(static) if (static_cast<std::size_t>(batch) * total * plane > 65536)
+  for (int n = 0; n < batch; ++n)
     for (int k = 0; k < count; ++k) {
-      const auto& p = parts[k];
-      const std::size_t len = static_cast<std::size_t>(p.channels) * plane;
-      std::memcpy(dst, p.data + n * len, len * sizeof(T));
-      dst += len;
+      const std::size_t len = static_cast<std::size_t>(parts[k].channels) * plane;
+      T* dst = out + (static_cast<std::size_t>(n) * total + ChannelOffset(parts, k)) * plane;
+      std::memcpy(dst, parts[k].data + n * len, len * sizeof(T));
     }
-  }
 }
 
 template <typename T>
 void ConcatBackward(const T* dout, int batch, std::size_t plane, const ConcatPart<T>* dparts, int count,
                     bool accumulate) {
   const int total = TotalChannels(dparts, count);
-  for (int n = 0; n < batch; ++n) {
-    const T* src = dout + static_cast<std::size_t>(n) * total * plane;
+#pragma omp parallel for collapse(2) schedule(static) if (static_cast<std::size_t>(batch) * total * plane > 65536)
+  for (int n = 0; n < batch; ++n)
     for (int k = 0; k < count; ++k) {
       const auto& p = dparts[k];
+      if (p.data == nullptr) continue;
       const std::size_t len = static_cast<std::size_t>(p.channels) * plane;
-      if (p.data != nullptr) {
-        T* dst = p.data + n * len;
-        if (accumulate) {
-          for (std::size_t i = 0; i < len; ++i) dst[i] += src[i];
-        } else {
-          std::memcpy(dst, src, len * sizeof(T));
-        }
+      const T* src = dout + (static_cast<std::size_t>(n) * total + ChannelOffset(dparts, k)) * plane;
+      T* dst = p.data + n * len;
+      if (accumulate) {
+        for (std::size_t i = 0; i < len; ++i) dst[i] += src[i];
+      } else {
+        std::memcpy(dst, src, len * sizeof(T));
       }
-      src += len;
     }
-  }
 }
 
 template void ConcatForward<float>(const ConcatPart<const float>*, int, int, std::size_t, float*);

@@ -31,6 +31,15 @@ void ParameterSet<T>::Allocate() {
 }
 
 template <typename T>
+void ParameterSet<T>::ZeroGradients() {
+  // 38 M floats for both paper networks: split between the threads.
+  const std::int64_t n = static_cast<std::int64_t>(total_);
+  T* g = gradients_.data();
+#pragma omp parallel for schedule(static) if (n > 65536)
+  for (std::int64_t i = 0; i < n; ++i) g[i] = T(0);
+}
+
+template <typename T>
 void ParameterSet<T>::InitGlorot(std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   for (const ParameterEntry& e : entries_) {

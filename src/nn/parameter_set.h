@@ -35,7 +35,7 @@ class ParameterSet {
   // 2010]; biases 0. A 64-bit Mersenne twister seeded with seed draws the tensors in
   // registration order, so a seed fixes the network.
   void InitGlorot(std::uint64_t seed);
-  void ZeroGradients() { gradients_.Fill(T(0)); }
+  void ZeroGradients();
 
   std::size_t size() const { return total_; }
   const std::vector<ParameterEntry>& entries() const { return entries_; }
