@@ -26,19 +26,63 @@ inline __mmask16 LaneRange(int lo, int hi) {
   return static_cast<__mmask16>(((1u << hi) - 1u) & ~((1u << lo) - 1u));
 }
 
+// One tap of a register tile: load 16 NV source floats at sp (masked at tile borders) and
+// add A(i, j) times them to acc[i][.] for the MR rows. Named registers, not an array: GCC 12
+// spills an array of loaded vectors. Inlined into the two loops below, which copy the
+// accumulators into locals so that GCC keeps them in registers.
+template <int MR, int NV, bool kMasked>
+__attribute__((always_inline)) inline void TapUpdate(const float* sp, const __mmask16* mk, const float* const* rows,
+                                                     std::ptrdiff_t j, __m512 (&acc)[MR][NV]) {
+  __m512 b0, b1, b2, b3;
+  if constexpr (kMasked) {
+    b0 = _mm512_maskz_loadu_ps(mk[0], sp);
+    b1 = b2 = b3 = b0;
+    if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(mk[1], sp + 16);
+    if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(mk[2], sp + 32);
+    if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(mk[3], sp + 48);
+  } else {
+    b0 = _mm512_loadu_ps(sp);
+    b1 = b2 = b3 = b0;
+    if constexpr (NV > 1) b1 = _mm512_loadu_ps(sp + 16);
+    if constexpr (NV > 2) b2 = _mm512_loadu_ps(sp + 32);
+    if constexpr (NV > 3) b3 = _mm512_loadu_ps(sp + 48);
+  }
+#pragma GCC unroll 16
+  for (int i = 0; i < MR; ++i) {
+    const __m512 ai = _mm512_set1_ps(rows[i][j]);
+    acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
+    if constexpr (NV > 1) acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
+    if constexpr (NV > 2) acc[i][2] = _mm512_fmadd_ps(ai, b2, acc[i][2]);
+    if constexpr (NV > 3) acc[i][3] = _mm512_fmadd_ps(ai, b3, acc[i][3]);
+  }
+}
+
+template <int MR, int NV>
+__attribute__((always_inline)) inline void LoadTile(const __m512* acc_io, __m512 (&acc)[MR][NV]) {
+#pragma GCC unroll 16
+  for (int i = 0; i < MR; ++i)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) acc[i][v] = acc_io[i * NV + v];
+}
+
+template <int MR, int NV>
+__attribute__((always_inline)) inline void StoreTile(const __m512 (&acc)[MR][NV], __m512* acc_io) {
+#pragma GCC unroll 16
+  for (int i = 0; i < MR; ++i)
+#pragma GCC unroll 4
+    for (int v = 0; v < NV; ++v) acc_io[i * NV + v] = acc[i][v];
+}
+
 // acc[MR][NV] += sum over cc channels and the valid taps of A x source, MR x 16 NV outputs.
 // A(row i, reduction index j) = a_rows[i][j * step]: MR consecutive floats of a packed block
-// (step MR) or MR rows of a matrix read in place, which spares copies of the weights.
-// The accumulators are copied into locals so that GCC keeps them in registers.
+// (step MR) or MR rows of a matrix read in place, which spares copies of the weights. Tiles
+// away from the borders skip the masks (their loads would wait on the mask loads).
 template <int MR, int NV, bool kMasked>
 inline void TileKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, int taps, int ty0, int ty1,
                        int tx_count, const float* s0, std::ptrdiff_t channel_stride, const std::ptrdiff_t* row_off,
                        const std::ptrdiff_t* col_off, const __mmask16* masks, __m512* acc_io) {
   __m512 acc[MR][NV];
-#pragma GCC unroll 16
-  for (int i = 0; i < MR; ++i)
-#pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) acc[i][v] = acc_io[i * NV + v];
+  LoadTile<MR, NV>(acc_io, acc);
   const float* rows[MR];
   for (int i = 0; i < MR; ++i) rows[i] = a_rows[i];
   for (int c = 0; c < cc; ++c) {
@@ -46,40 +90,11 @@ inline void TileKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, 
     std::ptrdiff_t j = (static_cast<std::ptrdiff_t>(c) * taps + ty0 * tx_count) * step;
     for (int ty = ty0; ty < ty1; ++ty) {
       const float* sr = sc + row_off[ty];
-      for (int tx = 0; tx < tx_count; ++tx, j += step) {
-        const float* sp = sr + col_off[tx];
-        // Named registers, not an array: GCC 12 spills an array of loaded vectors. Tiles away
-        // from the borders skip the masks (their loads would wait on the mask loads).
-        __m512 b0, b1, b2, b3;
-        if constexpr (kMasked) {
-          const __mmask16* mk = masks + tx * NV;
-          b0 = _mm512_maskz_loadu_ps(mk[0], sp);
-          b1 = b2 = b3 = b0;
-          if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(mk[1], sp + 16);
-          if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(mk[2], sp + 32);
-          if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(mk[3], sp + 48);
-        } else {
-          b0 = _mm512_loadu_ps(sp);
-          b1 = b2 = b3 = b0;
-          if constexpr (NV > 1) b1 = _mm512_loadu_ps(sp + 16);
-          if constexpr (NV > 2) b2 = _mm512_loadu_ps(sp + 32);
-          if constexpr (NV > 3) b3 = _mm512_loadu_ps(sp + 48);
-        }
-#pragma GCC unroll 16
-        for (int i = 0; i < MR; ++i) {
-          const __m512 ai = _mm512_set1_ps(rows[i][j]);
-          acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
-          if constexpr (NV > 1) acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
-          if constexpr (NV > 2) acc[i][2] = _mm512_fmadd_ps(ai, b2, acc[i][2]);
-          if constexpr (NV > 3) acc[i][3] = _mm512_fmadd_ps(ai, b3, acc[i][3]);
-        }
-      }
+      for (int tx = 0; tx < tx_count; ++tx, j += step)
+        TapUpdate<MR, NV, kMasked>(sr + col_off[tx], masks + tx * NV, rows, j, acc);
     }
   }
-#pragma GCC unroll 16
-  for (int i = 0; i < MR; ++i)
-#pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) acc_io[i * NV + v] = acc[i][v];
+  StoreTile<MR, NV>(acc, acc_io);
 }
 
 // The same for a single tap (the im2col path: a 1 x 1 "convolution" over the columns'
@@ -89,42 +104,13 @@ template <int MR, int NV, bool kMasked>
 inline void SingleTapKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, const float* s0,
                             std::ptrdiff_t channel_stride, const __mmask16* masks, __m512* acc_io) {
   __m512 acc[MR][NV];
-#pragma GCC unroll 16
-  for (int i = 0; i < MR; ++i)
-#pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) acc[i][v] = acc_io[i * NV + v];
+  LoadTile<MR, NV>(acc_io, acc);
   const float* rows[MR];
   for (int i = 0; i < MR; ++i) rows[i] = a_rows[i];
   const float* sp = s0;
   std::ptrdiff_t j = 0;
-  for (int c = 0; c < cc; ++c, sp += channel_stride, j += step) {
-    __m512 b0, b1, b2, b3;
-    if constexpr (kMasked) {
-      b0 = _mm512_maskz_loadu_ps(masks[0], sp);
-      b1 = b2 = b3 = b0;
-      if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(masks[1], sp + 16);
-      if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(masks[2], sp + 32);
-      if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(masks[3], sp + 48);
-    } else {
-      b0 = _mm512_loadu_ps(sp);
-      b1 = b2 = b3 = b0;
-      if constexpr (NV > 1) b1 = _mm512_loadu_ps(sp + 16);
-      if constexpr (NV > 2) b2 = _mm512_loadu_ps(sp + 32);
-      if constexpr (NV > 3) b3 = _mm512_loadu_ps(sp + 48);
-    }
-#pragma GCC unroll 16
-    for (int i = 0; i < MR; ++i) {
-      const __m512 ai = _mm512_set1_ps(rows[i][j]);
-      acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
-      if constexpr (NV > 1) acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
-      if constexpr (NV > 2) acc[i][2] = _mm512_fmadd_ps(ai, b2, acc[i][2]);
-      if constexpr (NV > 3) acc[i][3] = _mm512_fmadd_ps(ai, b3, acc[i][3]);
-    }
-  }
-#pragma GCC unroll 16
-  for (int i = 0; i < MR; ++i)
-#pragma GCC unroll 4
-    for (int v = 0; v < NV; ++v) acc_io[i * NV + v] = acc[i][v];
+  for (int c = 0; c < cc; ++c, sp += channel_stride, j += step) TapUpdate<MR, NV, kMasked>(sp, masks, rows, j, acc);
+  StoreTile<MR, NV>(acc, acc_io);
 }
 
 template <int MR, int NV>
