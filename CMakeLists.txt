@@ -63,9 +63,12 @@ endfunction()
 # Each experiment is a folder experiments/<name>/ with its own CMakeLists.txt.
 file(GLOB ZDEPTH_EXPERIMENT_LISTS CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/experiments/*/CMakeLists.txt)
+# Their CMake build trees live under build/experiment_targets/, so that
+# build/experiments/<name> can be the binary itself rather than a directory.
 foreach(list_file ${ZDEPTH_EXPERIMENT_LISTS})
   get_filename_component(dir ${list_file} DIRECTORY)
-  add_subdirectory(${dir})
+  get_filename_component(name ${dir} NAME)
+  add_subdirectory(${dir} ${CMAKE_BINARY_DIR}/experiment_targets/${name})
 endforeach()
 
 if(ZDEPTH_BUILD_TESTS)

@@ -1,0 +1,63 @@
+#ifndef ZDEPTH_SRC_OPTIMIZE_PAPER_TERMS_H_
+#define ZDEPTH_SRC_OPTIMIZE_PAPER_TERMS_H_
+
+// The per-pixel terms of the paper's objective (Eq. 2)
+//   L_total = w_p L_PM + w_v L_VR + w_d L_DS + w_c L_DC
+// for one view of one pyramid level, each made from the cost_functions/ functors and
+// nothing else, so the optimiser minimises exactly what the network is trained on.
+// Every term is a per-pixel mean ("we take the means of these loss functions"), so the
+// weights act per pixel; L_total of a level is the mean of the left-view and the
+// right-view objective.
+//
+//   view   L_PM (Eq. 3-4)                 L_VR (Eq. 5)             L_DS (Eq. 6)       L_DC (Eq. 7)
+//   left   ZnccPatchCost(I_l, I_r, x)     |I_l(x) - I_r(x - d_l)|  edge-aware, I_l    |d_l - d_r(x - d_l)|
+//   right  ZnccPatchCost on the mirrored  |I_r(x) - I_l(x + d_r)|  edge-aware, I_r    |d_r - d_l(x + d_r)|
+//          pair (stereo_levels.h)
+
+#include <memory>
+
+#include "cost_functions/edge_aware_smoothness_cost.h"
+#include "cost_functions/lr_consistency_cost.h"
+#include "cost_functions/view_reconstruction_cost.h"
+#include "cost_functions/zncc_patch_cost.h"
+#include "src/image/edge_weight.h"
+#include "src/optimize/stereo_levels.h"
+
+namespace zdepth {
+
+struct EnergyWeights {
+  double patch = 0.5;           // w_p
+  double reconstruction = 1.0;  // w_v
+  double smoothness = 0.1;      // w_d
+  double consistency = 1.0;     // w_c
+};
+
+inline View OtherView(View v) { return v == View::kLeft ? View::kRight : View::kLeft; }
+
+// L_PM of pixel (x, y) of view v as a function of that view's disparity.
+inline ZnccPatchCost PatchTerm(const StereoLevel& level, View v, int x, int y, int patch_size) {
+  return v == View::kLeft
+             ? ZnccPatchCost(level.left_grey, level.right_grey, x, y, patch_size)
+             : ZnccPatchCost(level.right_grey_mirrored, level.left_grey_mirrored,
+                             level.width() - 1 - x, y, patch_size);
+}
+
+inline ViewReconstructionCost ReconstructionTerm(const StereoLevel& level, View v, int x, int y) {
+  return v == View::kLeft ? ViewReconstructionCost(v, *level.left, level.right, x, y)
+                          : ViewReconstructionCost(v, *level.right, level.left, x, y);
+}
+
+// One axis of L_DS at (x, y); requires a forward neighbour along axis.
+inline EdgeAwareSmoothnessCost SmoothnessTerm(const StereoLevel& level, View v, int x, int y, Axis axis) {
+  return EdgeAwareSmoothnessCost(EdgeWeight(v == View::kLeft ? *level.left : *level.right, x, y, axis));
+}
+
+// L_DC at (x, y) with the taps of the other view picked for disparity d_at.
+inline LrConsistencyCost ConsistencyTerm(View v, int x, int width, double d_at) {
+  const double direction = v == View::kLeft ? -1.0 : 1.0;
+  return LrConsistencyCost(x, width, LrConsistencyCost::TapFor(x, width, d_at, direction), direction);
+}
+
+}  // namespace zdepth
+
+#endif  // ZDEPTH_SRC_OPTIMIZE_PAPER_TERMS_H_
