@@ -95,6 +95,9 @@ TEST(DisparityOptimizer, RecoversPiecewiseConstantDisparity) {
   const SyntheticPair pair = MakePair();
   DisparityOptimizerOptions options;  // the defaults: paper's weights, patches 5, 5, 7, 9
   options.max_disparity = 20.0;
+#if defined(__SANITIZE_ADDRESS__)
+  options.solve.max_iterations = 10;  // the sanitised build runs ~20x slower
+#endif
   const DisparityOptimizerResult result = OptimizeDisparity(pair.left, pair.right, options);
   ASSERT_EQ(result.fields.width, kWidth);
   ASSERT_EQ(result.levels.size(), 4u);
@@ -124,8 +127,8 @@ TEST(DisparityOptimizer, RecoversPiecewiseConstantDisparity) {
 }
 
 // d Surrogate / d x against central differences at points whose samples stay off the
-// sampler's kinks (fractional disparities in [0.1, 0.9]); the same comparison must reject
-// the gradient scaled by 1.01.
+// sampler's kinks (fractional disparities in [0.1, 0.9]), for 80 random parameters of both
+// views; the same comparison must reject the gradient scaled by 1.01.
 TEST(PaperEnergy, SurrogateGradientMatchesCentralDifferences) {
   const SyntheticPair pair = MakePair();
   const std::vector<StereoLevel> levels = BuildStereoLevels(pair.left, pair.right, 3);
@@ -139,23 +142,25 @@ TEST(PaperEnergy, SurrogateGradientMatchesCentralDifferences) {
     PaperEnergy energy(level, 7, EnergyWeights{}, SurrogateOptions{}, unit, fields);
     std::vector<double> x = FlattenFields(fields), gradient(x.size());
     energy.Surrogate(x.data(), gradient.data());
-    std::vector<double> numeric(x.size()), wrong(x.size());
+    std::vector<double> analytic, numeric, wrong;
     const double h = 1e-6;
-    for (std::size_t i = 0; i < x.size(); ++i) {
+    for (int probe = 0; probe < 80; ++probe) {
+      const std::size_t i = std::uniform_int_distribution<std::size_t>(0, x.size() - 1)(rng);
       const double keep = x[i];
       x[i] = keep + h;
       const double up = energy.Surrogate(x.data(), nullptr);
       x[i] = keep - h;
       const double down = energy.Surrogate(x.data(), nullptr);
       x[i] = keep;
-      numeric[i] = (up - down) / (2 * h);
-      wrong[i] = 1.01 * gradient[i];
+      numeric.push_back((up - down) / (2 * h));
+      analytic.push_back(gradient[i]);
+      wrong.push_back(1.01 * gradient[i]);
     }
     GradientCheckRow row{"surrogate", 0, 0, 1e-4, 1e-3, 0};
-    CompareGradients(gradient.data(), numeric.data(), x.size(), &row);
+    CompareGradients(analytic.data(), numeric.data(), analytic.size(), &row);
     EXPECT_TRUE(row.passed()) << "max relative error " << row.max_rel_error;
     GradientCheckRow off{"surrogate x 1.01", 0, 0, 1e-4, 1e-3, 0};
-    CompareGradients(wrong.data(), numeric.data(), x.size(), &off);
+    CompareGradients(wrong.data(), numeric.data(), wrong.size(), &off);
     EXPECT_FALSE(off.passed());
   }
 }

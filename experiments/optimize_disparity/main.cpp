@@ -61,12 +61,16 @@ DEFINE_int32(propagation_sweeps, 1, "Discrete search: propagation sweeps per lev
 DEFINE_double(charbonnier_intensity, 0.01, "Charbonnier delta of L_VR (intensity in [0, 1]).");
 DEFINE_double(charbonnier_disparity, 0.1, "Charbonnier delta of L_DS and L_DC (px).");
 DEFINE_bool(refine, true, "Run the Ceres refinement (false: discrete stages only, for ablations).");
+DEFINE_int32(finest_refined_level, 0,
+             "Ceres refines levels >= this one only (level 0 is the finest); for comparing "
+             "solvers on the coarse levels.");
 DEFINE_bool(fill_occlusions, true,
             "Added ingredient: left-right check and background fill of the inconsistent "
             "pixels after the finest level (src/optimize/occlusion_fill.h).");
 DEFINE_double(fill_tolerance, 1.0, "Left-right check tolerance in px.");
 DEFINE_bool(fill_every_level, false, "Fill after every level, not only the finest.");
 DEFINE_bool(baselines, true, "Also run OpenCV's SGBM, SGBM + WLS and BM.");
+DEFINE_bool(pictures, true, "Write the PNGs (false: numbers and reports only, for ablations).");
 DEFINE_int32(threads, 2, "Threads for the search and the Ceres evaluations.");
 
 namespace zdepth {
@@ -116,6 +120,7 @@ DisparityOptimizerOptions OptionsFromFlags() {
   o.search = {FLAGS_search_radius, FLAGS_search_spread, FLAGS_propagation_sweeps};
   o.surrogate = {FLAGS_charbonnier_intensity, FLAGS_charbonnier_disparity};
   o.refine = FLAGS_refine;
+  o.finest_refined_level = FLAGS_finest_refined_level;
   o.fill_occlusions = FLAGS_fill_occlusions;
   o.fill_tolerance = FLAGS_fill_tolerance;
   o.fill_every_level = FLAGS_fill_every_level;
@@ -162,6 +167,7 @@ std::string DescribeOptimizer(const DisparityOptimizerOptions& o) {
     << o.surrogate.intensity_delta << " (intensity), " << o.surrogate.disparity_delta
     << " px; search radius " << o.search.radius << ", spread " << o.search.spread << ", "
     << o.search.sweeps << " propagation sweep(s); refine " << (o.refine ? "on" : "off")
+    << " (levels >= " << o.finest_refined_level << ")"
     << "; occlusion fill " << (o.fill_occlusions ? "on" : "off") << " (tolerance " << o.fill_tolerance
     << " px" << (o.fill_every_level ? ", every level" : ", finest level") << "); "
     << FLAGS_threads << " threads";
@@ -245,14 +251,16 @@ int Run(const std::string& command) {
     for (MethodResult& m : methods) Evaluate(pair, settings.num_disparities, &m);
   }
   for (const MethodResult& m : methods) {
+    if (!FLAGS_pictures) break;
     WriteMethodPictures(FLAGS_out, m, pair.has_gt() ? &pair.gt : nullptr, pair.has_gt() ? &visible : nullptr,
                         options.max_disparity);
   }
-  if (pair.has_gt()) {
+  if (pair.has_gt() && FLAGS_pictures) {
     MethodResult gt{"gt", "ground truth", pair.gt, 0.0, std::nullopt, std::nullopt};
     WriteMethodPictures(FLAGS_out, gt, nullptr, nullptr, options.max_disparity);
   }
   WriteCeresReports(FLAGS_out, ours);
+  WriteCsv(FLAGS_out, methods, ours);
   WriteSummaryJson(FLAGS_out + "/summary.json", run, methods);
   WriteSummaryMarkdown(FLAGS_out + "/summary.md", run, methods, ours);
   Progress("wrote " + FLAGS_out + "/summary.json, summary.md and the pictures");

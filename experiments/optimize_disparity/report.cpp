@@ -140,4 +140,32 @@ void WriteCeresReports(const std::string& dir, const DisparityOptimizerResult& o
   }
 }
 
+void WriteCsv(const std::string& dir, const std::vector<MethodResult>& methods,
+              const DisparityOptimizerResult& ours) {
+  std::ofstream metrics = OpenOut(dir + "/metrics.csv");
+  metrics << "method,set,bad1,bad2,bad4,avgerr,rms,a90,density,seconds\n";
+  for (const MethodResult& m : methods) {
+    if (!m.evaluation) continue;
+    const std::pair<const char*, const DisparityMetrics*> sets[3] = {
+        {"all", &m.evaluation->all}, {"nonocc", &m.evaluation->nonocc}, {"computed_columns", &*m.computed_columns}};
+    for (const auto& [name, x] : sets) {
+      metrics << m.key << "," << name << "," << Number(x->bad1) << "," << Number(x->bad2) << "," << Number(x->bad4)
+              << "," << Number(x->avgerr) << "," << Number(x->rms) << "," << Number(x->a90) << ","
+              << Number(x->density) << "," << Number(m.seconds, 3) << "\n";
+    }
+  }
+  std::ofstream levels = OpenOut(dir + "/levels.csv");
+  levels << "level,width,height,patch,max_disparity,objective_after_search,objective_after_ceres,"
+            "L_PM,L_VR,L_DS,L_DC,iterations,rounds,search_seconds,ceres_seconds\n";
+  for (const LevelReport& r : ours.levels) {
+    const PaperObjective& end = r.refined ? r.solve.after : r.after_search;
+    levels << r.level << "," << r.width << "," << r.height << "," << r.patch_size << ","
+           << Number(r.max_disparity, 2) << "," << Number(r.after_search.total, 6) << ","
+           << (r.refined ? Number(r.solve.after.total, 6) : "") ;
+    for (int k = 0; k < kTermKinds; ++k) levels << "," << Number(end.term[k], 6);
+    levels << "," << (r.refined ? r.solve.iterations : 0) << "," << (r.refined ? r.solve.full_reports.size() : 0)
+           << "," << Number(r.search_seconds, 3) << "," << (r.refined ? Number(r.solve.seconds, 3) : "") << "\n";
+  }
+}
+
 }  // namespace zdepth

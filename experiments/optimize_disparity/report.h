@@ -1,9 +1,10 @@
 #ifndef ZDEPTH_EXPERIMENTS_OPTIMIZE_DISPARITY_REPORT_H_
 #define ZDEPTH_EXPERIMENTS_OPTIMIZE_DISPARITY_REPORT_H_
 
-// What optimize_disparity writes into its output folder: summary.json, summary.md, per
-// method disp_<m>.png (16-bit, KITTI convention), colour_<m>.png and error_<m>.png, the
-// GT's colour picture, and Ceres' FullReport of every solve (ceres_level<k>.txt).
+// What optimize_disparity writes into its output folder: summary.json, summary.md,
+// metrics.csv, levels.csv, per method disp_<m>.png (16-bit, KITTI convention),
+// colour_<m>.png and error_<m>.png, the GT's pictures, and Ceres' FullReport of every
+// solve (ceres_level<k>.txt).
 
 #include <optional>
 #include <string>
@@ -48,6 +49,11 @@ void WriteMethodPictures(const std::string& dir, const MethodResult& method, con
                          const Image* visible, double max_disparity);
 
 void WriteCeresReports(const std::string& dir, const DisparityOptimizerResult& ours);
+
+// metrics.csv: method,set,bad1,bad2,bad4,avgerr,rms,a90,density,seconds (set: all, nonocc,
+// computed_columns); levels.csv: the per-level objective, iterations and times.
+void WriteCsv(const std::string& dir, const std::vector<MethodResult>& methods,
+              const DisparityOptimizerResult& ours);
 
 }  // namespace zdepth
 

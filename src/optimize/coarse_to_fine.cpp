@@ -94,17 +94,21 @@ DisparityOptimizerResult OptimizeDisparity(const Image& left, const Image& right
       LocalSearch(level, report.patch_size, options.weights, report.max_disparity, options.search, &fields);
     }
     report.search_seconds = Since(search_start);
+    const bool fill = options.fill_occlusions && (k == 0 || options.fill_every_level);
+    ConsistencyMasks before_refinement;
+    if (fill) before_refinement = CheckConsistency(fields, options.fill_tolerance);
 
     PaperEnergy energy(level, report.patch_size, options.weights, options.surrogate, options.unit, fields);
     report.after_search = energy.Objective(FlattenFields(fields).data());
-    if (options.refine && options.solve.max_iterations > 0) {
+    if (options.refine && options.solve.max_iterations > 0 && k >= options.finest_refined_level) {
       LevelSolveOptions solve = options.solve;
       solve.max_disparity = report.max_disparity;
       report.solve = SolveLevel(&energy, solve, &fields);
       report.refined = true;
     }
-    if (options.fill_occlusions && (k == 0 || options.fill_every_level)) {
-      report.fill = FillInconsistentPixels(options.fill_tolerance, &fields);
+    if (fill) {
+      const ConsistencyMasks after = CheckConsistency(fields, options.fill_tolerance);
+      report.fill = FillInconsistentPixels(Intersect(before_refinement, after), &fields);
     }
     if (progress) progress(Describe(report));
     result.levels.push_back(std::move(report));

@@ -9,8 +9,8 @@
 //                                    then LocalSearch (candidates + propagation)
 //                    d <- Ceres minimisation of the level's L_total surrogate, with the
 //                         L_DC taps re-picked between rounds                 (level_solver.h)
-//   finest level:    left-right check + background fill of the inconsistent pixels
-//                    (occlusion_fill.h; an added ingredient, flag)
+//   finest level:    left-right check (before and after the refinement) + background fill
+//                    of the inconsistent pixels (occlusion_fill.h; an added ingredient, flag)
 //
 // Both views are estimated (L_DC couples them); the result is d_l of level 0.
 
@@ -36,6 +36,7 @@ struct DisparityOptimizerOptions {
   LevelSolveOptions solve;     // max_disparity is set per level
   double max_disparity = 0.0;  // px at level 0, > 0
   bool refine = true;          // false: the discrete stages only (for ablations)
+  int finest_refined_level = 0;  // Ceres runs on levels >= this one (solver comparisons)
   // Added ingredient (occlusion_fill.h): left-right check + background fill.
   bool fill_occlusions = true;
   double fill_tolerance = 1.0;    // px at the level

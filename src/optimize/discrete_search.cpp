@@ -8,6 +8,10 @@
 namespace zdepth {
 namespace {
 
+// Below this many pixels a level is searched on one thread: thread start-up and the
+// scheduling of 2 shared cores cost more than the work.
+constexpr int kParallelPixels = 20000;
+
 template <typename Candidates>
 double BestCandidate(const UnaryCost& cost, const Candidates& candidates) {
   double best = candidates[0], best_cost = std::numeric_limits<double>::infinity();
@@ -31,7 +35,7 @@ void WinnerTakeAll(const StereoLevel& level, int patch_size, const EnergyWeights
   for (int d = 0; d <= static_cast<int>(std::floor(max_disparity)); ++d) all.push_back(d);
   for (View v : {View::kLeft, View::kRight}) {
     std::vector<double>& out = fields->of(v);
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (w_px * h_px > kParallelPixels)
     for (int y = 0; y < h_px; ++y)
       for (int x = 0; x < w_px; ++x)
         out[fields->index(x, y)] = BestCandidate(UnaryCost(level, v, x, y, patch_size, w), all);
@@ -70,7 +74,7 @@ void LocalSearch(const StereoLevel& level, int patch_size, const EnergyWeights& 
     const std::vector<double> start = fields->of(v);
     std::vector<double>& out = fields->of(v);
     std::vector<double> cost(out.size());
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (w_px * h_px > kParallelPixels)
     for (int y = 0; y < h_px; ++y) {
       std::vector<double> candidates;
       for (int x = 0; x < w_px; ++x) {
@@ -91,12 +95,12 @@ void LocalSearch(const StereoLevel& level, int patch_size, const EnergyWeights& 
       }
     }
     for (int sweep = 0; sweep < options.sweeps; ++sweep) {
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (w_px * h_px > kParallelPixels)
       for (int y = 0; y < h_px; ++y) {
         Propagate(level, v, patch_size, w, {y * w_px, 1, w_px}, &out, &cost);
         Propagate(level, v, patch_size, w, {y * w_px + w_px - 1, -1, w_px}, &out, &cost);
       }
-#pragma omp parallel for schedule(dynamic, 4)
+#pragma omp parallel for schedule(dynamic, 4) if (w_px * h_px > kParallelPixels)
       for (int x = 0; x < w_px; ++x) {
         Propagate(level, v, patch_size, w, {x, w_px, h_px}, &out, &cost);
         Propagate(level, v, patch_size, w, {(h_px - 1) * w_px + x, -w_px, h_px}, &out, &cost);

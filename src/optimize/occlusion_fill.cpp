@@ -46,13 +46,23 @@ std::size_t FillRows(const std::vector<bool>& ok, int w, int h, std::vector<doub
 
 }  // namespace
 
-OcclusionFillReport FillInconsistentPixels(double tolerance, DisparityFields* fields) {
-  const int w = fields->width, h = fields->height;
-  const std::vector<bool> ok_left = Consistent(fields->left, fields->right, w, h, -1.0, tolerance);
-  const std::vector<bool> ok_right = Consistent(fields->right, fields->left, w, h, 1.0, tolerance);
+ConsistencyMasks CheckConsistency(const DisparityFields& fields, double tolerance) {
+  const int w = fields.width, h = fields.height;
+  return {Consistent(fields.left, fields.right, w, h, -1.0, tolerance),
+          Consistent(fields.right, fields.left, w, h, 1.0, tolerance)};
+}
+
+ConsistencyMasks Intersect(const ConsistencyMasks& a, const ConsistencyMasks& b) {
+  ConsistencyMasks out = a;
+  for (std::size_t i = 0; i < out.left.size(); ++i) out.left[i] = a.left[i] && b.left[i];
+  for (std::size_t i = 0; i < out.right.size(); ++i) out.right[i] = a.right[i] && b.right[i];
+  return out;
+}
+
+OcclusionFillReport FillInconsistentPixels(const ConsistencyMasks& masks, DisparityFields* fields) {
   OcclusionFillReport report;
-  report.filled_left = FillRows(ok_left, w, h, &fields->left);
-  report.filled_right = FillRows(ok_right, w, h, &fields->right);
+  report.filled_left = FillRows(masks.left, fields->width, fields->height, &fields->left);
+  report.filled_right = FillRows(masks.right, fields->width, fields->height, &fields->right);
   return report;
 }
 

@@ -11,6 +11,11 @@
 // x + d_r. An inconsistent pixel takes the smaller (farther, background) of the nearest
 // consistent disparities left and right of it on its row, because the surface hidden
 // behind an occluding edge is the one farther away. Rows with no consistent pixel stay.
+// The optimiser checks the finest level twice, on the discrete estimate and after the
+// Ceres refinement, and fills a pixel that fails either: the refinement couples the two
+// views through L_DC and can make an occluded pixel agree with a wrong value.
+
+#include <vector>
 
 #include "src/optimize/disparity_fields.h"
 
@@ -20,7 +25,17 @@ struct OcclusionFillReport {
   std::size_t filled_left = 0, filled_right = 0;  // pixels replaced per view
 };
 
-OcclusionFillReport FillInconsistentPixels(double tolerance, DisparityFields* fields);
+// Per view, true where the pixel passes the left-right check.
+struct ConsistencyMasks {
+  std::vector<bool> left, right;
+};
+
+ConsistencyMasks CheckConsistency(const DisparityFields& fields, double tolerance);
+
+// Pixels consistent in both a and b (a pixel flagged by either check is filled).
+ConsistencyMasks Intersect(const ConsistencyMasks& a, const ConsistencyMasks& b);
+
+OcclusionFillReport FillInconsistentPixels(const ConsistencyMasks& masks, DisparityFields* fields);
 
 }  // namespace zdepth
 

@@ -5,6 +5,9 @@
 namespace zdepth {
 namespace {
 
+constexpr std::size_t kParallelTerms = 200000;
+constexpr int kChunk = 4096;
+
 // Ceres cost 1/2 rho(f^2) = weight * (sqrt(f^2 + delta^2) - delta).
 std::unique_ptr<ceres::LossFunction> Charbonnier(double weight, double delta) {
   return std::make_unique<ceres::ScaledLoss>(new ceres::SoftLOneLoss(delta), weight / delta,
@@ -139,24 +142,26 @@ double PaperEnergy::Accumulate(const double* x, double* gradient,
   if (gradient != nullptr) std::fill(gradient, gradient + n, 0.0);
   double total = 0.0;
   per_kind->fill(0.0);
-#pragma omp parallel
+  // Threads only pay off on large levels; dynamic chunks keep a thread that the OS
+  // deschedules (2 shared cores) from holding up the whole evaluation.
+#pragma omp parallel if (num_terms() > kParallelTerms)
   {
     std::vector<double> g(kSurrogate && gradient != nullptr ? n : 0, 0.0);
     double* gp = g.empty() ? nullptr : g.data();
     std::array<double, kTermKinds> sums{};
     double cost = 0.0;
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(dynamic, kChunk) nowait
     for (std::size_t i = 0; i < patch_.size(); ++i)
       AddTerm<kSurrogate>(patch_[i].functor, patch_[i].index, x, w[0], nullptr, &sums[0], &cost, gp);
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(dynamic, kChunk) nowait
     for (std::size_t i = 0; i < reconstruction_.size(); ++i)
       AddTerm<kSurrogate>(reconstruction_[i].functor, reconstruction_[i].index, x, w[1],
                           losses_[1].get(), &sums[1], &cost, gp);
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(dynamic, kChunk) nowait
     for (std::size_t i = 0; i < smoothness_.size(); ++i)
       AddTerm<kSurrogate>(smoothness_[i].functor, smoothness_[i].index, x, w[2], losses_[2].get(),
                           &sums[2], &cost, gp);
-#pragma omp for schedule(static) nowait
+#pragma omp for schedule(dynamic, kChunk) nowait
     for (std::size_t i = 0; i < consistency_.size(); ++i)
       AddTerm<kSurrogate>(ConsistencyFunctor(consistency_[i]), ConsistencyIndex(consistency_[i]), x,
                           w[3], losses_[3].get(), &sums[3], &cost, gp);
