@@ -52,7 +52,7 @@ DEFINE_string(disparity_unit, "width",
 DEFINE_string(solver, "lbfgs", "'lbfgs' (ceres::GradientProblem) or 'lm' (Levenberg-Marquardt).");
 DEFINE_string(linear_solver, "sparse_normal_cholesky",
               "LM's linear solver: sparse_normal_cholesky or cgnr.");
-DEFINE_int32(max_iterations, 50, "Solver iterations per round and level.");
+DEFINE_int32(max_iterations, 25, "Solver iterations per round and level.");
 DEFINE_int32(max_rounds, 2, "Solves per level, separated by re-picking the L_DC taps.");
 DEFINE_double(function_tolerance, 1e-6, "Ceres' relative function tolerance.");
 DEFINE_int32(search_radius, 2, "Discrete search: integer offsets +-radius px around the upsampled estimate.");

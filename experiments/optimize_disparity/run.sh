@@ -23,6 +23,7 @@ variants=(
   "pixel_unit|--disparity_unit=pixel"
   "lbfgs_levels_3_2|--finest_refined_level=2"
   "lm_levels_3_2|--solver=lm --finest_refined_level=2"
+  "iterations_100|--max_iterations=100"
 )
 for v in "${variants[@]}"; do
   name=${v%%|*}
@@ -60,3 +61,7 @@ row() {  # $1 = name, $2 = flags, $3 = folder
   done
 } > "$out/ablations.md"
 echo "wrote $out/ablations.md"
+
+# The same defaults at another resolution (a different disparity range and image size).
+echo "== Aloe at scale 0.25, defaults"
+"$bin" --out "$out/scale_0.25" --scale 0.25 --pictures=false

@@ -31,7 +31,7 @@ enum class SolverKind { kLevenbergMarquardt, kLbfgs };
 struct LevelSolveOptions {
   SolverKind solver = SolverKind::kLbfgs;
   ceres::LinearSolverType linear_solver = ceres::SPARSE_NORMAL_CHOLESKY;  // LM only
-  int max_iterations = 50;  // per round
+  int max_iterations = 25;  // per round
   int max_rounds = 3;       // solves separated by L_DC tap rebuilds
   double function_tolerance = 1e-6;
   int num_threads = 2;
