@@ -102,9 +102,10 @@ void WriteSummaryMarkdown(const std::string& path, const RunDescription& run,
     for (const MethodResult& m : methods) out << "| " << m.label << " | " << Number(m.seconds, 2) << " |\n";
     out << "\n";
   }
-  out << "## Ceres optimisation per level (paper's objective L_total, Eq. 2)\n\n"
+  out << "## Ceres optimisation per level (paper's objective L_total, Eq. 2; term means after the level, "
+         "L_DS and L_DC in the run's disparity unit)\n\n"
       << "| level | size | patch | max_d px | L_total after search | L_total after Ceres | L_PM | L_VR | "
-         "L_DS | L_DC | iterations | rounds | search s | Ceres s |\n"
+         "L_DS | L_DC | iterations (all rounds) | rounds | search s | Ceres s |\n"
       << "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|\n";
   for (const LevelReport& r : ours.levels) {
     const PaperObjective& end = r.refined ? r.solve.after : r.after_search;

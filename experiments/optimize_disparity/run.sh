@@ -38,7 +38,7 @@ row() {  # $1 = name, $2 = flags, $3 = folder
   awk -F, -v name="$1" -v flags="$2" '
     $1 == "ceres" && $2 == "all" { b1 = $3; b2 = $4; b4 = $5; avg = $6; sec = $10 }
     $1 == "ceres" && $2 == "nonocc" { nb2 = $4 }
-    END { printf "| %s | `%s` | %s | %s | %s | %s | %s | %s |\n", name, flags, b1, b2, b4, nb2, avg, sec }' "$3/metrics.csv"
+    END { printf "| %s | `%s` | %.2f | %.2f | %.2f | %.2f | %.2f | %.1f |\n", name, flags, b1, b2, b4, nb2, avg, sec }' "$3/metrics.csv"
 }
 {
   echo "# optimize_disparity ablations (Aloe, scale 0.5)"
@@ -53,7 +53,7 @@ row() {  # $1 = name, $2 = flags, $3 = folder
   echo
   echo "## Solver comparison on levels 3 and 2 (L_total of Eq. 2 after each level's solve)"
   echo
-  echo "| solver | level | size | L_total after search | L_total after Ceres | iterations | Ceres seconds |"
+  echo "| solver | level | size | L_total after search | L_total after Ceres | iterations (2 rounds) | Ceres seconds |"
   echo "|---|---|---|---|---|---|---|"
   for s in lbfgs lm; do
     awk -F, -v s="$s" 'NR > 1 && $7 != "" { printf "| %s | %s | %sx%s | %s | %s | %s | %s |\n", s, $1, $2, $3, $6, $7, $12, $15 }' \

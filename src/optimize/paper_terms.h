@@ -9,10 +9,9 @@
 // weights act per pixel; L_total of a level is the mean of the left-view and the
 // right-view objective.
 //
-//   view   L_PM (Eq. 3-4)                 L_VR (Eq. 5)             L_DS (Eq. 6)       L_DC (Eq. 7)
-//   left   ZnccPatchCost(I_l, I_r, x)     |I_l(x) - I_r(x - d_l)|  edge-aware, I_l    |d_l - d_r(x - d_l)|
-//   right  ZnccPatchCost on the mirrored  |I_r(x) - I_l(x + d_r)|  edge-aware, I_r    |d_r - d_l(x + d_r)|
-//          pair (stereo_levels.h)
+//   view   L_PM (Eq. 3-4)                  L_VR (Eq. 5)             L_DS (Eq. 6)     L_DC (Eq. 7)
+//   left   ZNCC of I_l(N_x), I_r(N_{x-d})  |I_l(x) - I_r(x - d_l)|  edge-aware, I_l  |d_l - d_r(x - d_l)|
+//   right  ZNCC of I_r(N_x), I_l(N_{x+d})  |I_r(x) - I_l(x + d_r)|  edge-aware, I_r  |d_r - d_l(x + d_r)|
 
 #include <memory>
 
@@ -32,14 +31,10 @@ struct EnergyWeights {
   double consistency = 1.0;     // w_c
 };
 
-inline View OtherView(View v) { return v == View::kLeft ? View::kRight : View::kLeft; }
-
 // L_PM of pixel (x, y) of view v as a function of that view's disparity.
 inline ZnccPatchCost PatchTerm(const StereoLevel& level, View v, int x, int y, int patch_size) {
-  return v == View::kLeft
-             ? ZnccPatchCost(level.left_grey, level.right_grey, x, y, patch_size)
-             : ZnccPatchCost(level.right_grey_mirrored, level.left_grey_mirrored,
-                             level.width() - 1 - x, y, patch_size);
+  return v == View::kLeft ? ZnccPatchCost(v, *level.left_grey, level.right_grey, x, y, patch_size)
+                          : ZnccPatchCost(v, *level.right_grey, level.left_grey, x, y, patch_size);
 }
 
 inline ViewReconstructionCost ReconstructionTerm(const StereoLevel& level, View v, int x, int y) {
