@@ -8,8 +8,8 @@
 #include <cstddef>
 #include <vector>
 
-#include "cost_functions/view_reconstruction_cost.h"
 #include "src/image/image.h"
+#include "src/image/stereo_view.h"
 
 namespace zdepth {
 
