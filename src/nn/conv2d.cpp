@@ -1,0 +1,500 @@
+#include "src/nn/conv2d.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstring>
+#include <stdexcept>
+
+#include "src/nn/conv2d_reference.h"
+#include "src/nn/conv_kernels.h"
+
+namespace zdepth::nn {
+
+void Conv2dShape::Validate() const {
+  auto fail = [this](const std::string& what) {
+    throw std::invalid_argument("conv2d " + ToString() + ": " + what);
+  };
+  if (batch < 1) fail("batch must be >= 1");
+  if (in_channels < 1 || out_channels < 1) fail("channel counts must be >= 1");
+  if (kernel < 1 || kernel > kernels::kMaxTapSide) fail("kernel must be in [1, 16]");
+  if (stride != 1 && stride != 2) fail("stride must be 1 or 2");
+  if (in_height < 1 || in_width < 1) fail("input must be at least 1 x 1");
+  if (out_height() < 1 || out_width() < 1) fail("output would be empty");
+  if (in_width > kernels::kMaxRowColumns) fail("rows longer than 8192 columns are not supported");
+  if (activation == Activation::kSigmoid && !(activation_scale > 0.0)) fail("sigmoid scale must be > 0");
+}
+
+std::string Conv2dShape::ToString() const {
+  return "[N " + std::to_string(batch) + ", " + std::to_string(in_channels) + "->" + std::to_string(out_channels) +
+         ", " + std::to_string(in_width) + "x" + std::to_string(in_height) + ", k" + std::to_string(kernel) + " s" +
+         std::to_string(stride) + "]";
+}
+
+template <>
+void Conv2dForward<double>(const Conv2dShape& s, const double* in, const double* weight, const double* bias,
+                           double* out, ConvWorkspace*) {
+  Conv2dForwardReference(s, in, weight, bias, out);
+}
+
+template <>
+void Conv2dBackward<double>(const Conv2dShape& s, const double* in, const double* weight, const double* out,
+                            double* dout, double* din, bool accumulate_din, double* dweight, double* dbias,
+                            ConvWorkspace*) {
+  Conv2dBackwardReference(s, in, weight, out, dout, din, accumulate_din, dweight, dbias);
+}
+
+#if !defined(__AVX512F__)
+
+template <>
+void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
+                          ConvWorkspace*) {
+  Conv2dForwardReference(s, in, weight, bias, out);
+}
+
+template <>
+void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
+                           float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace*) {
+  Conv2dBackwardReference(s, in, weight, out, dout, din, accumulate_din, dweight, dbias);
+}
+
+#else  // __AVX512F__
+
+namespace {
+
+using kernels::RowSource;
+using kernels::RowTarget;
+using kernels::TapGrid;
+
+// Wide layers read the tensor rows in place; below two 16-lane vectors per row the rows are
+// gathered into an im2col matrix with all images' pixels side by side.
+bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
+
+// Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
+int EvenColumns(int width) { return (width + 1) / 2; }
+
+void DeinterleaveColumns(const float* in, int planes, int height, int width, float* out) {
+  const int even = EvenColumns(width);
+  const std::int64_t rows = static_cast<std::int64_t>(planes) * height;
+#pragma omp parallel for schedule(static) if (rows * width > 32768)
+  for (std::int64_t r = 0; r < rows; ++r) {
+    const float* src = in + r * width;
+    float* dst = out + r * width;
+    for (int x = 0; x < even; ++x) dst[x] = src[2 * x];
+    for (int x = 0; x < width / 2; ++x) dst[even + x] = src[2 * x + 1];
+  }
+}
+
+// Forward taps: source row stride * y + ky - p, column stride * x + kx - p.
+TapGrid ForwardTaps(const Conv2dShape& s) {
+  TapGrid taps;
+  taps.ty = taps.tx = s.kernel;
+  taps.ystep = s.stride;
+  const int p = s.pad(), even = EvenColumns(s.in_width);
+  for (int k = 0; k < s.kernel; ++k) {
+    taps.dy[k] = k - p;
+    const int d = k - p;
+    if (s.stride == 1) {
+      taps.dx[k] = d;
+      taps.plane_offset[k] = 0;
+      taps.cols[k] = s.in_width;
+    } else {
+      const int odd = d & 1;  // column 2x + d lies in the odd plane iff d is odd
+      taps.dx[k] = (d - odd) / 2;
+      taps.plane_offset[k] = odd ? even : 0;
+      taps.cols[k] = odd ? s.in_width / 2 : even;
+    }
+  }
+  return taps;
+}
+
+// An NCHW tensor of `images` images as kernel rows.
+RowSource ImageRows(const float* data, int channels, int height, int width, int images = 1) {
+  RowSource src;
+  src.data = data;
+  src.channel_stride = static_cast<std::ptrdiff_t>(height) * width;
+  src.row_stride = width;
+  src.channels = channels;
+  src.rows = height;
+  src.image_stride = src.channel_stride * channels;
+  src.images = images;
+  return src;
+}
+
+RowTarget ImageTarget(float* data, int channels, int height, int width) {
+  RowTarget t;
+  t.data = data;
+  t.channel_stride = static_cast<std::ptrdiff_t>(height) * width;
+  t.row_stride = width;
+  t.channels = channels;
+  t.rows = height;
+  t.cols = width;
+  t.image_stride = t.channel_stride * channels;
+  return t;
+}
+
+// The rows the forward taps read: the input itself (stride 1) or its columns split into
+// even and odd planes in ws->staging (stride 2), all images.
+RowSource InputRows(const Conv2dShape& s, const float* in, ConvWorkspace* ws) {
+  const int Ci = s.in_channels, H = s.in_height, W = s.in_width;
+  if (s.stride == 2) {
+    ws->staging.Resize(s.in_count());
+    DeinterleaveColumns(in, s.batch * Ci, H, W, ws->staging.data());
+    in = ws->staging.data();
+  }
+  return ImageRows(in, Ci, H, W, s.batch);
+}
+
+// A matrix (channels x cols) seen as one row per channel, with a single centred tap.
+TapGrid SingleTap(int cols) {
+  TapGrid taps;
+  taps.cols[0] = cols;
+  return taps;
+}
+
+// Output columns [x0, x1) whose tap kx lies inside the input row: 0 <= stride x + kx - p < W.
+inline void ValidColumns(const Conv2dShape& s, int kx, int* x0, int* x1) {
+  const int p = s.pad(), Wo = s.out_width();
+  *x0 = std::min(Wo, std::max(0, (p - kx + s.stride - 1) / s.stride));
+  *x1 = std::max(*x0, std::min(Wo, (s.in_width - 1 + p - kx) / s.stride + 1));
+}
+
+// columns (K x P), K = Ci k k, P = N Ho Wo: columns[(i k + ky) k + kx][(n Ho + y) Wo + x].
+void Im2Col(const Conv2dShape& s, const float* in, float* columns) {
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width(), W = s.in_width;
+  const int K = s.in_channels * k * k;
+  const std::size_t P = static_cast<std::size_t>(s.batch) * Ho * Wo;
+#pragma omp parallel for schedule(static)
+  for (int row = 0; row < K; ++row) {
+    const int i = row / (k * k), ky = (row / k) % k, kx = row % k;
+    int x0, x1;
+    ValidColumns(s, kx, &x0, &x1);
+    float* dst = columns + row * P;
+    for (int n = 0; n < s.batch; ++n) {
+      const float* plane = in + (static_cast<std::size_t>(n) * s.in_channels + i) * s.in_height * W;
+      for (int y = 0; y < Ho; ++y, dst += Wo) {
+        const int iy = s.stride * y + ky - p;
+        if (iy < 0 || iy >= s.in_height) {
+          std::fill(dst, dst + Wo, 0.0f);
+          continue;
+        }
+        const float* src = plane + iy * W + kx - p;
+        std::fill(dst, dst + x0, 0.0f);
+        for (int x = x0; x < x1; ++x) dst[x] = src[s.stride * x];
+        std::fill(dst + x1, dst + Wo, 0.0f);
+      }
+    }
+  }
+}
+
+// The transpose, columns_t (P x K): the reduction over pixels of dW reads it row by row.
+void Im2ColTransposed(const Conv2dShape& s, const float* in, float* columns_t) {
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width(), W = s.in_width;
+  const int K = s.in_channels * k * k;
+  const std::int64_t P = static_cast<std::int64_t>(s.batch) * Ho * Wo;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t q = 0; q < P; ++q) {
+    const int n = static_cast<int>(q / (Ho * Wo)), y = static_cast<int>((q / Wo) % Ho), x = static_cast<int>(q % Wo);
+    // Taps kx inside the row: 0 <= stride x + kx - p < W.
+    const int kx0 = std::max(0, p - s.stride * x), kx1 = std::min(k, W + p - s.stride * x);
+    float* dst = columns_t + q * K;
+    const float* image = in + static_cast<std::size_t>(n) * s.in_channels * s.in_height * W;
+    for (int i = 0; i < s.in_channels; ++i) {
+      const float* plane = image + static_cast<std::size_t>(i) * s.in_height * W;
+      for (int ky = 0; ky < k; ++ky, dst += k) {
+        const int iy = s.stride * y + ky - p;
+        if (iy < 0 || iy >= s.in_height) {
+          std::fill(dst, dst + k, 0.0f);
+          continue;
+        }
+        const float* src = plane + iy * W + s.stride * x - p;
+        for (int kx = 0; kx < kx0; ++kx) dst[kx] = 0.0f;
+        for (int kx = kx0; kx < kx1; ++kx) dst[kx] = src[kx];
+        for (int kx = kx1; kx < k; ++kx) dst[kx] = 0.0f;
+      }
+    }
+  }
+}
+
+// din (+)= col2im(dcolumns); parallel over input channels, each owned by one thread.
+void Col2Im(const Conv2dShape& s, const float* dcolumns, float* din, bool accumulate) {
+  const int k = s.kernel, p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  const std::size_t P = static_cast<std::size_t>(s.batch) * Ho * Wo;
+  const std::size_t plane_size = static_cast<std::size_t>(s.in_height) * s.in_width;
+#pragma omp parallel for schedule(static)
+  for (int i = 0; i < s.in_channels; ++i) {
+    for (int n = 0; n < s.batch; ++n) {
+      float* plane = din + (static_cast<std::size_t>(n) * s.in_channels + i) * plane_size;
+      if (!accumulate) std::fill(plane, plane + plane_size, 0.0f);
+      for (int ky = 0; ky < k; ++ky)
+        for (int kx = 0; kx < k; ++kx) {
+          const float* src = dcolumns + ((static_cast<std::size_t>(i) * k + ky) * k + kx) * P +
+                             static_cast<std::size_t>(n) * Ho * Wo;
+          for (int y = 0; y < Ho; ++y) {
+            const int iy = s.stride * y + ky - p;
+            if (iy < 0 || iy >= s.in_height) continue;
+            for (int x = 0; x < Wo; ++x) {
+              const int ix = s.stride * x + kx - p;
+              if (ix >= 0 && ix < s.in_width) plane[iy * s.in_width + ix] += src[y * Wo + x];
+            }
+          }
+        }
+    }
+  }
+}
+
+// (N, C, HW) <-> (C, N HW): the im2col path keeps all images' pixels of a channel in one row.
+void BatchToRows(const float* in, int batch, int channels, std::size_t plane, float* rows) {
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(batch) * channels * plane > 32768)
+  for (int c = 0; c < channels; ++c)
+    for (int n = 0; n < batch; ++n)
+      std::memcpy(rows + (static_cast<std::size_t>(c) * batch + n) * plane,
+                  in + (static_cast<std::size_t>(n) * channels + c) * plane, plane * sizeof(float));
+}
+void RowsToBatch(const float* rows, int batch, int channels, std::size_t plane, float* out) {
+#pragma omp parallel for schedule(static) if (static_cast<std::size_t>(batch) * channels * plane > 32768)
+  for (int c = 0; c < channels; ++c)
+    for (int n = 0; n < batch; ++n)
+      std::memcpy(out + (static_cast<std::size_t>(n) * channels + c) * plane,
+                  rows + (static_cast<std::size_t>(c) * batch + n) * plane, plane * sizeof(float));
+}
+
+void ParallelActivationBackward(const Conv2dShape& s, const float* out, float* dout) {
+  const std::size_t n = s.out_count(), chunk = 1 << 16;
+  const std::int64_t chunks = static_cast<std::int64_t>((n + chunk - 1) / chunk);
+#pragma omp parallel for schedule(static) if (chunks > 1)
+  for (std::int64_t c = 0; c < chunks; ++c) {
+    const std::size_t b = c * chunk, len = std::min(chunk, n - b);
+    ActivationBackward<float>(s.activation, out + b, dout + b, dout + b, len, static_cast<float>(s.activation_scale));
+  }
+}
+
+void BiasGradient(const Conv2dShape& s, const float* g, float* dbias) {
+  const std::size_t plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
+#pragma omp parallel for schedule(static) if (s.out_count() > 32768)
+  for (int o = 0; o < s.out_channels; ++o) {
+    double sum = 0.0;
+    for (int n = 0; n < s.batch; ++n) {
+      const float* p = g + (static_cast<std::size_t>(n) * s.out_channels + o) * plane;
+      float partial = 0.0f;
+      for (std::size_t j = 0; j < plane; ++j) partial += p[j];
+      sum += partial;
+    }
+    dbias[o] += static_cast<float>(sum);
+  }
+}
+
+// dL/din for stride 2, split by the parity (ry, rx) of the input pixel: din(2a + ry, 2b + rx)
+// = sum over ky = ry + p (mod 2), kx = rx + p (mod 2) of W(o, i, ky, kx)
+//   g(o, a + (ry + p - ky) / 2, b + (rx + p - kx) / 2), a stride-1 row convolution of g.
+struct Phase {
+  TapGrid taps;
+  int ky[kernels::kMaxTapSide], kx[kernels::kMaxTapSide];
+  int rows, cols;
+};
+
+Phase MakePhase(const Conv2dShape& s, int ry, int rx) {
+  Phase ph;
+  const int p = s.pad(), Ho = s.out_height(), Wo = s.out_width();
+  ph.taps.ty = ph.taps.tx = 0;
+  for (int k = s.kernel - 1; k >= 0; --k) {  // descending k: dy ascending
+    if (((ry + p - k) & 1) == 0) {
+      ph.ky[ph.taps.ty] = k;
+      ph.taps.dy[ph.taps.ty++] = (ry + p - k) / 2;
+    }
+    if (((rx + p - k) & 1) == 0) {
+      ph.kx[ph.taps.tx] = k;
+      ph.taps.dx[ph.taps.tx] = (rx + p - k) / 2;
+      ph.taps.cols[ph.taps.tx++] = Wo;
+    }
+  }
+  (void)Ho;
+  ph.rows = (s.in_height - ry + 1) / 2;
+  ph.cols = (s.in_width - rx + 1) / 2;
+  return ph;
+}
+
+void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
+                 ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
+  const int Ho = s.out_height(), Wo = s.out_width();
+  const float scale = static_cast<float>(s.activation_scale);
+  if (UseDirectRows(s)) {
+    const kernels::TileShape tile = kernels::ChooseTile(Co, Wo);
+    const TapGrid taps = ForwardTaps(s);
+    kernels::RowConvolution(InputRows(s, in, ws), taps, kernels::AOperand::Strided(weight, Ci * T, 1), tile, bias,
+                            s.activation, scale, false, ImageTarget(out, Co, Ho, Wo));
+    return;
+  }
+  const int K = Ci * T;
+  const int P = s.batch * Ho * Wo;
+  const kernels::TileShape tile = kernels::ChooseTile(Co, P);
+  ws->columns.Resize(static_cast<std::size_t>(K) * P);
+  ws->staging.Resize(static_cast<std::size_t>(Co) * P);
+  Im2Col(s, in, ws->columns.data());
+  kernels::RowConvolution(ImageRows(ws->columns.data(), K, 1, P), SingleTap(P), kernels::AOperand::Strided(weight, K, 1),
+                          tile, bias, s.activation, scale, false, ImageTarget(ws->staging.data(), Co, 1, P));
+  RowsToBatch(ws->staging.data(), s.batch, Co, static_cast<std::size_t>(Ho) * Wo, out);
+}
+
+// dW from rows read in place (16-lane dot products along the rows) for rows of >= 4 chunks,
+// or >= 2 with few output channels (heads), where the im2col copy would cost more than the
+// product; narrower layers use the im2col GEMM below (measured on the DepthNet shapes).
+bool UseDirectWeightRows(const Conv2dShape& s) {
+  return s.out_width() >= 64 || (s.out_width() >= 32 && s.out_channels < 16);
+}
+
+void WeightGradientDirect(const Conv2dShape& s, const float* in, const float* g, float* dweight, ConvWorkspace* ws) {
+  kernels::RowWeightGradient(InputRows(s, in, ws), ForwardTaps(s), g, s.out_channels, s.out_height(), s.out_width(),
+                             dweight);
+}
+
+// dW (Co x K) += g (Co x P) columns_t (P x K), all images' pixels in one reduction.
+void WeightGradientIm2col(const Conv2dShape& s, const float* in, const float* g_rows, float* dweight,
+                          ConvWorkspace* ws) {
+  const int Co = s.out_channels, K = s.in_channels * s.kernel * s.kernel;
+  const int P = s.batch * s.out_height() * s.out_width();
+  ws->columns.Resize(static_cast<std::size_t>(K) * P);
+  Im2ColTransposed(s, in, ws->columns.data());
+  const kernels::TileShape tile = kernels::ChooseTile(Co, K);
+  // Packed, although g is row-major already: its rows are P apart and read MR at a time.
+  ws->packed.Resize(kernels::PackedSize(Co, P, 1, tile.mr));
+  kernels::PackA(Co, P, 1, tile.mr, [&](int m, int c, int) { return g_rows[static_cast<std::size_t>(m) * P + c]; },
+                 ws->packed.data());
+  kernels::RowConvolution(ImageRows(ws->columns.data(), P, 1, K), SingleTap(K), kernels::AOperand::Packed(ws->packed.data()),
+                          tile, nullptr, Activation::kIdentity, 1.0f, true, ImageTarget(dweight, Co, 1, K));
+}
+
+// din = row convolution of g with W transposed (o <-> i) and the taps mirrored (stride 1).
+void InputGradientStride1(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
+                          ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel, k = s.kernel, p = s.pad();
+  const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
+  TapGrid back;
+  back.ty = back.tx = k;
+  for (int t = 0; t < k; ++t) {
+    back.dy[t] = p - t;
+    back.dx[t] = p - t;
+    back.cols[t] = Wo;
+  }
+  const kernels::TileShape tile = kernels::ChooseTile(Ci, W);
+  ws->packed.Resize(kernels::PackedSize(Ci, Co, T, tile.mr));
+  kernels::PackA(Ci, Co, T, tile.mr,
+                 [&](int m, int c, int t) { return weight[(static_cast<std::size_t>(c) * Ci + m) * T + t]; },
+                 ws->packed.data());
+  kernels::RowConvolution(ImageRows(g, Co, Ho, Wo, s.batch), back, kernels::AOperand::Packed(ws->packed.data()), tile,
+                          nullptr, Activation::kIdentity, 1.0f, accumulate, ImageTarget(din, Ci, H, W));
+}
+
+void InputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
+                          ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, k = s.kernel;
+  const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
+  Phase phases[4];
+  kernels::TileShape tiles[4];
+  std::size_t offsets[5] = {0};
+  for (int r = 0; r < 4; ++r) {
+    phases[r] = MakePhase(s, r / 2, r % 2);
+    tiles[r] = kernels::ChooseTile(Ci, phases[r].cols);
+    offsets[r + 1] = offsets[r] + kernels::PackedSize(Ci, Co, phases[r].taps.taps(), tiles[r].mr);
+  }
+  ws->packed.Resize(offsets[4]);
+  for (int r = 0; r < 4; ++r) {
+    const Phase& ph = phases[r];
+    if (ph.taps.taps() == 0) continue;
+    kernels::PackA(Ci, Co, ph.taps.taps(), tiles[r].mr,
+                   [&](int m, int c, int t) {
+                     const int ky = ph.ky[t / ph.taps.tx], kx = ph.kx[t % ph.taps.tx];
+                     return weight[((static_cast<std::size_t>(c) * Ci + m) * k + ky) * k + kx];
+                   },
+                   ws->packed.data() + offsets[r]);
+  }
+  ws->gradient.Resize(static_cast<std::size_t>(s.batch) * Ci * phases[0].rows * phases[0].cols);
+  float* buffer = ws->gradient.data();
+  for (int r = 0; r < 4; ++r) {
+    const Phase& ph = phases[r];
+    const int ry = r / 2, rx = r % 2;
+    if (ph.rows == 0 || ph.cols == 0) continue;
+    const std::size_t phase_plane = static_cast<std::size_t>(ph.rows) * ph.cols;
+    if (ph.taps.taps() == 0) {
+      std::fill(buffer, buffer + s.batch * Ci * phase_plane, 0.0f);
+    } else {
+      kernels::RowConvolution(ImageRows(g, Co, Ho, Wo, s.batch), ph.taps,
+                              kernels::AOperand::Packed(ws->packed.data() + offsets[r]), tiles[r], nullptr,
+                              Activation::kIdentity, 1.0f, false, ImageTarget(buffer, Ci, ph.rows, ph.cols));
+    }
+    const int planes = s.batch * Ci;
+#pragma omp parallel for schedule(static)
+    for (int plane = 0; plane < planes; ++plane)
+      for (int a = 0; a < ph.rows; ++a) {
+        const float* src = buffer + plane * phase_plane + static_cast<std::size_t>(a) * ph.cols;
+        float* dst = din + (static_cast<std::size_t>(plane) * H + 2 * a + ry) * W + rx;
+        if (accumulate) {
+          for (int b = 0; b < ph.cols; ++b) dst[2 * b] += src[b];
+        } else {
+          for (int b = 0; b < ph.cols; ++b) dst[2 * b] = src[b];
+        }
+      }
+  }
+}
+
+// dcolumns (K x P) = W^T g, then col2im.
+void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float* g_rows, float* din, bool accumulate,
+                         ConvWorkspace* ws) {
+  const int Co = s.out_channels, K = s.in_channels * s.kernel * s.kernel;
+  const int P = s.batch * s.out_height() * s.out_width();
+  const kernels::TileShape tile = kernels::ChooseTile(K, P);
+  ws->columns.Resize(static_cast<std::size_t>(K) * P);
+  // A(m = k, c = o) = W(o, k): the weights read in place, column-major.
+  kernels::RowConvolution(ImageRows(g_rows, Co, 1, P), SingleTap(P), kernels::AOperand::Strided(weight, 1, K), tile,
+                          nullptr, Activation::kIdentity, 1.0f, false, ImageTarget(ws->columns.data(), K, 1, P));
+  Col2Im(s, ws->columns.data(), din, accumulate);
+}
+
+void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
+                  bool accumulate_din, float* dweight, ConvWorkspace* ws) {
+  const bool direct_dw = UseDirectWeightRows(s), direct_din = UseDirectRows(s);
+  const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
+  const float* g_rows = nullptr;
+  if (!direct_dw || (din != nullptr && !direct_din)) {
+    ws->gradient.Resize(static_cast<std::size_t>(s.out_channels) * s.batch * out_plane);
+    BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
+    g_rows = ws->gradient.data();
+  }
+  if (direct_dw) {
+    WeightGradientDirect(s, in, g, dweight, ws);
+  } else {
+    WeightGradientIm2col(s, in, g_rows, dweight, ws);
+  }
+  if (din == nullptr) return;
+  if (!direct_din) {
+    InputGradientIm2col(s, weight, g_rows, din, accumulate_din, ws);
+  } else if (s.stride == 1) {
+    InputGradientStride1(s, weight, g, din, accumulate_din, ws);
+  } else {
+    InputGradientStride2(s, weight, g, din, accumulate_din, ws);
+  }
+}
+
+}  // namespace
+
+template <>
+void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
+                          ConvWorkspace* ws) {
+  s.Validate();
+  ForwardFast(s, in, weight, bias, out, ws);
+}
+
+template <>
+void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
+                           float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
+  s.Validate();
+  ParallelActivationBackward(s, out, dout);
+  BiasGradient(s, dout, dbias);
+  BackwardFast(s, in, weight, dout, din, accumulate_din, dweight, ws);
+}
+
+#endif  // __AVX512F__
+
+}  // namespace zdepth::nn
