@@ -9,6 +9,7 @@
 #include <random>
 #include <vector>
 
+#include "src/common/uniform_values.h"
 #include "src/nn/conv2d.h"
 #include "src/nn/conv2d_reference.h"
 
@@ -16,12 +17,8 @@ namespace zdepth::nn {
 namespace {
 
 std::vector<double> RandomValues(std::size_t n, std::mt19937* rng, double lo = -1.0, double hi = 1.0) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  std::vector<double> v(n);
-  for (auto& x : v) x = u(*rng);
-  return v;
+  return UniformValues(n, lo, hi, rng);
 }
-
 std::vector<float> ToFloat(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
 
 // max |a - b| / (max |b| over the array): the float kernels sum hundreds of products, so the

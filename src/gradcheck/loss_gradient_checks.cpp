@@ -7,6 +7,7 @@
 #include <utility>
 #include <vector>
 
+#include "src/common/uniform_values.h"
 #include "src/gradcheck/ceres_loss_reference.h"
 #include "src/losses/confidence_loss.h"
 #include "src/losses/stereo_pyramid.h"
@@ -23,13 +24,6 @@ Image RandomImage(int width, int height, int channels, std::mt19937* rng) {
   Image image(width, height, channels);
   for (float& v : image.data) v = static_cast<float>(u(*rng));
   return image;
-}
-
-std::vector<double> RandomValues(std::size_t count, double lo, double hi, std::mt19937* rng) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  std::vector<double> v(count);
-  for (double& x : v) x = u(*rng);
-  return v;
 }
 
 GradientCheckRow NewRow(const std::string& name, const LossCheckConfig& config) {
@@ -58,7 +52,7 @@ PairData RandomPair(int w, int h, std::mt19937* rng) {
   p.right = RandomImage(w, h, 3, rng);
   p.left_grey = ToGrey(p.left);
   p.right_grey = ToGrey(p.right);
-  for (auto& d : p.disparity) d = RandomValues(static_cast<std::size_t>(w) * h, -0.1 * w, 0.35 * w, rng);
+  for (auto& d : p.disparity) d = UniformValues(static_cast<std::size_t>(w) * h, -0.1 * w, 0.35 * w, rng);
   return p;
 }
 
@@ -169,7 +163,7 @@ GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flip
     std::array<double*, kPyramidLevels> grad_ptr, ref_grad_ptr;
     for (int s = 0; s < kPyramidLevels; ++s) {
       const std::size_t size = 2 * pyramid.left[s].plane_size();
-      disparity[s] = RandomValues(size, -0.02, 0.32, &rng);
+      disparity[s] = UniformValues(size, -0.02, 0.32, &rng);
       grad[s].assign(size, 0.0);
       ref_grad[s].assign(size, 0.0);
       disparity_ptr[s] = disparity[s].data();
@@ -191,8 +185,8 @@ GradientCheckRow CheckConfidenceGradient(const LossCheckConfig& config) {
   GradientCheckRow row = NewRow("conf", config);
   std::mt19937 rng(config.seed + 5);
   const std::size_t count = 64 * 32;
-  const std::vector<double> target = RandomValues(count, 0.0, 1.0, &rng);
-  const std::vector<double> confidence = RandomValues(count, 0.0, 1.0, &rng);
+  const std::vector<double> target = UniformValues(count, 0.0, 1.0, &rng);
+  const std::vector<double> confidence = UniformValues(count, 0.0, 1.0, &rng);
   std::vector<double> grad(count, 0.0), ref_grad(count, 0.0);
   const double value = ConfidenceLoss(target.data(), confidence.data(), count, grad.data(), 1.0);
   const double ref_value = ConfidenceReference(target.data(), confidence.data(), count, ref_grad.data());

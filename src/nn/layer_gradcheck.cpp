@@ -5,6 +5,7 @@
 #include <random>
 #include <string>
 
+#include "src/common/uniform_values.h"
 #include "src/nn/activation.h"
 #include "src/nn/concat.h"
 #include "src/nn/conv2d.h"
@@ -35,13 +36,6 @@ struct Comparison {
   }
 };
 
-std::vector<double> Uniform(std::size_t n, double lo, double hi, std::mt19937_64* rng) {
-  std::uniform_real_distribution<double> u(lo, hi);
-  std::vector<double> v(n);
-  for (auto& x : v) x = u(*rng);
-  return v;
-}
-
 // L = sum r_i y_i, accumulated in long double so that the difference of two nearby values of
 // L keeps the digits the finite difference needs.
 double Readout(const double* y, const std::vector<double>& r) {
@@ -63,10 +57,10 @@ double CentralDifference(double* theta, double h, Eval&& loss) {
 
 // One convolution: dInput, dWeight and dBias for every entry.
 void ConvCase(Conv2dShape s, std::mt19937_64* rng, Comparison* cmp) {
-  auto in = Uniform(s.in_count(), -1.0, 1.0, rng);
-  auto w = Uniform(s.weight_count(), -0.5, 0.5, rng);
-  auto b = Uniform(s.out_channels, -0.3, 0.3, rng);
-  const auto r = Uniform(s.out_count(), -1.0, 1.0, rng);
+  auto in = UniformValues(s.in_count(), -1.0, 1.0, rng);
+  auto w = UniformValues(s.weight_count(), -0.5, 0.5, rng);
+  auto b = UniformValues(s.out_channels, -0.3, 0.3, rng);
+  const auto r = UniformValues(s.out_count(), -1.0, 1.0, rng);
   std::vector<double> out(s.out_count());
   auto loss = [&] {
     Conv2dForward<double>(s, in.data(), w.data(), b.data(), out.data(), nullptr);
@@ -88,7 +82,7 @@ void ConvCase(Conv2dShape s, std::mt19937_64* rng, Comparison* cmp) {
 template <typename Forward, typename Backward>
 GradientCheckRow ElementwiseCheck(const std::string& name, std::vector<double> x, double h, Forward&& forward,
                                   Backward&& backward, std::mt19937_64* rng) {
-  const auto r = Uniform(x.size(), -1.0, 1.0, rng);
+  const auto r = UniformValues(x.size(), -1.0, 1.0, rng);
   std::vector<double> y(x.size()), dx(x.size());
   auto loss = [&] {
     forward(x.data(), y.data(), x.size());
@@ -103,7 +97,7 @@ GradientCheckRow ElementwiseCheck(const std::string& name, std::vector<double> x
 
 // Values in [-3, 3] at least 0.01 from 0, where ELU's second derivative jumps.
 std::vector<double> AwayFromZero(std::size_t n, std::mt19937_64* rng) {
-  auto x = Uniform(n, -3.0, 3.0, rng);
+  auto x = UniformValues(n, -3.0, 3.0, rng);
   for (auto& v : x)
     if (std::abs(v) < 0.01) v = v < 0 ? -0.5 : 0.5;
   return x;
@@ -133,8 +127,8 @@ GradientCheckRow CheckConvStride2(const LayerCheckOptions& options) {
 GradientCheckRow CheckUpsample(const LayerCheckOptions& options) {
   std::mt19937_64 rng(options.seed + 2);
   const int planes = 2 * 3, h = 4, w = 5;
-  auto x = Uniform(static_cast<std::size_t>(planes) * h * w, -1.0, 1.0, &rng);
-  const auto r = Uniform(static_cast<std::size_t>(planes) * 4 * h * w, -1.0, 1.0, &rng);
+  auto x = UniformValues(static_cast<std::size_t>(planes) * h * w, -1.0, 1.0, &rng);
+  const auto r = UniformValues(static_cast<std::size_t>(planes) * 4 * h * w, -1.0, 1.0, &rng);
   std::vector<double> y(r.size()), dx(x.size());
   auto loss = [&] {
     Upsample2xForward(x.data(), y.data(), planes, h, w);
@@ -149,10 +143,10 @@ GradientCheckRow CheckUpsample(const LayerCheckOptions& options) {
 GradientCheckRow CheckConcat(const LayerCheckOptions& options) {
   std::mt19937_64 rng(options.seed + 3);
   const int batch = 2, plane = 3 * 4, ca = 2, cb = 3, cc = 1;
-  auto a = Uniform(static_cast<std::size_t>(batch) * ca * plane, -1.0, 1.0, &rng);
-  auto b = Uniform(static_cast<std::size_t>(batch) * cb * plane, -1.0, 1.0, &rng);
-  auto c = Uniform(static_cast<std::size_t>(batch) * cc * plane, -1.0, 1.0, &rng);
-  const auto r = Uniform(a.size() + b.size() + c.size(), -1.0, 1.0, &rng);
+  auto a = UniformValues(static_cast<std::size_t>(batch) * ca * plane, -1.0, 1.0, &rng);
+  auto b = UniformValues(static_cast<std::size_t>(batch) * cb * plane, -1.0, 1.0, &rng);
+  auto c = UniformValues(static_cast<std::size_t>(batch) * cc * plane, -1.0, 1.0, &rng);
+  const auto r = UniformValues(a.size() + b.size() + c.size(), -1.0, 1.0, &rng);
   std::vector<double> y(r.size());
   auto loss = [&] {
     const ConcatPart<const double> parts[3] = {{a.data(), ca}, {b.data(), cb}, {c.data(), cc}};
@@ -193,7 +187,7 @@ GradientCheckRow CheckSigmoid(const LayerCheckOptions& options) {
   GradientCheckRow row;
   for (double scale : {1.0, 0.3}) {
     GradientCheckRow part = ElementwiseCheck(
-        "sigmoid", Uniform(200, -5.0, 5.0, &rng), 1e-5,
+        "sigmoid", UniformValues(200, -5.0, 5.0, &rng), 1e-5,
         [scale](const double* x, double* y, std::size_t n) { SigmoidForward(x, y, n, scale); },
         [scale](const double* y, const double* dy, double* dx, std::size_t n) { SigmoidBackward(y, dy, dx, n, scale); },
         &rng);
@@ -212,7 +206,7 @@ GradientCheckRow CheckSigmoid(const LayerCheckOptions& options) {
 GradientCheckRow CheckScale(const LayerCheckOptions& options) {
   std::mt19937_64 rng(options.seed + 6);
   return ElementwiseCheck(
-      "scale", Uniform(100, -2.0, 2.0, &rng), 1e-3,
+      "scale", UniformValues(100, -2.0, 2.0, &rng), 1e-3,
       [](const double* x, double* y, std::size_t n) { ScaleForward(x, y, n, 0.3); },
       [](const double*, const double* dy, double* dx, std::size_t n) { ScaleBackward(dy, dx, n, 0.3); }, &rng);
 }
@@ -230,11 +224,11 @@ GradientCheckRow CheckDepthNet(const LayerCheckOptions& options) {
   // Biases start at 0 and would be checked only there: give them random values too.
   for (const auto& e : net.parameters().entries())
     if (e.fan_in == 0) {
-      const auto v = Uniform(e.count, -0.1, 0.1, &rng);
+      const auto v = UniformValues(e.count, -0.1, 0.1, &rng);
       std::copy(v.begin(), v.end(), net.parameters().values() + e.offset);
     }
   const int n = options.depthnet_batch, h = 128, w = 128;
-  const auto input = Uniform(static_cast<std::size_t>(n) * 3 * h * w, 0.0, 1.0, &rng);
+  const auto input = UniformValues(static_cast<std::size_t>(n) * 3 * h * w, 0.0, 1.0, &rng);
   std::vector<std::vector<double>> r(kDisparityScales);
   auto loss = [&] {
     net.Forward(input.data(), n, h, w);
@@ -243,7 +237,7 @@ GradientCheckRow CheckDepthNet(const LayerCheckOptions& options) {
     return static_cast<double>(total);
   };
   net.Forward(input.data(), n, h, w);
-  for (int s = 0; s < kDisparityScales; ++s) r[s] = Uniform(net.disparity(s).count(), -1.0, 1.0, &rng);
+  for (int s = 0; s < kDisparityScales; ++s) r[s] = UniformValues(net.disparity(s).count(), -1.0, 1.0, &rng);
   loss();
   net.parameters().ZeroGradients();
   for (int s = 0; s < kDisparityScales; ++s) std::copy(r[s].begin(), r[s].end(), net.disparity_gradient(s).data());
