@@ -124,9 +124,9 @@ TEST_F(CheckpointTest, RejectsAFlippedByteAndTrailingBytes) {
 TEST_F(CheckpointTest, RejectsAnotherFormatVersion) {
   SaveCheckpoint(path_, Sections(&depth_, &conf_, &adam_));
   std::string bytes = Read();
-  bytes[8] = 2;  // the u32 after the 8-byte magic
+  bytes[8] = 3;  // the u32 after the 8-byte magic
   Write(bytes);
-  ExpectRejected("format version 2");
+  ExpectRejected("format version 3");
 }
 
 TEST_F(CheckpointTest, RejectsAnotherArchitecture) {

@@ -90,10 +90,12 @@ std::string ShapeString(const std::vector<int>& shape) {
 
 }  // namespace
 
-void SaveCheckpoint(const std::string& path, const std::vector<CheckpointSection>& sections) {
+void SaveCheckpoint(const std::string& path, const std::vector<CheckpointSection>& sections,
+                    const std::string& metadata) {
   Writer w;
   w.bytes().append(kMagic, sizeof(kMagic));
   w.Put(kCheckpointVersion);
+  w.PutString(metadata);
   w.Put(static_cast<std::uint32_t>(sections.size()));
   for (const auto& sec : sections) {
     w.PutString(sec.name);
@@ -134,25 +136,47 @@ void SaveCheckpoint(const std::string& path, const std::vector<CheckpointSection
   }
 }
 
-void LoadCheckpoint(const std::string& path, const std::vector<CheckpointSection>& sections) {
+namespace {
+
+// Reads path, checks magic, version and hash; returns the bytes, with the body's end in *body.
+std::string ReadValidated(const std::string& path, std::size_t* body) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw CheckpointError("cannot open checkpoint '" + path + "'");
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   if (bytes.size() < sizeof(kMagic) || std::memcmp(bytes.data(), kMagic, sizeof(kMagic)) != 0)
     throw CheckpointError("'" + path + "' is not a zdepth checkpoint (bad magic number)");
   if (bytes.size() < sizeof(kMagic) + sizeof(std::uint64_t))
     throw CheckpointError("checkpoint '" + path + "' is truncated");
-  const std::size_t body = bytes.size() - sizeof(std::uint64_t);
-  Reader r(bytes, body, path);
+  *body = bytes.size() - sizeof(std::uint64_t);
+  Reader r(bytes, *body, path);
   r.Bytes(sizeof(kMagic), "the magic number");
   const auto version = r.Get<std::uint32_t>("the format version");
   if (version != kCheckpointVersion)
     throw CheckpointError("checkpoint '" + path + "' has format version " + std::to_string(version) +
                           ", this build reads version " + std::to_string(kCheckpointVersion));
   std::uint64_t stored_hash;
-  std::memcpy(&stored_hash, bytes.data() + body, sizeof(stored_hash));
-  if (stored_hash != Fnv1a(bytes.substr(0, body)))
+  std::memcpy(&stored_hash, bytes.data() + *body, sizeof(stored_hash));
+  if (stored_hash != Fnv1a(bytes.substr(0, *body)))
     throw CheckpointError("checkpoint '" + path + "' is corrupt or truncated (content hash mismatch)");
+  return bytes;
+}
+
+}  // namespace
+
+std::string ReadCheckpointMetadata(const std::string& path) {
+  std::size_t body = 0;
+  const std::string bytes = ReadValidated(path, &body);
+  Reader r(bytes, body, path);
+  r.Bytes(sizeof(kMagic) + sizeof(std::uint32_t), "the header");
+  return r.GetString("the metadata");
+}
+
+void LoadCheckpoint(const std::string& path, const std::vector<CheckpointSection>& sections, std::string* metadata) {
+  std::size_t body = 0;
+  const std::string bytes = ReadValidated(path, &body);
+  Reader r(bytes, body, path);
+  r.Bytes(sizeof(kMagic) + sizeof(std::uint32_t), "the header");
+  const std::string stored_metadata = r.GetString("the metadata");
   const auto count = r.Get<std::uint32_t>("the section count");
   if (count != sections.size())
     throw CheckpointError("checkpoint '" + path + "' holds " + std::to_string(count) + " networks, expected " +
@@ -214,6 +238,7 @@ void LoadCheckpoint(const std::string& path, const std::vector<CheckpointSection
       sec.adam->set_step(adam_step[k]);
     }
   }
+  if (metadata != nullptr) *metadata = stored_metadata;
 }
 
 }  // namespace zdepth::nn

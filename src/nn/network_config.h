@@ -3,8 +3,9 @@
 
 // Architecture tables of the two networks (paper, Section 3.2, Fig. "network1" and
 // Section 3.6): per encoder block i = 1..7 a kernel size and a channel count, per decoder
-// stage j = 7..1 an upconv channel count. Paper() is the published net; Tiny() keeps every
-// layer, skip and head but only a few channels, for finite-difference checks and tests.
+// stage j = 7..1 an upconv channel count. Paper() is the published net; Half() halves every
+// channel count (about 1/4 of the multiply-accumulates, for CPU experiments); Tiny() keeps
+// every layer, skip and head but only a few channels, for finite-difference checks and tests.
 
 #include <array>
 #include <string>
@@ -23,6 +24,12 @@ struct DepthNetConfig {
   double disparity_scale = 0.3;  // heads: disparity_scale * sigmoid(conv), a fraction of width
 
   static DepthNetConfig Paper() { return DepthNetConfig(); }
+  static DepthNetConfig Half() {
+    DepthNetConfig c;
+    for (int& n : c.encoder_channels) n /= 2;
+    for (int& n : c.decoder_channels) n /= 2;
+    return c;
+  }
   static DepthNetConfig Tiny() {
     DepthNetConfig c;
     c.encoder_channels = {3, 4, 5, 6, 6, 5, 4};
@@ -42,6 +49,12 @@ struct ConfidenceNetConfig {
   std::array<int, 5> decoder_channels{256, 128, 64, 32, 16};
 
   static ConfidenceNetConfig Paper() { return ConfidenceNetConfig(); }
+  static ConfidenceNetConfig Half() {
+    ConfidenceNetConfig c;
+    for (int& n : c.encoder_channels) n /= 2;
+    for (int& n : c.decoder_channels) n /= 2;
+    return c;
+  }
   static ConfidenceNetConfig Tiny() {
     ConfidenceNetConfig c;
     c.encoder_channels = {3, 4, 5, 6, 6};

@@ -1,6 +1,7 @@
 #include "src/trainer/trainer.h"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include "src/losses/confidence_loss.h"
@@ -9,8 +10,16 @@
 namespace zdepth {
 
 namespace {
-nn::HalfwayDecaySchedule Schedule(const TrainerOptions& o) {
+nn::Adam<float>::Schedule Schedule(const TrainerOptions& o) {
+  if (o.schedule == nn::ScheduleKind::kMonodepth) return nn::MonodepthSchedule{o.learning_rate, o.total_steps};
   return nn::HalfwayDecaySchedule{o.learning_rate, o.total_steps, o.decay_factor};
+}
+
+bool AllFinite(const float* values, std::size_t count) {
+  bool finite = true;
+#pragma omp parallel for schedule(static) reduction(&& : finite) if (count > 65536)
+  for (std::int64_t i = 0; i < static_cast<std::int64_t>(count); ++i) finite = finite && std::isfinite(values[i]);
+  return finite;
 }
 }  // namespace
 
@@ -36,6 +45,14 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
   lpm_.Reshape({n, 1, h, w});
   for (int s = 0; s < nn::kDisparityScales; ++s) depth_.disparity_gradient(s).Zero();
   StepReport report;
+  // The loss layers reject a non-finite disparity; diverged weights are a skipped step instead.
+  for (int s = 0; s < nn::kDisparityScales; ++s)
+    if (!AllFinite(depth_.disparity(s).data(), depth_.disparity(s).count())) {
+      report.skipped = true;
+      report.skip_reason = "DepthNet output at scale " + std::to_string(s);
+      report.depth.total = report.confidence = NAN;
+      return report;
+    }
   const double per_item = 1.0 / n;
   for (int b = 0; b < n; ++b) {
     std::array<const float*, kPyramidLevels> disparity;
@@ -72,29 +89,44 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
 
 StepReport Trainer::Step(const StereoBatch& batch) {
   StepReport report = Losses(batch, true);
+  if (report.skipped) return report;
+  if (!std::isfinite(report.depth.total) || !std::isfinite(report.confidence)) {
+    report.skipped = true;
+    report.skip_reason = !std::isfinite(report.depth.total) ? "the DepthNet loss" : "the ConfidenceNet loss";
+    return report;
+  }
   depth_.parameters().ZeroGradients();
   depth_.Backward();
-  report.learning_rate = depth_adam_.Step(&depth_.parameters());
   if (options_.train_confidence) {
     confidence_.parameters().ZeroGradients();
     confidence_.Backward();
-    confidence_adam_.Step(&confidence_.parameters());
   }
+  if (!AllFinite(depth_.parameters().gradients(), depth_.parameter_count()) ||
+      (options_.train_confidence &&
+       !AllFinite(confidence_.parameters().gradients(), confidence_.parameter_count()))) {
+    report.skipped = true;
+    report.skip_reason = "a parameter gradient";
+    return report;
+  }
+  report.learning_rate = depth_adam_.Step(&depth_.parameters());
+  if (options_.train_confidence) confidence_adam_.Step(&confidence_.parameters());
   return report;
 }
 
 StepReport Trainer::Evaluate(const StereoBatch& batch) { return Losses(batch, false); }
 
-void Trainer::Save(const std::string& path) {
-  nn::SaveCheckpoint(path, {{"depthnet", depth_.config().Describe(), &depth_.parameters(), &depth_adam_},
-                            {"confidencenet", confidence_.config().Describe(), &confidence_.parameters(),
-                             &confidence_adam_}});
+void Trainer::Save(const std::string& path, const std::string& metadata) {
+  nn::SaveCheckpoint(path,
+                     {{"depthnet", depth_.config().Describe(), &depth_.parameters(), &depth_adam_},
+                      {"confidencenet", confidence_.config().Describe(), &confidence_.parameters(), &confidence_adam_}},
+                     metadata);
 }
 
-void Trainer::Load(const std::string& path) {
-  nn::LoadCheckpoint(path, {{"depthnet", depth_.config().Describe(), &depth_.parameters(), &depth_adam_},
-                            {"confidencenet", confidence_.config().Describe(), &confidence_.parameters(),
-                             &confidence_adam_}});
+void Trainer::Load(const std::string& path, std::string* metadata) {
+  nn::LoadCheckpoint(path,
+                     {{"depthnet", depth_.config().Describe(), &depth_.parameters(), &depth_adam_},
+                      {"confidencenet", confidence_.config().Describe(), &confidence_.parameters(), &confidence_adam_}},
+                     metadata);
 }
 
 }  // namespace zdepth

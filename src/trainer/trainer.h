@@ -30,7 +30,8 @@ struct TrainerOptions {
   nn::ConfidenceNetConfig confidence = nn::ConfidenceNetConfig::Paper();
   StereoLossOptions loss;
   double learning_rate = 1e-4;      // paper
-  std::int64_t total_steps = 1;     // the schedule decays after total_steps / 2
+  nn::ScheduleKind schedule = nn::ScheduleKind::kPaper;  // src/nn/learning_rate_schedule.h
+  std::int64_t total_steps = 1;     // the paper's schedule decays after total_steps / 2
   double decay_factor = 0.5;        // the paper gives none; an assumption (flag)
   std::uint64_t seed = 1;           // Glorot initialisation of both networks
   bool train_confidence = true;
@@ -40,14 +41,19 @@ struct StepReport {
   LossTerms depth;             // mean over the batch items
   double confidence = 0.0;     // L_conf, mean over the batch items
   double learning_rate = 0.0;  // of this step's update
+  // A step whose network outputs, losses or gradients are not all finite makes no update
+  // (neither network, neither Adam state); skip_reason says which was not finite.
+  bool skipped = false;
+  std::string skip_reason;
 };
 
 class Trainer {
  public:
   explicit Trainer(const TrainerOptions& options);
 
-  // Forward, losses, backward and one Adam update of each network. The batch's sides must
-  // be multiples of 128. Throws std::invalid_argument for bad inputs or options.
+  // Forward, losses, backward and one Adam update of each network; skipped (no update,
+  // StepReport::skipped) if anything on the way is not finite. The batch's sides must be
+  // multiples of 128. Throws std::invalid_argument for bad inputs or options.
   StepReport Step(const StereoBatch& batch);
 
   // Losses of the current weights on a batch, no update.
@@ -56,10 +62,13 @@ class Trainer {
   nn::DepthNet<float>& depth_net() { return depth_; }
   nn::ConfidenceNet<float>& confidence_net() { return confidence_; }
   const TrainerOptions& options() const { return options_; }
+  // After Step or Evaluate: (N, 1, H, W) per-pixel L_PM of the left view, the confidence target.
+  const nn::Tensor<float>& lpm_left() const { return lpm_; }
 
-  // Both networks and both optimizers in one checkpoint (src/nn/checkpoint.h).
-  void Save(const std::string& path);
-  void Load(const std::string& path);
+  // Both networks and both optimizers in one checkpoint (src/nn/checkpoint.h), with the
+  // caller's metadata (e.g. a training run's state).
+  void Save(const std::string& path, const std::string& metadata = "");
+  void Load(const std::string& path, std::string* metadata = nullptr);
 
  private:
   StepReport Losses(const StereoBatch& batch, bool with_gradients);
