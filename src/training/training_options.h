@@ -1,0 +1,76 @@
+#ifndef ZDEPTH_SRC_TRAINING_TRAINING_OPTIONS_H_
+#define ZDEPTH_SRC_TRAINING_TRAINING_OPTIONS_H_
+
+// Everything that defines a training run (the flags of build/experiments/train, named as
+// monodepth's where it has them), its validation, and the record stored in every checkpoint
+// so that --resume can refuse a run whose options differ.
+
+#include <cstdint>
+#include <map>
+#include <string>
+
+#include "src/losses/stereo_loss.h"
+#include "src/nn/learning_rate_schedule.h"
+#include "src/nn/network_config.h"
+#include "src/trainer/trainer.h"
+
+namespace zdepth {
+
+// paper: the published channel counts; half: every channel count halved; tiny: for tests.
+enum class NetworkSize { kPaper, kHalf, kTiny };
+std::string NetworkSizeName(NetworkSize size);
+bool ParseNetworkSize(const std::string& name, NetworkSize* size);
+nn::DepthNetConfig DepthConfigFor(NetworkSize size);
+nn::ConfidenceNetConfig ConfidenceConfigFor(NetworkSize size);
+
+// zncc: Eq. 2 as published; l1: Eq. 2 with w_p = 0 (the appearance term is L_VR alone).
+enum class AppearanceChoice { kZncc, kL1, kSsimL1 };
+std::string AppearanceChoiceName(AppearanceChoice choice);
+bool ParseAppearanceChoice(const std::string& name, AppearanceChoice* choice);
+
+struct TrainingOptions {
+  // Data and size.
+  std::string data_path;
+  std::string filenames_file;
+  std::string val_filenames_file;  // empty: no validation
+  int input_height = 256, input_width = 512;
+  int batch_size = 4;
+  int num_epochs = 50;
+  std::int64_t max_steps = -1;  // >= 0 overrides num_epochs; 0 saves the initial weights
+  // Optimisation.
+  double learning_rate = 1e-4;
+  nn::ScheduleKind lr_schedule = nn::ScheduleKind::kPaper;
+  double decay_factor = 0.5;
+  // Loss.
+  AppearanceChoice loss = AppearanceChoice::kZncc;
+  StereoLossOptions loss_options;
+  // Networks.
+  NetworkSize net = NetworkSize::kPaper;
+  bool train_confidence = true;
+  // Run control.
+  std::uint64_t seed = 1;
+  std::string out;
+  bool resume = false;
+  std::int64_t save_every_steps = 1000;
+  std::int64_t log_every_steps = 50;
+  std::int64_t val_every_steps = 500;
+  int threads = 2;
+  int prefetch_batches = 2;  // 0: load synchronously
+  bool augment = true;
+  int max_nonfinite_steps = 10;  // this many skipped steps in a row stop the run
+  int sample_images = 4;         // samples.png rows
+};
+
+// Empty if usable, else a message naming the flag and its bad value.
+std::string ValidateTrainingOptions(const TrainingOptions& options);
+
+// The trainer's options of a run with total_steps updates.
+TrainerOptions MakeTrainerOptions(const TrainingOptions& options, std::int64_t total_steps);
+
+// The options that fix what a run computes, as key -> value text (stored in checkpoints);
+// list_pairs is the number of training pairs.
+std::map<std::string, std::string> RunDefiningOptions(const TrainingOptions& options, int list_pairs);
+
+}  // namespace zdepth
+
+#endif  // ZDEPTH_SRC_TRAINING_TRAINING_OPTIONS_H_

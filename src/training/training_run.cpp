@@ -1,0 +1,288 @@
+#include "src/training/training_run.h"
+
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <stdexcept>
+#include <vector>
+
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "src/data/batch_loader.h"
+#include "src/data/stereo_dataset.h"
+#include "src/io/stereo_pair.h"
+#include "src/nn/checkpoint.h"
+#include "src/trainer/stereo_batch.h"
+#include "src/trainer/trainer.h"
+#include "src/training/csv_log.h"
+#include "src/training/training_pictures.h"
+#include "src/training/validation.h"
+
+namespace zdepth {
+
+namespace fs = std::filesystem;
+
+std::string LatestCheckpointPath(const std::string& out) { return out + "/checkpoints/latest.ckpt"; }
+std::string BestCheckpointPath(const std::string& out) { return out + "/checkpoints/best.ckpt"; }
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+const std::vector<std::string> kLogColumns = {"step", "epoch", "total", "pm",           "vr",          "ds",
+                                              "dc",   "conf",  "lr",    "images_per_s", "load_wait_s", "skipped"};
+const std::vector<std::string> kValColumns = {"step", "total", "pm", "vr", "ds", "dc", "conf"};
+
+std::string Duration(double seconds) {
+  if (!std::isfinite(seconds) || seconds < 0) return "?";
+  const long s = std::lround(seconds);
+  char text[32];
+  if (s >= 3600) std::snprintf(text, sizeof(text), "%ldh%02ldm", s / 3600, (s / 60) % 60);
+  else if (s >= 60) std::snprintf(text, sizeof(text), "%ldm%02lds", s / 60, s % 60);
+  else std::snprintf(text, sizeof(text), "%lds", s);
+  return text;
+}
+
+// The pictures' fixed images: the first sample_images pairs of the validation list, else of
+// the training list, at the input size, without augmentation.
+struct SampleSet {
+  std::vector<StereoSample> samples;
+  StereoBatch batch;
+};
+
+class Run {
+ public:
+  Run(const TrainingOptions& o, const volatile std::sig_atomic_t* stop, std::FILE* progress)
+      : o_(o), stop_(stop), progress_(progress) {}
+
+  TrainingRunResult Execute();
+
+ private:
+  void Open();
+  void Save(const std::string& path);
+  void WritePictures();
+  void LogStep(const StepReport& r, const LoadedBatch& batch, double images_per_s, double wait);
+  void ValidateAndKeepBest();
+  void Say(const std::string& line) {
+    std::fprintf(progress_, "%s\n", line.c_str());
+    std::fflush(progress_);
+  }
+
+  const TrainingOptions& o_;
+  const volatile std::sig_atomic_t* stop_;
+  std::FILE* progress_;
+  std::optional<StereoDataset> train_, val_;
+  std::int64_t batches_per_epoch_ = 0, total_steps_ = 0;
+  std::map<std::string, std::string> defining_;
+  std::unique_ptr<Trainer> trainer_;
+  RunState state_;
+  std::unique_ptr<CsvLog> log_, val_log_;
+  SampleSet samples_;
+};
+
+void Run::Open() {
+  train_ = StereoDataset::Open(o_.data_path, o_.filenames_file);
+  batches_per_epoch_ = BatchesPerEpoch(*train_, o_.batch_size);
+  if (!o_.val_filenames_file.empty()) val_ = StereoDataset::Open(o_.data_path, o_.val_filenames_file);
+  total_steps_ = o_.max_steps >= 0 ? o_.max_steps : o_.num_epochs * batches_per_epoch_;
+  defining_ = RunDefiningOptions(o_, train_->size());
+  trainer_ = std::make_unique<Trainer>(MakeTrainerOptions(o_, total_steps_));
+
+  const std::string latest = LatestCheckpointPath(o_.out);
+  fs::create_directories(o_.out + "/checkpoints");
+  if (o_.resume) {
+    if (!fs::exists(latest)) throw InputError("--resume: no checkpoint '" + latest + "' to resume from");
+    const RunRecord record = DecodeRunRecord(nn::ReadCheckpointMetadata(latest), latest);
+    const std::string differs = CompareRunOptions(record.options, defining_, latest);
+    if (!differs.empty()) throw InputError("--resume: " + differs);
+    try {
+      trainer_->Load(latest);
+    } catch (const nn::CheckpointError& e) {
+      throw InputError(std::string("--resume: ") + e.what());
+    }
+    state_ = record.state;
+  } else if (fs::exists(latest)) {
+    throw InputError("'" + latest + "' exists: pass --resume to continue that run, or choose another --out");
+  }
+  log_ = std::make_unique<CsvLog>(o_.out + "/log.csv", kLogColumns, o_.resume, state_.step);
+  if (val_) val_log_ = std::make_unique<CsvLog>(o_.out + "/val.csv", kValColumns, o_.resume, state_.step);
+
+  const StereoDataset& source = val_ ? *val_ : *train_;
+  for (int i = 0; i < std::min(o_.sample_images, source.size()); ++i)
+    samples_.samples.push_back(source.Load(i, o_.input_width, o_.input_height));
+}
+
+void Run::Save(const std::string& path) {
+  RunRecord record{defining_, state_};
+  trainer_->Save(path, EncodeRunRecord(record));
+}
+
+void Run::WritePictures() {
+  WriteLossCurves(o_.out + "/curves.png", *log_, val_log_.get());
+  std::vector<const Image*> lefts, rights;
+  for (const StereoSample& s : samples_.samples) {
+    lefts.push_back(&s.left);
+    rights.push_back(&s.right);
+  }
+  samples_.batch.Set(lefts, rights);
+  const StepReport e = trainer_->Evaluate(samples_.batch);
+  if (e.skipped) return;  // diverged weights: nothing worth drawing
+  const std::size_t plane = static_cast<std::size_t>(o_.input_width) * o_.input_height;
+  std::vector<cv::Mat> rows;
+  for (std::size_t b = 0; b < lefts.size(); ++b) {
+    const float* disparity = trainer_->depth_net().disparity(0).data() + b * 2 * plane;  // channel 0: left view
+    const float* lpm = trainer_->lpm_left().data() + b * plane;
+    const float* conf = o_.train_confidence ? trainer_->confidence_net().confidence().data() + b * plane : nullptr;
+    rows.push_back(SampleRow(*lefts[b], disparity, lpm, conf, DepthConfigFor(o_.net).disparity_scale));
+  }
+  cv::Mat picture;
+  cv::vconcat(rows, picture);
+  if (!cv::imwrite(o_.out + "/samples.png", picture)) throw std::runtime_error("cannot write " + o_.out + "/samples.png");
+}
+
+void Run::LogStep(const StepReport& r, const LoadedBatch& batch, double images_per_s, double wait) {
+  const double epoch = static_cast<double>(batch.state.epoch + 1);
+  log_->Append({static_cast<double>(state_.step), epoch, r.depth.total, r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
+                r.confidence, r.learning_rate, images_per_s, wait, static_cast<double>(state_.skipped_steps)});
+}
+
+void Run::ValidateAndKeepBest() {
+  const ValidationResult v = ValidateLosses(trainer_.get(), *val_, o_.batch_size, o_.input_width, o_.input_height);
+  val_log_->Append({static_cast<double>(state_.step), v.total, v.pm, v.vr, v.ds, v.dc, v.conf});
+  char line[200];
+  std::snprintf(line, sizeof(line), "  validation (%d pairs): total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f  conf %.5f",
+                v.pairs, v.total, v.pm, v.vr, v.ds, v.dc, v.conf);
+  Say(line);
+  if (std::isfinite(v.total) && v.total < state_.best_val_loss) {
+    state_.best_val_loss = v.total;
+    state_.best_step = state_.step;
+    Save(BestCheckpointPath(o_.out));
+  }
+}
+
+TrainingRunResult Run::Execute() {
+  Open();
+  omp_set_num_threads(o_.threads);
+  TrainingRunResult result;
+  char line[400];
+  std::snprintf(line, sizeof(line),
+                "train: %d pairs (%lld batches of %d per epoch), %s net, %dx%d, %lld steps (%s), loss %s, lr %.1e (%s)%s",
+                train_->size(), static_cast<long long>(batches_per_epoch_), o_.batch_size,
+                NetworkSizeName(o_.net).c_str(), o_.input_width, o_.input_height,
+                static_cast<long long>(total_steps_),
+                o_.max_steps >= 0 ? "--max_steps" : (std::to_string(o_.num_epochs) + " epochs").c_str(),
+                AppearanceChoiceName(o_.loss).c_str(), o_.learning_rate, nn::ScheduleKindName(o_.lr_schedule).c_str(),
+                o_.resume ? (", resumed at step " + std::to_string(state_.step)).c_str() : "");
+  Say(line);
+
+  BatchPrefetcher loader(&*train_, {o_.batch_size, o_.input_width, o_.input_height, o_.seed, true, o_.augment, {}},
+                         state_.loader, o_.prefetch_batches);
+  StereoBatch batch;
+  const std::int64_t first_step = state_.step;
+  double step_seconds = 0.0, wait_seconds = 0.0;
+  auto window_start = Clock::now();
+  std::int64_t window_steps = 0;
+  double window_wait = 0.0;
+  while (state_.step < total_steps_ && !(stop_ != nullptr && *stop_ != 0)) {
+    const auto start = Clock::now();
+    const double waited_before = loader.wait_seconds();
+    LoadedBatch loaded = loader.Next();
+    const double wait = loader.wait_seconds() - waited_before;
+    std::vector<const Image*> lefts, rights;
+    for (std::size_t b = 0; b < loaded.left.size(); ++b) {
+      lefts.push_back(&loaded.left[b]);
+      rights.push_back(&loaded.right[b]);
+    }
+    batch.Set(lefts, rights);
+    const StepReport r = trainer_->Step(batch);
+    ++state_.step;
+    state_.loader = NextLoaderState(loaded.state, batches_per_epoch_);
+    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
+    step_seconds += seconds;
+    wait_seconds += wait;
+    ++window_steps;
+    window_wait += wait;
+    if (r.skipped) {
+      ++state_.skipped_steps;
+      ++state_.consecutive_skipped;
+      Say("  step " + std::to_string(state_.step) + " skipped: " + r.skip_reason + " is not finite (" +
+          std::to_string(state_.skipped_steps) + " skipped so far, " + std::to_string(state_.consecutive_skipped) +
+          " in a row)");
+      if (state_.consecutive_skipped >= o_.max_nonfinite_steps)
+        throw std::runtime_error(std::to_string(state_.consecutive_skipped) +
+                                 " non-finite steps in a row (--max_nonfinite_steps " +
+                                 std::to_string(o_.max_nonfinite_steps) + "), the last at step " +
+                                 std::to_string(state_.step) + " (" + r.skip_reason +
+                                 "); the run stops, the last checkpoint '" + LatestCheckpointPath(o_.out) +
+                                 "' is kept as it was");
+    } else {
+      state_.consecutive_skipped = 0;
+    }
+    if (state_.step % o_.log_every_steps == 0 || state_.step == first_step + 1 || state_.step == 1) {
+      const double window = std::chrono::duration<double>(Clock::now() - window_start).count();
+      const double images_per_s = window_steps * o_.batch_size / std::max(window, 1e-9);
+      const double mean_step = step_seconds / static_cast<double>(state_.step - first_step);
+      LogStep(r, loaded, images_per_s, window_wait / window_steps);
+      std::snprintf(line, sizeof(line),
+                    "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f  conf %.5f  lr %.1e  "
+                    "%.2f img/s  ETA %s",
+                    static_cast<long long>(loaded.state.epoch + 1),
+                    static_cast<long long>((total_steps_ + batches_per_epoch_ - 1) / batches_per_epoch_),
+                    static_cast<long long>(state_.step), static_cast<long long>(total_steps_), r.depth.total,
+                    r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc, r.confidence, r.learning_rate, images_per_s,
+                    Duration(mean_step * static_cast<double>(total_steps_ - state_.step)).c_str());
+      Say(line);
+      window_start = Clock::now();
+      window_steps = 0;
+      window_wait = 0.0;
+    }
+    if (val_ && state_.step % o_.val_every_steps == 0) ValidateAndKeepBest();
+    if (state_.step % o_.save_every_steps == 0 && state_.step < total_steps_) {
+      Save(LatestCheckpointPath(o_.out));
+      WritePictures();
+    }
+  }
+  if (stop_ != nullptr && *stop_ != 0) {
+    result.interrupted = true;
+    result.signal = *stop_;
+  }
+  if (val_ && !result.interrupted && state_.best_step < 0) ValidateAndKeepBest();  // a run shorter than one interval
+  Save(LatestCheckpointPath(o_.out));
+  WritePictures();
+  const std::int64_t done = state_.step - first_step;
+  result.state = state_;
+  result.step_seconds = done > 0 ? step_seconds / done : 0.0;
+  result.load_wait_seconds = done > 0 ? wait_seconds / done : 0.0;
+  std::snprintf(line, sizeof(line), "%s at step %lld/%lld; %lld skipped; wrote %s%s",
+                result.interrupted ? (std::string("stopped by signal ") + std::to_string(result.signal)).c_str()
+                                   : "done",
+                static_cast<long long>(state_.step), static_cast<long long>(total_steps_),
+                static_cast<long long>(state_.skipped_steps), LatestCheckpointPath(o_.out).c_str(),
+                state_.best_step >= 0 ? (" and " + BestCheckpointPath(o_.out) + " (step " +
+                                         std::to_string(state_.best_step) + ")").c_str()
+                                      : "");
+  Say(line);
+  if (done > 0) {
+    std::snprintf(line, sizeof(line), "mean step %.3f s, of which %.3f s waiting for data", result.step_seconds,
+                  result.load_wait_seconds);
+    Say(line);
+  }
+  return result;
+}
+
+}  // namespace
+
+TrainingRunResult RunTraining(const TrainingOptions& options, const volatile std::sig_atomic_t* stop_signal,
+                              std::FILE* progress) {
+  const std::string bad = ValidateTrainingOptions(options);
+  if (!bad.empty()) throw InputError(bad);
+  Run run(options, stop_signal, progress);
+  return run.Execute();
+}
+
+}  // namespace zdepth
