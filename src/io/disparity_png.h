@@ -16,6 +16,12 @@ namespace zdepth {
 
 constexpr double kDisparityPngScale = 256.0;
 
+// Any 1-channel map in the same encoding (value x scale as uint16, 0 = none): KITTI's
+// depth benchmark stores depth in metres this way (src/kitti/kitti_png.h). `what` names
+// the kind of file in the messages ("disparity PNG", "depth PNG").
+void WriteScaledUint16Png(const std::string& path, const Image& map, double scale, const std::string& what);
+Image ReadScaledUint16Png(const std::string& path, double scale, const std::string& what);
+
 // Throws std::runtime_error if disparity is not 1-channel or the file cannot be written.
 void WriteDisparityPng(const std::string& path, const Image& disparity);
 
