@@ -52,9 +52,7 @@ Image ReadScaledUint16Png(const std::string& path, double scale, const std::stri
   }
   if (raw.empty()) throw InputError(what + " '" + path + "': unreadable or corrupt image");
   if (raw.type() != CV_16UC1) {
-    throw InputError(what + " '" + path + "': not a single-channel 16-bit image (" +
-                     std::to_string(raw.channels()) + " channel(s), " +
-                     std::to_string(8 * raw.elemSize1()) + "-bit)");
+    throw InputError(what + " '" + path + "': not a single-channel 16-bit image");
   }
   Image map(raw.cols, raw.rows, 1);
   for (int y = 0; y < raw.rows; ++y) {
