@@ -80,7 +80,7 @@ std::array<int, kPyramidLevels> ParsePatchSizes(const std::string& text) {
   if (sizes.size() != kPyramidLevels)
     throw InputError("--patch_sizes '" + text + "': need " + std::to_string(kPyramidLevels) + " sizes, got " +
                      std::to_string(sizes.size()));
-  std::array<int, kPyramidLevels> out;
+  std::array<int, kPyramidLevels> out{};
   std::copy(sizes.begin(), sizes.end(), out.begin());
   return out;
 }
