@@ -10,3 +10,7 @@ foreach(source ${ZDEPTH_TEST_SOURCES})
   target_compile_definitions(${name} PRIVATE ZDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800)
 endforeach()
+
+# Tests that run the programs need them built, and where they are.
+add_dependencies(training_end_to_end_test train predict)
+target_compile_definitions(training_end_to_end_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -1,0 +1,364 @@
+// build/experiments/train and build/experiments/predict end to end, on a small KITTI-layout
+// world (tests/training_world.h) with the tiny net:
+// - the training loss falls;
+// - a run killed with SIGKILL and resumed with --resume ends with a checkpoint that is
+//   byte-identical to an uninterrupted run's (weights, Adam moments, run state), and so does
+//   a run stopped with SIGTERM (which saves before it exits);
+// - --max_steps 0 saves the initial weights; non-finite steps stop the run with an error;
+// - predict writes valid .npy files: the shapes, DepthNet's range, monodepth's post-processing
+//   recomputed from a separate prediction on the mirrored images, depth = f B / (d W);
+// - bad input gives a clear error and a non-zero exit.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <sstream>
+#include <thread>
+
+#include "src/data/augmentation.h"
+#include "src/image/cv_convert.h"
+#include "src/inference/disparity_post_process.h"
+#include "src/kitti/npy.h"
+#include "src/nn/checkpoint.h"
+#include "src/trainer/trainer.h"
+#include "src/training/run_state.h"
+#include "src/training/training_options.h"
+#include "tests/training_world.h"
+
+namespace zdepth {
+namespace {
+
+namespace fs = std::filesystem;
+
+const std::string kTrain = std::string(ZDEPTH_BINARY_DIR) + "/experiments/train";
+const std::string kPredict = std::string(ZDEPTH_BINARY_DIR) + "/experiments/predict";
+constexpr int kSteps = 12, kSaveEvery = 4;
+
+struct Outcome {
+  int code = -1;
+  std::string output;
+};
+
+std::string ReadFile(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+}
+
+// Starts program with args, stdout and stderr to log.
+pid_t Spawn(const std::string& program, const std::vector<std::string>& args, const std::string& log) {
+  std::fflush(stdout);  // or the child's freopen writes the parent's buffered output again
+  const pid_t pid = fork();
+  if (pid == 0) {
+    std::FILE* f = std::freopen(log.c_str(), "w", stdout);
+    if (f == nullptr || dup2(fileno(stdout), 2) < 0) _exit(127);
+    std::vector<char*> argv{const_cast<char*>(program.c_str())};
+    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+    argv.push_back(nullptr);
+    execv(program.c_str(), argv.data());
+    _exit(127);
+  }
+  return pid;
+}
+
+int WaitFor(pid_t pid) {
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+Outcome RunProgram(const std::string& program, const std::vector<std::string>& args, const std::string& log) {
+  Outcome o;
+  o.code = WaitFor(Spawn(program, args, log));
+  o.output = ReadFile(log);
+  return o;
+}
+
+std::int64_t CheckpointStep(const std::string& path) {
+  try {
+    return DecodeRunRecord(nn::ReadCheckpointMetadata(path), path).state.step;
+  } catch (const std::exception&) {
+    return -1;  // absent (or being renamed into place)
+  }
+}
+
+// The log without its timing columns (images_per_s, load_wait_s).
+std::string LossColumns(const std::string& csv) {
+  std::istringstream in(csv);
+  std::string line, out;
+  while (std::getline(in, line)) {
+    std::vector<std::string> cells;
+    std::stringstream s(line);
+    std::string c;
+    while (std::getline(s, c, ',')) cells.push_back(c);
+    for (std::size_t i = 0; i < cells.size(); ++i)
+      if (i != 9 && i != 10) out += cells[i] + ",";
+    out += "\n";
+  }
+  return out;
+}
+
+class TrainingEndToEnd : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    root_ = (fs::temp_directory_path() / ("zdepth_e2e_" + std::to_string(getpid()))).string();
+    world_ = testing::WriteTrainingWorld(root_ + "/world", 6, 320, 160);
+    // The uninterrupted reference run.
+    reference_ = RunProgram(kTrain, Args(root_ + "/reference"), root_ + "/reference.log");
+  }
+  static void TearDownTestSuite() { fs::remove_all(root_); }
+
+  static std::vector<std::string> Args(const std::string& out, std::vector<std::string> extra = {}) {
+    std::vector<std::string> a = {"--data_path", world_.root, "--filenames_file", world_.train_list,
+                                  "--val_filenames_file", world_.val_list, "--net", "tiny", "--input_width", "256",
+                                  "--input_height", "128", "--batch_size", "2", "--max_steps", std::to_string(kSteps),
+                                  "--learning_rate", "1e-3", "--log_every_steps", "1", "--save_every_steps",
+                                  std::to_string(kSaveEvery), "--val_every_steps", "6", "--threads", "1",
+                                  "--seed", "5", "--out", out};
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  static std::string Latest(const std::string& out) { return out + "/checkpoints/latest.ckpt"; }
+
+  // Starts a run, waits until its first checkpoint exists, sends the signal.
+  static std::int64_t InterruptAfterFirstCheckpoint(const std::string& out, int signal) {
+    const pid_t pid = Spawn(kTrain, Args(out), out + ".log");
+    std::int64_t step = -1;
+    const auto start = std::chrono::steady_clock::now();
+    while ((step = CheckpointStep(Latest(out))) < kSaveEvery &&
+           std::chrono::steady_clock::now() - start < std::chrono::seconds(600))
+      std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    kill(pid, signal);
+    WaitFor(pid);
+    return step;
+  }
+
+  static std::string root_;
+  static testing::TrainingWorld world_;
+  static Outcome reference_;
+};
+std::string TrainingEndToEnd::root_;
+testing::TrainingWorld TrainingEndToEnd::world_;
+Outcome TrainingEndToEnd::reference_;
+
+TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
+  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const std::string out = root_ + "/reference";
+  for (const char* f : {"/log.csv", "/val.csv", "/curves.png", "/samples.png", "/checkpoints/latest.ckpt",
+                        "/checkpoints/best.ckpt"})
+    EXPECT_TRUE(fs::exists(out + f)) << f;
+  // log.csv: every step logged (--log_every_steps 1); the mean total of the last 4 steps is
+  // below 3/4 of the first step's (the run's numbers are fixed by the seed: 1.748 -> 1.005).
+  std::istringstream log(ReadFile(out + "/log.csv"));
+  std::string line;
+  std::getline(log, line);
+  EXPECT_EQ(line, "step,epoch,total,pm,vr,ds,dc,conf,lr,images_per_s,load_wait_s,skipped");
+  std::vector<double> totals;
+  while (std::getline(log, line)) totals.push_back(std::stod(line.substr(line.find(',', line.find(',') + 1) + 1)));
+  ASSERT_EQ(totals.size(), static_cast<std::size_t>(kSteps));
+  const double last = (totals[kSteps - 1] + totals[kSteps - 2] + totals[kSteps - 3] + totals[kSteps - 4]) / 4;
+  std::printf("total loss: step 1 %.4f, mean of the last 4 steps %.4f\n", totals[0], last);
+  EXPECT_LT(last, 0.75 * totals[0]);
+  EXPECT_EQ(CheckpointStep(Latest(out)), kSteps);
+  EXPECT_NE(reference_.output.find("ETA"), std::string::npos);
+  // samples.png: 2 validation images (rows), 4 panels of 256x128 each.
+  const cv::Mat samples = cv::imread(out + "/samples.png");
+  EXPECT_EQ(samples.cols, 4 * 256);
+  EXPECT_EQ(samples.rows, 2 * 128);
+}
+
+TEST_F(TrainingEndToEnd, AKilledRunResumesBitIdentically) {
+  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const std::string out = root_ + "/killed";
+  const std::int64_t killed_at = InterruptAfterFirstCheckpoint(out, SIGKILL);
+  std::printf("killed with SIGKILL after the checkpoint of step %lld\n", static_cast<long long>(killed_at));
+  ASSERT_GE(killed_at, kSaveEvery);
+  ASSERT_LT(CheckpointStep(Latest(out)), kSteps) << "the run ended before the kill; nothing was resumed";
+  const Outcome resumed = RunProgram(kTrain, Args(out, {"--resume"}), out + ".resume.log");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resumed at step"), std::string::npos) << resumed.output;
+  EXPECT_TRUE(ReadFile(Latest(out)) == ReadFile(Latest(root_ + "/reference")))
+      << "the resumed run's latest.ckpt differs from the uninterrupted run's";
+  EXPECT_TRUE(ReadFile(out + "/checkpoints/best.ckpt") == ReadFile(root_ + "/reference/checkpoints/best.ckpt"));
+  EXPECT_EQ(LossColumns(ReadFile(out + "/log.csv")), LossColumns(ReadFile(root_ + "/reference/log.csv")));
+  EXPECT_EQ(ReadFile(out + "/val.csv"), ReadFile(root_ + "/reference/val.csv"));
+}
+
+TEST_F(TrainingEndToEnd, SigtermSavesAndTheRunResumesBitIdentically) {
+  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const std::string out = root_ + "/terminated";
+  InterruptAfterFirstCheckpoint(out, SIGTERM);
+  const std::string log = ReadFile(out + ".log");
+  const std::int64_t saved = CheckpointStep(Latest(out));
+  ASSERT_NE(log.find("stopped by signal 15 at step " + std::to_string(saved)), std::string::npos) << log;
+  ASSERT_LT(saved, kSteps);
+  const Outcome resumed = RunProgram(kTrain, Args(out, {"--resume"}), out + ".resume.log");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_TRUE(ReadFile(Latest(out)) == ReadFile(Latest(root_ + "/reference")));
+}
+
+TEST_F(TrainingEndToEnd, MaxStepsZeroSavesTheInitialWeights) {
+  const std::string out = root_ + "/untrained";
+  const Outcome o = RunProgram(kTrain, Args(out, {"--max_steps", "0"}), out + ".log");
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_EQ(CheckpointStep(Latest(out)), 0);
+  // The same Glorot draw as a fresh trainer with the run's seed.
+  TrainerOptions t;
+  t.depth = nn::DepthNetConfig::Tiny();
+  t.confidence = nn::ConfidenceNetConfig::Tiny();
+  t.seed = 5;
+  Trainer fresh(t);
+  nn::DepthNet<float> d(nn::DepthNetConfig::Tiny());
+  nn::ConfidenceNet<float> c(nn::ConfidenceNetConfig::Tiny());
+  nn::LoadCheckpoint(Latest(out), {{"depthnet", d.config().Describe(), &d.parameters(), nullptr},
+                                   {"confidencenet", c.config().Describe(), &c.parameters(), nullptr}});
+  EXPECT_EQ(0, std::memcmp(d.parameters().values(), fresh.depth_net().parameters().values(), d.parameter_count() * 4));
+  EXPECT_EQ(0, std::memcmp(c.parameters().values(), fresh.confidence_net().parameters().values(),
+                           c.parameter_count() * 4));
+}
+
+TEST_F(TrainingEndToEnd, NonFiniteStepsAreSkippedAndStopTheRun) {
+  const std::string out = root_ + "/diverged";
+  const Outcome o = RunProgram(kTrain, Args(out, {"--learning_rate", "10", "--max_nonfinite_steps", "3"}), out + ".log");
+  EXPECT_EQ(o.code, 1) << o.output;
+  EXPECT_NE(o.output.find("skipped: "), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("3 non-finite steps in a row (--max_nonfinite_steps 3)"), std::string::npos) << o.output;
+  EXPECT_LT(CheckpointStep(Latest(out)), kSteps);  // the last checkpoint, if any, is an earlier one
+}
+
+TEST_F(TrainingEndToEnd, PredictWritesMonodepthsFormats) {
+  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const std::string ckpt = Latest(root_ + "/reference"), out = root_ + "/predicted";
+  const Outcome o = RunProgram(kPredict,
+                        {"--checkpoint", ckpt, "--data_path", world_.root, "--filenames_file", world_.val_list, "--out",
+                         out, "--focal", "720", "--baseline", "0.54", "--threads", "1"},
+                        out + ".log");
+  ASSERT_EQ(o.code, 0) << o.output;
+  EXPECT_NE(o.output.find("images/s"), std::string::npos);
+  const kitti::NpyFloatStack disp = kitti::ReadNpyFloatStack(out + "/disparities.npy");
+  const kitti::NpyFloatStack pp = kitti::ReadNpyFloatStack(out + "/disparities_pp.npy");
+  const kitti::NpyFloatStack conf = kitti::ReadNpyFloatStack(out + "/confidences.npy");
+  const kitti::NpyFloatStack depth = kitti::ReadNpyFloatStack(out + "/depths.npy");
+  for (const kitti::NpyFloatStack* s : {&disp, &pp, &conf, &depth}) {
+    EXPECT_EQ(s->count, 2);
+    EXPECT_EQ(s->height, 128);
+    EXPECT_EQ(s->width, 256);
+  }
+  for (std::size_t i = 0; i < disp.data.size(); ++i) {
+    ASSERT_GT(disp.data[i], 0.0f);
+    ASSERT_LT(disp.data[i], 0.3f);  // DepthNet's 0.3 sigmoid
+    ASSERT_GE(conf.data[i], 0.0f);
+    ASSERT_LE(conf.data[i], 1.0f);
+    // Depth in metres from the fraction of the original 320 px width.
+    ASSERT_NEAR(depth.data[i], 720 * 0.54 / (disp.data[i] * 320), 1e-5 * depth.data[i]);
+  }
+  for (const char* f : {"/000000_0000000000_disp.png", "/000001_0000000001_conf.png", "/000000_0000000000_depth.png"})
+    EXPECT_TRUE(fs::exists(out + f)) << f;
+
+  // The mirrored images through predict, then monodepth's post-processing by hand.
+  std::vector<std::string> args = {"--checkpoint", ckpt, "--out", out + "/mirrored", "--threads", "1", "--image"};
+  for (int k = 0; k < 2; ++k) {
+    Image left = LoadImageFile(world_.root + "/" + world_.entries[k].left, "left");
+    MirrorHorizontally(&left);
+    const std::string path = root_ + "/mirrored_" + std::to_string(k) + ".png";
+    cv::imwrite(path, ToMat8U(left));
+    args.push_back(path);
+  }
+  const Outcome m = RunProgram(kPredict, args, out + ".mirrored.log");
+  ASSERT_EQ(m.code, 0) << m.output;
+  const kitti::NpyFloatStack flipped = kitti::ReadNpyFloatStack(out + "/mirrored/disparities.npy");
+  const std::size_t plane = 128 * 256;
+  std::vector<float> expected(plane);
+  for (int k = 0; k < 2; ++k) {
+    PostProcessDisparity(disp.data.data() + k * plane, flipped.data.data() + k * plane, 128, 256, expected.data());
+    for (std::size_t i = 0; i < plane; ++i) ASSERT_NEAR(pp.data[k * plane + i], expected[i], 2e-4) << k << " " << i;
+  }
+}
+
+TEST_F(TrainingEndToEnd, BadInputIsAClearErrorAndANonZeroExit) {
+  const std::string out = root_ + "/bad";
+  fs::create_directories(out);
+  const std::string garbage = world_.root + "/garbage_files.txt";
+  fs::create_directories(world_.root + "/junk/image_02/data");
+  std::ofstream(world_.root + "/junk/image_02/data/0.png") << "not an image";
+  std::ofstream(garbage) << "junk/image_02/data/0.png junk/image_02/data/0.png\n"
+                            "junk/image_02/data/0.png junk/image_02/data/0.png\n";
+  const std::string missing = world_.root + "/missing_files.txt";
+  std::ofstream(missing) << world_.entries[0].left << " nowhere/image_03/data/1.png\n";
+  struct Case {
+    std::vector<std::string> extra;
+    std::string needle;
+  };
+  const std::vector<Case> cases = {
+      {{"--filenames_file", root_ + "/none.txt"}, "none.txt"},
+      {{"--filenames_file", missing}, "line 1: image '" + world_.root + "/nowhere/image_03/data/1.png' does not exist"},
+      {{"--filenames_file", garbage}, "junk/image_02/data/0.png"},
+      {{"--input_width", "300"}, "--input_width 300 --input_height 128: both must be positive multiples of 128"},
+      {{"--net", "huge"}, "--net must be 'paper', 'half' or 'tiny', not 'huge'"},
+      {{"--lr_schedule", "cosine"}, "--lr_schedule must be 'paper' or 'monodepth', not 'cosine'"},
+      {{"--loss", "l2"}, "--loss must be 'zncc', 'l1' or 'ssim_l1', not 'l2'"},
+      {{"--loss", "l1", "--w_p", "0.5"}, "--loss l1 is Eq. 2 with w_p = 0"},
+      {{"--batch_size", "0"}, "--batch_size must be >= 1, got 0"},
+      {{"--batch_size", "8"}, "has 6 pairs, fewer than one batch of 8"},
+      {{"--patch_sizes", "5,5,7"}, "need 4 sizes, got 3"},
+      {{"--patch_sizes", "5,5,8,9"}, "patch"},
+      {{"--learning_rate", "-1"}, "--learning_rate must be a finite number > 0"},
+      {{"--resume"}, "--resume: no checkpoint"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const std::string dir = out + "/" + std::to_string(k);
+    const Outcome o = RunProgram(kTrain, Args(dir, cases[k].extra), dir + ".log");
+    EXPECT_EQ(o.code, 1) << o.output;
+    EXPECT_NE(o.output.find("train: error: "), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find(cases[k].needle), std::string::npos) << "expected '" << cases[k].needle << "' in\n" << o.output;
+  }
+
+  // An incompatible checkpoint: the reference run's folder with another net or batch size.
+  ASSERT_EQ(reference_.code, 0);
+  const std::string copy = out + "/copy";
+  fs::create_directories(copy);
+  fs::copy(root_ + "/reference", copy, fs::copy_options::recursive);
+  for (const auto& [extra, needle] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--resume", "--net", "half"}, "was made with --net tiny, this run has --net half"},
+           {{"--resume", "--seed", "6"}, "was made with --seed 5, this run has --seed 6"},
+           {{}, "exists: pass --resume"}}) {
+    const Outcome o = RunProgram(kTrain, Args(copy, extra), out + "/copy.log");
+    EXPECT_EQ(o.code, 1) << o.output;
+    EXPECT_NE(o.output.find(needle), std::string::npos) << o.output;
+  }
+  EXPECT_TRUE(ReadFile(Latest(copy)) == ReadFile(Latest(root_ + "/reference")));  // untouched
+
+  // predict: missing, corrupt and foreign checkpoints; no input.
+  std::string bytes = ReadFile(Latest(copy));
+  bytes[bytes.size() / 2] ^= 0x20;
+  std::ofstream(out + "/corrupt.ckpt", std::ios::binary) << bytes;
+  nn::DepthNet<float> d(nn::DepthNetConfig::Tiny());
+  nn::ConfidenceNet<float> c(nn::ConfidenceNetConfig::Tiny());
+  nn::SaveCheckpoint(out + "/foreign.ckpt", {{"depthnet", d.config().Describe(), &d.parameters(), nullptr},
+                                             {"confidencenet", c.config().Describe(), &c.parameters(), nullptr}});
+  const std::string image = world_.root + "/" + world_.entries[0].left;
+  for (const auto& [args, needle] : std::vector<std::pair<std::vector<std::string>, std::string>>{
+           {{"--checkpoint", out + "/none.ckpt", "--image", image}, "cannot open checkpoint"},
+           {{"--checkpoint", out + "/corrupt.ckpt", "--image", image}, "hash mismatch"},
+           {{"--checkpoint", out + "/foreign.ckpt", "--image", image}, "holds no training-run record"},
+           {{"--checkpoint", Latest(copy)}, "nothing to predict"},
+           {{"--checkpoint", Latest(copy), "--image", out + "/none.png"}, "image '" + out + "/none.png' does not exist"},
+           {{"--checkpoint", Latest(copy), "--image", image, "--focal", "700"}, "--focal and --baseline must both"}}) {
+    std::vector<std::string> a = args;
+    a.insert(a.end(), {"--out", out + "/predict"});
+    const Outcome o = RunProgram(kPredict, a, out + "/predict.log");
+    EXPECT_EQ(o.code, 1) << o.output;
+    EXPECT_NE(o.output.find("predict: error: "), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find(needle), std::string::npos) << "expected '" << needle << "' in\n" << o.output;
+  }
+}
+
+}  // namespace
+}  // namespace zdepth
