@@ -110,8 +110,6 @@ class TrainingEndToEnd : public ::testing::Test {
   static void SetUpTestSuite() {
     root_ = (fs::temp_directory_path() / ("zdepth_e2e_" + std::to_string(getpid()))).string();
     world_ = testing::WriteTrainingWorld(root_ + "/world", 6, 320, 160);
-    // The uninterrupted reference run.
-    reference_ = RunProgram(kTrain, Args(root_ + "/reference"), root_ + "/reference.log");
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
@@ -124,6 +122,12 @@ class TrainingEndToEnd : public ::testing::Test {
                                   "--seed", "5", "--out", out};
     a.insert(a.end(), extra.begin(), extra.end());
     return a;
+  }
+  // The uninterrupted reference run in root_/reference, made once per process (CTest runs
+  // every test in a process of its own).
+  static const Outcome& Reference() {
+    static const Outcome reference = RunProgram(kTrain, Args(root_ + "/reference"), root_ + "/reference.log");
+    return reference;
   }
   static std::string Latest(const std::string& out) { return out + "/checkpoints/latest.ckpt"; }
 
@@ -142,14 +146,13 @@ class TrainingEndToEnd : public ::testing::Test {
 
   static std::string root_;
   static testing::TrainingWorld world_;
-  static Outcome reference_;
 };
 std::string TrainingEndToEnd::root_;
 testing::TrainingWorld TrainingEndToEnd::world_;
-Outcome TrainingEndToEnd::reference_;
 
 TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
-  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const Outcome& reference = Reference();
+  ASSERT_EQ(reference.code, 0) << reference.output;
   const std::string out = root_ + "/reference";
   for (const char* f : {"/log.csv", "/val.csv", "/curves.png", "/samples.png", "/checkpoints/latest.ckpt",
                         "/checkpoints/best.ckpt"})
@@ -167,7 +170,7 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   std::printf("total loss: step 1 %.4f, mean of the last 4 steps %.4f\n", totals[0], last);
   EXPECT_LT(last, 0.75 * totals[0]);
   EXPECT_EQ(CheckpointStep(Latest(out)), kSteps);
-  EXPECT_NE(reference_.output.find("ETA"), std::string::npos);
+  EXPECT_NE(reference.output.find("ETA"), std::string::npos);
   // samples.png: 2 validation images (rows), 4 panels of 256x128 each.
   const cv::Mat samples = cv::imread(out + "/samples.png");
   EXPECT_EQ(samples.cols, 4 * 256);
@@ -175,7 +178,8 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
 }
 
 TEST_F(TrainingEndToEnd, AKilledRunResumesBitIdentically) {
-  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const Outcome& reference = Reference();
+  ASSERT_EQ(reference.code, 0) << reference.output;
   const std::string out = root_ + "/killed";
   const std::int64_t killed_at = InterruptAfterFirstCheckpoint(out, SIGKILL);
   std::printf("killed with SIGKILL after the checkpoint of step %lld\n", static_cast<long long>(killed_at));
@@ -192,7 +196,8 @@ TEST_F(TrainingEndToEnd, AKilledRunResumesBitIdentically) {
 }
 
 TEST_F(TrainingEndToEnd, SigtermSavesAndTheRunResumesBitIdentically) {
-  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const Outcome& reference = Reference();
+  ASSERT_EQ(reference.code, 0) << reference.output;
   const std::string out = root_ + "/terminated";
   InterruptAfterFirstCheckpoint(out, SIGTERM);
   const std::string log = ReadFile(out + ".log");
@@ -234,7 +239,8 @@ TEST_F(TrainingEndToEnd, NonFiniteStepsAreSkippedAndStopTheRun) {
 }
 
 TEST_F(TrainingEndToEnd, PredictWritesMonodepthsFormats) {
-  ASSERT_EQ(reference_.code, 0) << reference_.output;
+  const Outcome& reference = Reference();
+  ASSERT_EQ(reference.code, 0) << reference.output;
   const std::string ckpt = Latest(root_ + "/reference"), out = root_ + "/predicted";
   const Outcome o = RunProgram(kPredict,
                         {"--checkpoint", ckpt, "--data_path", world_.root, "--filenames_file", world_.val_list, "--out",
@@ -321,7 +327,7 @@ TEST_F(TrainingEndToEnd, BadInputIsAClearErrorAndANonZeroExit) {
   }
 
   // An incompatible checkpoint: the reference run's folder with another net or batch size.
-  ASSERT_EQ(reference_.code, 0);
+  ASSERT_EQ(Reference().code, 0);
   const std::string copy = out + "/copy";
   fs::create_directories(copy);
   fs::copy(root_ + "/reference", copy, fs::copy_options::recursive);
