@@ -139,7 +139,7 @@ TEST(PaperEnergy, SurrogateGradientMatchesCentralDifferences) {
   for (View v : {View::kLeft, View::kRight})
     for (double& d : fields.of(v)) d = std::uniform_int_distribution<int>(0, 3)(rng) + frac(rng);
   for (DisparityUnit unit : {DisparityUnit::kWidth, DisparityUnit::kPixel}) {
-    PaperEnergy energy(level, 7, EnergyWeights{}, SurrogateOptions{}, unit, fields);
+    PaperEnergy energy(level, 7, LossWeights{}, SurrogateOptions{}, unit, fields);
     std::vector<double> x = FlattenFields(fields), gradient(x.size());
     energy.Surrogate(x.data(), gradient.data());
     std::vector<double> analytic, numeric, wrong;

@@ -181,7 +181,7 @@ TEST_F(StereoLoss, InvalidOptionsAreNamed) {
   EXPECT_NE(ValidateStereoLossOptions(even).find("patch size of scale 3"), std::string::npos);
   EXPECT_THROW(StereoLossForwardBackward<float>(pyramid_, d.values(), d.grads(), 1.0, even), std::invalid_argument);
   StereoLossOptions negative;
-  negative.weight_ds = -0.1;
+  negative.weights.ds = -0.1;
   EXPECT_NE(ValidateStereoLossOptions(negative).find("w_d"), std::string::npos);
   StereoLossOptions eps;
   eps.zncc_epsilon = 0.0;

@@ -48,7 +48,10 @@ DEFINE_string(patch_sizes, "5,5,7,9",
               "levels. The paper's 5, 5, 7, 9 on scales 1, 1/2, 1/4, 1/8.");
 DEFINE_string(disparity_unit, "width",
               "Unit of disparity in L_DS and L_DC: 'width' (fraction of the level's width, the "
-              "paper's network convention) or 'pixel'.");
+              "definition of src/losses/paper_loss.h) or 'pixel' (an ablation only).");
+DEFINE_string(surrogate, "charbonnier",
+              "What the solvers minimise: 'charbonnier' (the L1 terms smoothed, deltas below) or "
+              "'paper' (|e| as Eq. 2 writes it; L-BFGS only).");
 DEFINE_string(solver, "lbfgs", "'lbfgs' (ceres::GradientProblem) or 'lm' (Levenberg-Marquardt).");
 DEFINE_string(linear_solver, "sparse_normal_cholesky",
               "LM's linear solver: sparse_normal_cholesky or cgnr.");
@@ -118,7 +121,10 @@ DisparityOptimizerOptions OptionsFromFlags() {
   o.solve.function_tolerance = FLAGS_function_tolerance;
   o.solve.num_threads = FLAGS_threads;
   o.search = {FLAGS_search_radius, FLAGS_search_spread, FLAGS_propagation_sweeps};
-  o.surrogate = {FLAGS_charbonnier_intensity, FLAGS_charbonnier_disparity};
+  if (FLAGS_surrogate != "charbonnier" && FLAGS_surrogate != "paper") {
+    throw InputError("--surrogate must be 'charbonnier' or 'paper', not '" + FLAGS_surrogate + "'");
+  }
+  o.surrogate = {FLAGS_surrogate == "charbonnier", FLAGS_charbonnier_intensity, FLAGS_charbonnier_disparity};
   o.refine = FLAGS_refine;
   o.finest_refined_level = FLAGS_finest_refined_level;
   o.fill_occlusions = FLAGS_fill_occlusions;
@@ -157,8 +163,8 @@ std::string CommandLine(int argc, char** argv) {
 
 std::string DescribeOptimizer(const DisparityOptimizerOptions& o) {
   std::ostringstream s;
-  s << "w_p " << o.weights.patch << ", w_v " << o.weights.reconstruction << ", w_d " << o.weights.smoothness
-    << ", w_c " << o.weights.consistency << "; patch sizes";
+  s << "w_p " << o.weights.pm << ", w_v " << o.weights.vr << ", w_d " << o.weights.ds
+    << ", w_c " << o.weights.dc << "; patch sizes";
   for (int n : o.patch_sizes) s << " " << n;
   s << " (level 0 first); L_DS/L_DC unit " << FLAGS_disparity_unit << "; solver " << SolverName(o.solve.solver);
   if (o.solve.solver == SolverKind::kLevenbergMarquardt) s << " (" << FLAGS_linear_solver << ")";

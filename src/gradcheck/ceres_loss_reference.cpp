@@ -107,14 +107,18 @@ LossTerms StereoLossReference(const StereoPyramid& pyramid,
                               const std::array<const double*, kPyramidLevels>& disparity,
                               const StereoLossOptions& options,
                               const std::array<double*, kPyramidLevels>& grad) {
-  LossTerms terms;
-  const double mean = 1.0 / (2.0 * kPyramidLevels);  // over views and scales
+  std::array<std::array<std::array<double, kLossViews>, 4>, kLossScales> means{};
   for (int s = 0; s < kPyramidLevels; ++s) {
     const int w = pyramid.width(s), h = pyramid.height(s);
     const std::size_t plane = static_cast<std::size_t>(w) * h;
-    // The functors take pixels: d = fraction * W_s, and d L / d fraction = W_s d L / d d.
+    // The functors take pixels: p = fraction * W_s, and d L / d fraction = W_s d L / d p.
     std::vector<double> pixels(2 * plane), grad_pixels(2 * plane, 0.0);
     for (std::size_t k = 0; k < 2 * plane; ++k) pixels[k] = disparity[s][k] * static_cast<double>(w);
+    // d L_total / d L_X^{s,v} of each term, L_X^{s,v} in the definition's unit.
+    std::array<double, 4> weight{};
+    for (int t = 0; t < 4; ++t) {
+      weight[t] = kScaleViewMean * options.weights.of(kPaperTerms[t]) * TermUnitFactor(kPaperTerms[t], w);
+    }
     for (int v = 0; v < 2; ++v) {
       const View view = v == 0 ? View::kLeft : View::kRight;
       const View other = v == 0 ? View::kRight : View::kLeft;
@@ -122,30 +126,26 @@ LossTerms StereoLossReference(const StereoPyramid& pyramid,
       const double* d_other = pixels.data() + (1 - v) * plane;
       double* g = grad_pixels.data() + v * plane;
       double* g_other = grad_pixels.data() + (1 - v) * plane;
-      double pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0;
-      std::vector<double> g_pm(plane, 0.0), g_vr(plane, 0.0), g_ds(plane, 0.0), g_dc(plane, 0.0),
-          g_dc_other(plane, 0.0);
+      // Per term: the pixel-unit mean of the functors and its gradient (weight 1).
+      std::array<double, 4> pixel_mean{};
+      std::array<std::vector<double>, 4> g_term;
+      for (auto& gt : g_term) gt.assign(plane, 0.0);
+      std::vector<double> g_dc_other(plane, 0.0);
       AddPatchMatchingReference(pyramid.grey(view, s), pyramid.grey(other, s), view, options.patch_sizes[s],
-                                options.zncc_epsilon, d, 1.0, &pm, g_pm.data());
-      AddViewReconstructionReference(pyramid.colour(view, s), pyramid.colour(other, s), view, d, 1.0, &vr,
-                                     g_vr.data());
-      AddSmoothnessReference(pyramid.colour(view, s), d, 1.0, &ds, g_ds.data());
-      AddConsistencyReference(view, w, h, d, d_other, 1.0, &dc, g_dc.data(), g_dc_other.data());
-      terms.pm += mean * pm;
-      terms.vr += mean * vr;
-      terms.ds += mean * ds;
-      terms.dc += mean * dc;
+                                options.zncc_epsilon, d, 1.0, &pixel_mean[0], g_term[0].data());
+      AddViewReconstructionReference(pyramid.colour(view, s), pyramid.colour(other, s), view, d, 1.0,
+                                     &pixel_mean[1], g_term[1].data());
+      AddSmoothnessReference(pyramid.colour(view, s), d, 1.0, &pixel_mean[2], g_term[2].data());
+      AddConsistencyReference(view, w, h, d, d_other, 1.0, &pixel_mean[3], g_term[3].data(), g_dc_other.data());
       for (std::size_t k = 0; k < plane; ++k) {
-        g[k] += mean * (options.weight_pm * g_pm[k] + options.weight_vr * g_vr[k] +
-                        options.weight_ds * g_ds[k] + options.weight_dc * g_dc[k]);
-        g_other[k] += mean * options.weight_dc * g_dc_other[k];
+        for (int t = 0; t < 4; ++t) g[k] += weight[t] * g_term[t][k];
+        g_other[k] += weight[3] * g_dc_other[k];
       }
+      for (int t = 0; t < 4; ++t) means[s][t][v] = pixel_mean[t] * TermUnitFactor(kPaperTerms[t], w);
     }
     for (std::size_t k = 0; k < 2 * plane; ++k) grad[s][k] += static_cast<double>(w) * grad_pixels[k];
   }
-  terms.total = options.weight_pm * terms.pm + options.weight_vr * terms.vr +
-                options.weight_ds * terms.ds + options.weight_dc * terms.dc;
-  return terms;
+  return CombineScaleViewMeans(means, options.weights);
 }
 
 double ConfidenceReference(const double* target_lpm, const double* confidence, std::size_t count,

@@ -43,7 +43,7 @@ void AddConsistencyReference(View view, int width, int height, const double* dis
                              const double* other, double weight, double* value, double* grad,
                              double* grad_other);
 
-// The multi-scale total of StereoLossForwardBackward from the functors: disparity[s]
+// The one definition of src/losses/paper_loss.h summed from the functors: disparity[s]
 // (2, H_s, W_s) width fractions; grad[s] (2, H_s, W_s) += d L_total / d disparity[s].
 // Returns the terms (pm, vr, ds, dc, total) summed the same way.
 LossTerms StereoLossReference(const StereoPyramid& pyramid,

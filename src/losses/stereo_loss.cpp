@@ -9,8 +9,6 @@ namespace zdepth {
 
 namespace {
 
-constexpr double kViewsAndScales = 2.0 * kPyramidLevels;  // the means of the multi-scale total
-
 // A non-finite disparity (a diverged network) would reach the sampler's integer taps;
 // report where instead.
 template <typename T>
@@ -31,58 +29,6 @@ double Sign(const StereoLossOptions& options, LossTerm term) {
   return options.flipped_backward == term ? -1.0 : 1.0;
 }
 
-}  // namespace
-
-std::string LossTermName(LossTerm term) {
-  switch (term) {
-    case LossTerm::kPatchMatching: return "pm";
-    case LossTerm::kViewReconstruction: return "vr";
-    case LossTerm::kSmoothness: return "ds";
-    case LossTerm::kConsistency: return "dc";
-    case LossTerm::kNone: break;
-  }
-  return "none";
-}
-
-bool ParseLossTerm(const std::string& name, LossTerm* term) {
-  for (LossTerm t : {LossTerm::kNone, LossTerm::kPatchMatching, LossTerm::kViewReconstruction,
-                     LossTerm::kSmoothness, LossTerm::kConsistency}) {
-    if (LossTermName(t) == name) {
-      *term = t;
-      return true;
-    }
-  }
-  return false;
-}
-
-std::string ValidateStereoLossOptions(const StereoLossOptions& options) {
-  const std::pair<const char*, double> weights[] = {{"w_p (patch matching)", options.weight_pm},
-                                                    {"w_v (view reconstruction)", options.weight_vr},
-                                                    {"w_d (smoothness)", options.weight_ds},
-                                                    {"w_c (consistency)", options.weight_dc}};
-  std::ostringstream message;
-  for (const auto& [name, w] : weights) {
-    if (!std::isfinite(w) || w < 0.0) {
-      message << "loss weight " << name << " must be finite and >= 0, got " << w;
-      return message.str();
-    }
-  }
-  for (int s = 0; s < kPyramidLevels; ++s) {
-    const int n = options.patch_sizes[s];
-    if (n < 1 || n % 2 == 0 || n > kMaxPatchSize) {
-      message << "patch size of scale " << s << " must be odd in 1.." << kMaxPatchSize << ", got " << n;
-      return message.str();
-    }
-  }
-  if (!std::isfinite(options.zncc_epsilon) || options.zncc_epsilon <= 0.0) {
-    message << "ZNCC epsilon must be finite and > 0, got " << options.zncc_epsilon;
-    return message.str();
-  }
-  return "";
-}
-
-namespace {
-
 // The per-row scratch of one thread: the local derivatives of L_PM and L_VR and the
 // L_DC cache entries of the row being finished (sized to the widest row, reused).
 struct RowScratch {
@@ -97,8 +43,9 @@ struct RowScratch {
 };
 
 // Row y of scale s, both views, every term: the row sums into sums[term * 2 + view] and,
-// if grad is non-null, the row's gradient. factor[t]: d L_total / d (mean of term t of
-// one view at this scale) times pixels_per_unit / (H W), the chain rule of each layer.
+// if grad is non-null, the row's gradient. factor[t]: d L_total / d (the row sum of term
+// t of one view at this scale, in the layer's pixel values) times pixels_per_unit, the
+// chain rule from the layers' pixel derivatives to the fractions.
 template <typename T>
 void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T* grad,
                const StereoLossOptions& options, const std::array<double, 4>& factor,
@@ -148,10 +95,6 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
   // Rows of all scales in one index: row_start[s] .. row_start[s + 1].
   std::array<int, kPyramidLevels + 1> row_start{};
   std::array<std::array<double, 4>, kPyramidLevels> factor{};
-  const double weights[4] = {options.weight_pm * Sign(options, LossTerm::kPatchMatching),
-                             options.weight_vr * Sign(options, LossTerm::kViewReconstruction),
-                             options.weight_ds * Sign(options, LossTerm::kSmoothness),
-                             options.weight_dc * Sign(options, LossTerm::kConsistency)};
   if (pyramid.levels() != kPyramidLevels) throw std::invalid_argument("StereoLoss: the pyramid needs 4 levels");
   for (int s = 0; s < kPyramidLevels; ++s) {
     const int width = pyramid.width(s), height = pyramid.height(s);
@@ -160,8 +103,11 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
     }
     CheckFinite(disparity[s], s, width, height);
     row_start[s + 1] = row_start[s] + height;
-    const double per_mean = scale / kViewsAndScales * width / (static_cast<double>(width) * height);
-    for (int t = 0; t < 4; ++t) factor[s][t] = weights[t] * per_mean;
+    const double per_row_sum = scale * kScaleViewMean / (static_cast<double>(width) * height);
+    for (int t = 0; t < 4; ++t) {
+      factor[s][t] = options.weights.of(kPaperTerms[t]) * Sign(options, kPaperTerms[t]) * per_row_sum *
+                     TermUnitFactor(kPaperTerms[t], width) * width;
+    }
   }
   const int rows = row_start[kPyramidLevels];
   ws.row_sums.resize(rows);
@@ -179,25 +125,17 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
     }
   }
 
-  LossTerms terms;
+  std::array<std::array<std::array<double, kLossViews>, 4>, kLossScales> means{};
   for (int s = 0; s < kPyramidLevels; ++s) {
     std::array<double, 8> sum{};
     for (int r = row_start[s]; r < row_start[s + 1]; ++r)
       for (int i = 0; i < 8; ++i) sum[i] += ws.row_sums[r][i];
     const double pixels = static_cast<double>(pyramid.left[s].plane_size());
-    ScaleLossTerms& out = terms.per_scale[s];  // mean over pixels, then over the two views
-    out.pm = 0.5 * (sum[0] + sum[1]) / pixels;
-    out.vr = 0.5 * (sum[2] + sum[3]) / pixels;
-    out.ds = 0.5 * (sum[4] + sum[5]) / pixels;
-    out.dc = 0.5 * (sum[6] + sum[7]) / pixels;
-    terms.pm += out.pm / kPyramidLevels;
-    terms.vr += out.vr / kPyramidLevels;
-    terms.ds += out.ds / kPyramidLevels;
-    terms.dc += out.dc / kPyramidLevels;
+    for (int t = 0; t < 4; ++t)
+      for (int v = 0; v < kLossViews; ++v)
+        means[s][t][v] = sum[t * 2 + v] * TermUnitFactor(kPaperTerms[t], pyramid.width(s)) / pixels;
   }
-  terms.total = options.weight_pm * terms.pm + options.weight_vr * terms.vr +
-                options.weight_ds * terms.ds + options.weight_dc * terms.dc;
-  return terms;
+  return CombineScaleViewMeans(means, options.weights);
 }
 
 template LossTerms StereoLossForwardBackward<float>(const StereoPyramid&,

@@ -46,11 +46,11 @@ void ValidateOptimizerOptions(const DisparityOptimizerOptions& o) {
                                   std::to_string(kMaxPatchSize) + "]");
     }
   }
-  const EnergyWeights& w = o.weights;
-  for (double v : {w.patch, w.reconstruction, w.smoothness, w.consistency}) {
+  const LossWeights& w = o.weights;
+  for (double v : {w.pm, w.vr, w.ds, w.dc}) {
     if (!(v >= 0.0) || !std::isfinite(v)) throw std::invalid_argument("energy weights must be finite and >= 0");
   }
-  if (!(w.patch > 0.0 || w.reconstruction > 0.0)) {
+  if (!(w.pm > 0.0 || w.vr > 0.0)) {
     throw std::invalid_argument("at least one data term (w_p or w_v) must be > 0");
   }
   if (!(o.max_disparity > 0.0) || !std::isfinite(o.max_disparity)) {
@@ -63,8 +63,11 @@ void ValidateOptimizerOptions(const DisparityOptimizerOptions& o) {
     throw std::invalid_argument("iterations >= 0, rounds >= 1, threads >= 1 required");
   }
   if (!(o.fill_tolerance >= 0.0)) throw std::invalid_argument("fill tolerance must be >= 0");
-  if (!(o.surrogate.intensity_delta > 0.0) || !(o.surrogate.disparity_delta > 0.0)) {
+  if (o.surrogate.charbonnier && (!(o.surrogate.intensity_delta > 0.0) || !(o.surrogate.disparity_delta > 0.0))) {
     throw std::invalid_argument("Charbonnier deltas must be > 0");
+  }
+  if (!o.surrogate.charbonnier && o.refine && o.solve.solver != SolverKind::kLbfgs) {
+    throw std::invalid_argument("the paper's form (no Charbonnier) needs the L-BFGS solver: |e| is no least-squares residual");
   }
 }
 

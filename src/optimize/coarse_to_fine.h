@@ -28,7 +28,7 @@
 namespace zdepth {
 
 struct DisparityOptimizerOptions {
-  EnergyWeights weights;
+  LossWeights weights;
   std::vector<int> patch_sizes = {5, 5, 7, 9};  // level 0 (finest) first; one per level
   DisparityUnit unit = DisparityUnit::kWidth;
   SurrogateOptions surrogate;

@@ -27,7 +27,7 @@ double BestCandidate(const UnaryCost& cost, const Candidates& candidates) {
 
 }  // namespace
 
-void WinnerTakeAll(const StereoLevel& level, int patch_size, const EnergyWeights& w,
+void WinnerTakeAll(const StereoLevel& level, int patch_size, const LossWeights& w,
                    double max_disparity, DisparityFields* fields) {
   const int w_px = level.width(), h_px = level.height();
   *fields = DisparityFields(w_px, h_px);
@@ -50,7 +50,7 @@ struct LinePass {
   int start, stride, length;  // pixel indices start + k * stride, k = 0 .. length - 1
 };
 
-void Propagate(const StereoLevel& level, View v, int patch_size, const EnergyWeights& w,
+void Propagate(const StereoLevel& level, View v, int patch_size, const LossWeights& w,
                const LinePass& line, std::vector<double>* d, std::vector<double>* cost) {
   const int width = level.width();
   for (int k = 1; k < line.length; ++k) {
@@ -66,7 +66,7 @@ void Propagate(const StereoLevel& level, View v, int patch_size, const EnergyWei
 
 }  // namespace
 
-void LocalSearch(const StereoLevel& level, int patch_size, const EnergyWeights& w,
+void LocalSearch(const StereoLevel& level, int patch_size, const LossWeights& w,
                  double max_disparity, const LocalSearchOptions& options, DisparityFields* fields) {
   const int w_px = level.width(), h_px = level.height();
   const int s = options.spread;

@@ -30,11 +30,11 @@ namespace zdepth {
 // U_v(x, y, d) of one pixel.
 class UnaryCost {
  public:
-  UnaryCost(const StereoLevel& level, View v, int x, int y, int patch_size, const EnergyWeights& w)
+  UnaryCost(const StereoLevel& level, View v, int x, int y, int patch_size, const LossWeights& w)
       : patch_(PatchTerm(level, v, x, y, patch_size)),
         reconstruction_(ReconstructionTerm(level, v, x, y)),
-        w_patch_(w.patch),
-        w_reconstruction_(w.reconstruction) {}
+        w_patch_(w.pm),
+        w_reconstruction_(w.vr) {}
 
   double operator()(double d) const {
     double pm = 0.0, vr = 0.0;
@@ -55,10 +55,10 @@ struct LocalSearchOptions {
   int sweeps = 2;  // propagation rounds (each: rows both ways, columns both ways)
 };
 
-void WinnerTakeAll(const StereoLevel& level, int patch_size, const EnergyWeights& w,
+void WinnerTakeAll(const StereoLevel& level, int patch_size, const LossWeights& w,
                    double max_disparity, DisparityFields* fields);
 
-void LocalSearch(const StereoLevel& level, int patch_size, const EnergyWeights& w,
+void LocalSearch(const StereoLevel& level, int patch_size, const LossWeights& w,
                  double max_disparity, const LocalSearchOptions& options, DisparityFields* fields);
 
 }  // namespace zdepth

@@ -68,27 +68,30 @@ const char* TermName(int kind) {
   return kNames[kind];
 }
 
-PaperEnergy::PaperEnergy(const StereoLevel& level, int patch_size, const EnergyWeights& weights,
+PaperEnergy::PaperEnergy(const StereoLevel& level, int patch_size, const LossWeights& weights,
                          const SurrogateOptions& surrogate, DisparityUnit unit,
                          const DisparityFields& fields)
     : width_(level.width()), height_(level.height()), pixels_(width_ * height_), weights_(weights) {
-  const double per_px = unit == DisparityUnit::kWidth ? 1.0 / width_ : 1.0;
-  scale_ = {1.0, 1.0, per_px, per_px};
-  losses_[kReconstructionTerm] = Charbonnier(effective_weight(kReconstructionTerm), surrogate.intensity_delta);
-  losses_[kSmoothnessTerm] = Charbonnier(effective_weight(kSmoothnessTerm), surrogate.disparity_delta);
-  losses_[kConsistencyTerm] = Charbonnier(effective_weight(kConsistencyTerm), surrogate.disparity_delta);
+  for (int k = 0; k < kTermKinds; ++k) {
+    scale_[k] = unit == DisparityUnit::kWidth ? TermUnitFactor(kPaperTerms[k], width_) : 1.0;
+  }
+  if (surrogate.charbonnier) {
+    losses_[kReconstructionTerm] = Charbonnier(effective_weight(kReconstructionTerm), surrogate.intensity_delta);
+    losses_[kSmoothnessTerm] = Charbonnier(effective_weight(kSmoothnessTerm), surrogate.disparity_delta);
+    losses_[kConsistencyTerm] = Charbonnier(effective_weight(kConsistencyTerm), surrogate.disparity_delta);
+  }
   for (View v : {View::kLeft, View::kRight}) {
     const int base = v == View::kLeft ? 0 : pixels_;
     for (int y = 0; y < height_; ++y) {
       for (int x = 0; x < width_; ++x) {
         const int i = base + y * width_ + x;
-        if (weights.patch > 0.0) patch_.push_back({PatchTerm(level, v, x, y, patch_size), {i}});
-        if (weights.reconstruction > 0.0) reconstruction_.push_back({ReconstructionTerm(level, v, x, y), {i}});
-        if (weights.smoothness > 0.0) {
+        if (weights.pm > 0.0) patch_.push_back({PatchTerm(level, v, x, y, patch_size), {i}});
+        if (weights.vr > 0.0) reconstruction_.push_back({ReconstructionTerm(level, v, x, y), {i}});
+        if (weights.ds > 0.0) {
           if (x + 1 < width_) smoothness_.push_back({SmoothnessTerm(level, v, x, y, Axis::kX), {i, i + 1}});
           if (y + 1 < height_) smoothness_.push_back({SmoothnessTerm(level, v, x, y, Axis::kY), {i, i + width_}});
         }
-        if (weights.consistency > 0.0) consistency_.push_back({x, y, v == View::kLeft ? 0 : 1, 0});
+        if (weights.dc > 0.0) consistency_.push_back({x, y, v == View::kLeft ? 0 : 1, 0});
       }
     }
   }
@@ -96,9 +99,7 @@ PaperEnergy::PaperEnergy(const StereoLevel& level, int patch_size, const EnergyW
 }
 
 double PaperEnergy::effective_weight(int kind) const {
-  const double w[kTermKinds] = {weights_.patch, weights_.reconstruction, weights_.smoothness,
-                                weights_.consistency};
-  return w[kind] * scale_[kind];
+  return weights_.of(kPaperTerms[kind]) * scale_[kind];
 }
 
 std::size_t PaperEnergy::num_terms() const {
@@ -179,13 +180,9 @@ double PaperEnergy::Accumulate(const double* x, double* gradient,
 PaperObjective PaperEnergy::Objective(const double* x) const {
   std::array<double, kTermKinds> sums;
   Accumulate<false>(x, nullptr, &sums);
-  const double w[kTermKinds] = {weights_.patch, weights_.reconstruction, weights_.smoothness,
-                                weights_.consistency};
   PaperObjective o;
-  for (int k = 0; k < kTermKinds; ++k) {
-    o.term[k] = sums[k] * scale_[k] / (2.0 * pixels_);
-    o.total += w[k] * o.term[k];
-  }
+  for (int k = 0; k < kTermKinds; ++k) o.term[k] = sums[k] * scale_[k] / (kLossViews * static_cast<double>(pixels_));
+  o.total = WeightedTotal(weights_, o.term[0], o.term[1], o.term[2], o.term[3]);
   return o;
 }
 

@@ -35,23 +35,25 @@
 namespace zdepth {
 
 struct SurrogateOptions {
+  // false: the solvers minimise the paper's form, |e| as written (L-BFGS only: a
+  // least-squares problem needs a smooth residual).
+  bool charbonnier = true;
   double intensity_delta = 0.01;  // delta of L_VR's Charbonnier, intensity in [0, 1]
-  double disparity_delta = 0.1;   // delta of L_DS's and L_DC's, px
+  double disparity_delta = 0.1;   // delta of L_DS's and L_DC's, px of the level
 };
 
-// The unit of disparity in L_DS and L_DC (the two terms whose value is a disparity).
-// kWidth: a fraction of the level's width, the convention of the networks the paper
-// builds on (Godard et al. 2017 predict disparity as a fraction of the image width, and
-// their smoothness and left-right losses, which the paper adopts, are computed on it), so
-// these terms are the pixel ones divided by W_k and the weights mean the same at every
-// level and resolution. kPixel: pixels of the level (the terms 1/W_k stronger).
+// The unit of disparity in L_DS and L_DC. kWidth: the definition's (paper_loss.h,
+// TermUnitFactor: a fraction of the level's width, so the weights mean the same at
+// every level and resolution). kPixel: an ablation only, pixels of the level (the two
+// terms W_k times stronger than the paper's weights intend).
 enum class DisparityUnit { kWidth, kPixel };
 
 enum TermKind { kPatchTerm = 0, kReconstructionTerm, kSmoothnessTerm, kConsistencyTerm, kTermKinds };
 const char* TermName(int kind);  // "L_PM", "L_VR", "L_DS", "L_DC"
 
-// Per-pixel means of each term (both axes of L_DS summed, Eq. 6), averaged over the two
-// views, L_DS and L_DC in the energy's DisparityUnit, and the weighted total of Eq. 2.
+// One level's L_X (per-pixel means of each term, both axes of L_DS summed, Eq. 6,
+// averaged over the two views; the definition's ScaleLossTerms), L_DS and L_DC in the
+// energy's DisparityUnit, and the weighted total of Eq. 2.
 struct PaperObjective {
   std::array<double, kTermKinds> term{};
   double total = 0.0;
@@ -66,14 +68,13 @@ struct Term {
 
 class PaperEnergy {
  public:
-  PaperEnergy(const StereoLevel& level, int patch_size, const EnergyWeights& weights,
+  PaperEnergy(const StereoLevel& level, int patch_size, const LossWeights& weights,
               const SurrogateOptions& surrogate, DisparityUnit unit, const DisparityFields& fields);
 
   int num_parameters() const { return 2 * pixels_; }
   std::size_t num_terms() const;
-  const EnergyWeights& weights() const { return weights_; }
-  // Weight of each term kind on the functor's value: w, divided by W_k for L_DS and L_DC
-  // in DisparityUnit::kWidth.
+  const LossWeights& weights() const { return weights_; }
+  // Weight of each term kind on the functor's value: w times the unit factor.
   double effective_weight(int kind) const;
 
   // x = (d_l row-major, d_r row-major).
@@ -84,7 +85,8 @@ class PaperEnergy {
   // Re-picks the L_DC taps for the disparities in x; returns how many changed.
   int RebuildConsistencyTaps(const double* x);
 
-  // Ceres' loss of each term kind (nullptr for L_PM): cost 1/2 rho(f^2).
+  // Ceres' loss of each term kind (nullptr for L_PM, and for every term without the
+  // Charbonnier layer): cost 1/2 rho(f^2).
   ceres::LossFunction* loss(int kind) const { return losses_[kind].get(); }
 
   // The terms, for building a least-squares ceres::Problem over the same functors.
@@ -105,7 +107,7 @@ class PaperEnergy {
   double Accumulate(const double* x, double* gradient, std::array<double, kTermKinds>* per_kind) const;
 
   const int width_, height_, pixels_;
-  const EnergyWeights weights_;
+  const LossWeights weights_;
   std::array<double, kTermKinds> scale_;  // term value = functor value * scale (unit)
   std::array<std::unique_ptr<ceres::LossFunction>, kTermKinds> losses_;
   std::vector<Term<ZnccPatchCost, 1>> patch_;

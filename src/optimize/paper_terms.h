@@ -1,13 +1,10 @@
 #ifndef ZDEPTH_SRC_OPTIMIZE_PAPER_TERMS_H_
 #define ZDEPTH_SRC_OPTIMIZE_PAPER_TERMS_H_
 
-// The per-pixel terms of the paper's objective (Eq. 2)
-//   L_total = w_p L_PM + w_v L_VR + w_d L_DS + w_c L_DC
-// for one view of one pyramid level, each made from the cost_functions/ functors and
-// nothing else, so the optimiser minimises exactly what the network is trained on.
-// Every term is a per-pixel mean ("we take the means of these loss functions"), so the
-// weights act per pixel; L_total of a level is the mean of the left-view and the
-// right-view objective.
+// The per-pixel terms of the paper's objective (Eq. 2, defined once in
+// src/losses/paper_loss.h: weights, units, means) for one view of one pyramid level,
+// each made from the cost_functions/ functors and nothing else, so the optimiser
+// minimises exactly what the network is trained on.
 //
 //   view   L_PM (Eq. 3-4)                  L_VR (Eq. 5)             L_DS (Eq. 6)     L_DC (Eq. 7)
 //   left   ZNCC of I_l(N_x), I_r(N_{x-d})  |I_l(x) - I_r(x - d_l)|  edge-aware, I_l  |d_l - d_r(x - d_l)|
@@ -20,16 +17,10 @@
 #include "cost_functions/view_reconstruction_cost.h"
 #include "cost_functions/zncc_patch_cost.h"
 #include "src/image/edge_weight.h"
+#include "src/losses/paper_loss.h"
 #include "src/optimize/stereo_levels.h"
 
 namespace zdepth {
-
-struct EnergyWeights {
-  double patch = 0.5;           // w_p
-  double reconstruction = 1.0;  // w_v
-  double smoothness = 0.1;      // w_d
-  double consistency = 1.0;     // w_c
-};
 
 // L_PM of pixel (x, y) of view v as a function of that view's disparity.
 inline ZnccPatchCost PatchTerm(const StereoLevel& level, View v, int x, int y, int patch_size) {
