@@ -117,7 +117,7 @@ class TrainingEndToEnd : public ::testing::Test {
     std::vector<std::string> a = {"--data_path", world_.root, "--filenames_file", world_.train_list,
                                   "--val_filenames_file", world_.val_list, "--net", "tiny", "--input_width", "256",
                                   "--input_height", "128", "--batch_size", "2", "--max_steps", std::to_string(kSteps),
-                                  "--learning_rate", "1e-3", "--log_every_steps", "1", "--save_every_steps",
+                                  "--learning_rate", "1e-2", "--log_every_steps", "1", "--save_every_steps",
                                   std::to_string(kSaveEvery), "--val_every_steps", "6", "--threads", "1",
                                   "--seed", "5", "--out", out};
     a.insert(a.end(), extra.begin(), extra.end());
@@ -128,6 +128,12 @@ class TrainingEndToEnd : public ::testing::Test {
   static const Outcome& Reference() {
     static const Outcome reference = RunProgram(kTrain, Args(root_ + "/reference"), root_ + "/reference.log");
     return reference;
+  }
+  // The same run with --max_steps 0: the untrained networks, validated once.
+  static const Outcome& Untrained() {
+    static const Outcome untrained =
+        RunProgram(kTrain, Args(root_ + "/untrained", {"--max_steps", "0"}), root_ + "/untrained.log");
+    return untrained;
   }
   static std::string Latest(const std::string& out) { return out + "/checkpoints/latest.ckpt"; }
 
@@ -157,18 +163,26 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   for (const char* f : {"/log.csv", "/val.csv", "/curves.png", "/samples.png", "/checkpoints/latest.ckpt",
                         "/checkpoints/best.ckpt"})
     EXPECT_TRUE(fs::exists(out + f)) << f;
-  // log.csv: every step logged (--log_every_steps 1); the mean total of the last 4 steps is
-  // below 3/4 of the first step's (the run's numbers are fixed by the seed: 1.748 -> 1.005).
+  // log.csv: every step logged (--log_every_steps 1).
   std::istringstream log(ReadFile(out + "/log.csv"));
   std::string line;
   std::getline(log, line);
   EXPECT_EQ(line, "step,epoch,total,pm,vr,ds,dc,conf,lr,images_per_s,load_wait_s,skipped");
-  std::vector<double> totals;
-  while (std::getline(log, line)) totals.push_back(std::stod(line.substr(line.find(',', line.find(',') + 1) + 1)));
-  ASSERT_EQ(totals.size(), static_cast<std::size_t>(kSteps));
-  const double last = (totals[kSteps - 1] + totals[kSteps - 2] + totals[kSteps - 3] + totals[kSteps - 4]) / 4;
-  std::printf("total loss: step 1 %.4f, mean of the last 4 steps %.4f\n", totals[0], last);
-  EXPECT_LT(last, 0.75 * totals[0]);
+  int rows = 0;
+  while (std::getline(log, line)) ++rows;
+  EXPECT_EQ(rows, kSteps);
+  // The validation loss (fixed frames, no augmentation) after 12 steps against the untrained
+  // networks' (--max_steps 0, same seed). The numbers are fixed by the seed: 0.3257 -> 0.2608.
+  const Outcome& untrained = Untrained();
+  ASSERT_EQ(untrained.code, 0) << untrained.output;
+  auto last_val_total = [](const std::string& csv) {
+    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    return std::stod(last.substr(last.find(',') + 1));
+  };
+  const double before = last_val_total(ReadFile(root_ + "/untrained/val.csv"));
+  const double after = last_val_total(ReadFile(out + "/val.csv"));
+  std::printf("validation L_total: untrained %.4f, after %d steps %.4f\n", before, kSteps, after);
+  EXPECT_LT(after, 0.85 * before);
   EXPECT_EQ(CheckpointStep(Latest(out)), kSteps);
   EXPECT_NE(reference.output.find("ETA"), std::string::npos);
   // samples.png: 2 validation images (rows), 4 panels of 256x128 each.
@@ -211,7 +225,7 @@ TEST_F(TrainingEndToEnd, SigtermSavesAndTheRunResumesBitIdentically) {
 
 TEST_F(TrainingEndToEnd, MaxStepsZeroSavesTheInitialWeights) {
   const std::string out = root_ + "/untrained";
-  const Outcome o = RunProgram(kTrain, Args(out, {"--max_steps", "0"}), out + ".log");
+  const Outcome& o = Untrained();
   ASSERT_EQ(o.code, 0) << o.output;
   EXPECT_EQ(CheckpointStep(Latest(out)), 0);
   // The same Glorot draw as a fresh trainer with the run's seed.

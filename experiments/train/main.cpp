@@ -101,15 +101,15 @@ TrainingOptions OptionsFromFlags() {
   o.decay_factor = FLAGS_decay_factor;
   if (!ParseAppearanceChoice(FLAGS_loss, &o.loss))
     throw InputError("--loss must be 'zncc', 'l1' or 'ssim_l1', not '" + FLAGS_loss + "'");
-  o.loss_options.weight_pm = FLAGS_w_p;
-  o.loss_options.weight_vr = FLAGS_w_v;
-  o.loss_options.weight_ds = FLAGS_w_d;
-  o.loss_options.weight_dc = FLAGS_w_c;
+  o.loss_options.weights.pm = FLAGS_w_p;
+  o.loss_options.weights.vr = FLAGS_w_v;
+  o.loss_options.weights.ds = FLAGS_w_d;
+  o.loss_options.weights.dc = FLAGS_w_c;
   o.loss_options.patch_sizes = ParsePatchSizes(FLAGS_patch_sizes);
   if (o.loss == AppearanceChoice::kL1) {
     if (!gflags::GetCommandLineFlagInfoOrDie("w_p").is_default && FLAGS_w_p != 0.0)
       throw InputError("--loss l1 is Eq. 2 with w_p = 0; --w_p " + std::to_string(FLAGS_w_p) + " contradicts it");
-    o.loss_options.weight_pm = 0.0;
+    o.loss_options.weights.pm = 0.0;
   }
   if (!ParseNetworkSize(FLAGS_net, &o.net))
     throw InputError("--net must be 'paper', 'half' or 'tiny', not '" + FLAGS_net + "'");
