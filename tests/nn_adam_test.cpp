@@ -94,6 +94,27 @@ TEST(HalfwayDecaySchedule, KeepsTheBaseRateForTheFirstHalfThenDecays) {
   EXPECT_THROW((HalfwayDecaySchedule{0.0, 10, 0.5})(1), std::invalid_argument);
 }
 
+// monodepth: piecewise constant over the global step g = t - 1 with boundaries
+// int(3/5 T) and int(4/5 T). T = 10: boundaries 6 and 8, so updates t = 1..7 (g <= 6) use
+// the base rate, t = 8, 9 half of it and t = 10 a quarter. T = 7: boundaries 4 and 5.
+TEST(MonodepthSchedule, HalvesAtThreeFifthsAndQuartersAtFourFifths) {
+  const MonodepthSchedule s{1e-4, 10};
+  for (int t = 1; t <= 7; ++t) EXPECT_DOUBLE_EQ(s(t), 1e-4) << t;
+  EXPECT_DOUBLE_EQ(s(8), 5e-5);
+  EXPECT_DOUBLE_EQ(s(9), 5e-5);
+  EXPECT_DOUBLE_EQ(s(10), 2.5e-5);
+  const MonodepthSchedule odd{2e-4, 7};
+  EXPECT_DOUBLE_EQ(odd(5), 2e-4);
+  EXPECT_DOUBLE_EQ(odd(6), 1e-4);
+  EXPECT_DOUBLE_EQ(odd(7), 5e-5);
+  EXPECT_THROW((MonodepthSchedule{1e-4, 0})(1), std::invalid_argument);
+  ScheduleKind kind;
+  EXPECT_TRUE(ParseScheduleKind("monodepth", &kind));
+  EXPECT_EQ(kind, ScheduleKind::kMonodepth);
+  EXPECT_EQ(ScheduleKindName(kind), "monodepth");
+  EXPECT_FALSE(ParseScheduleKind("cosine", &kind));
+}
+
 TEST(Adam, RejectsAParameterSetOfAnotherSize) {
   ParameterSet<float> params;
   params.Add("w", {4}, 1, 1);

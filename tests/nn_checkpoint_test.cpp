@@ -87,6 +87,23 @@ TEST_F(CheckpointTest, RoundTripRestoresParametersAndOptimizerState) {
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1);
 }
 
+TEST_F(CheckpointTest, StoresTheCallersMetadataUnderTheHash) {
+  const std::string text = "format=x\nstep=12\n";
+  SaveCheckpoint(path_, Sections(&depth_, &conf_, &adam_), text);
+  EXPECT_EQ(ReadCheckpointMetadata(path_), text);
+  DepthNet<float> d(DepthNetConfig::Tiny());
+  ConfidenceNet<float> c(ConfidenceNetConfig::Tiny());
+  std::string read;
+  LoadCheckpoint(path_, Sections(&d, &c, nullptr), &read);
+  EXPECT_EQ(read, text);
+  std::string bytes = Read();
+  const std::size_t at = bytes.find("step=12");
+  ASSERT_NE(at, std::string::npos);
+  bytes[at + 5] = '3';  // a changed metadata byte fails the hash
+  Write(bytes);
+  EXPECT_THROW(ReadCheckpointMetadata(path_), CheckpointError);
+}
+
 TEST_F(CheckpointTest, RejectsAFileThatIsNotACheckpoint) {
   Write("P6\n4 4\n255\n....");
   ExpectRejected("bad magic");

@@ -1,0 +1,95 @@
+// The run record stored in training checkpoints (src/training/run_state.h), the resume
+// compatibility check, and the logs' truncation on resume (src/training/csv_log.h).
+
+#include "src/training/run_state.h"
+
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+
+#include "src/io/stereo_pair.h"
+#include "src/training/csv_log.h"
+#include "src/training/training_options.h"
+
+namespace zdepth {
+namespace {
+
+namespace fs = std::filesystem;
+
+TEST(RunRecord, RoundTripsEveryFieldExactly) {
+  RunRecord r;
+  r.state.step = 1234;
+  r.state.loader = {7, 3};
+  r.state.skipped_steps = 2;
+  r.state.consecutive_skipped = 1;
+  r.state.best_val_loss = 0.1 + 1e-17 * 3;  // needs all 17 digits
+  r.state.best_step = 1000;
+  r.options = {{"net", "half"}, {"seed", "9"}};
+  const RunRecord back = DecodeRunRecord(EncodeRunRecord(r), "x.ckpt");
+  EXPECT_EQ(back.state.step, 1234);
+  EXPECT_EQ(back.state.loader, (LoaderState{7, 3}));
+  EXPECT_EQ(back.state.skipped_steps, 2);
+  EXPECT_EQ(back.state.consecutive_skipped, 1);
+  EXPECT_EQ(back.state.best_val_loss, r.state.best_val_loss);
+  EXPECT_EQ(back.state.best_step, 1000);
+  EXPECT_EQ(back.options, r.options);
+  // No validation yet: the best loss is +infinity and survives the text form.
+  EXPECT_TRUE(std::isinf(DecodeRunRecord(EncodeRunRecord(RunRecord{}), "y").state.best_val_loss));
+}
+
+TEST(RunRecord, RejectsTextThatIsNoRecordOrIsIncomplete) {
+  try {
+    DecodeRunRecord("", "plain.ckpt");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("plain.ckpt' holds no training-run record"), std::string::npos) << e.what();
+  }
+  std::string text = EncodeRunRecord(RunRecord{});
+  const std::string without_step = text.substr(0, text.find("state.step")) + text.substr(text.find("state.epoch"));
+  EXPECT_THROW(DecodeRunRecord(without_step, "a"), InputError);
+  const std::size_t at = text.find("state.batch=0");
+  EXPECT_THROW(DecodeRunRecord(text.replace(at, 13, "state.batch=x"), "a"), InputError);
+}
+
+TEST(RunRecord, NamesTheFirstDifferingOption) {
+  TrainingOptions a;
+  a.filenames_file = "train.txt";
+  TrainingOptions b = a;
+  EXPECT_EQ(CompareRunOptions(RunDefiningOptions(a, 10), RunDefiningOptions(b, 10), "c.ckpt"), "");
+  b.batch_size = 8;
+  EXPECT_EQ(CompareRunOptions(RunDefiningOptions(a, 10), RunDefiningOptions(b, 10), "c.ckpt"),
+            "checkpoint 'c.ckpt' was made with --batch_size 4, this run has --batch_size 8");
+  // Another list size (the epoch order depends on it) is incompatible too.
+  EXPECT_NE(CompareRunOptions(RunDefiningOptions(a, 10), RunDefiningOptions(a, 11), "c.ckpt"), "");
+  // Run-control flags (threads, logging, intervals) may change on resume.
+  b = a;
+  b.threads = 1;
+  b.log_every_steps = 7;
+  b.save_every_steps = 3;
+  EXPECT_EQ(CompareRunOptions(RunDefiningOptions(a, 10), RunDefiningOptions(b, 10), "c.ckpt"), "");
+}
+
+TEST(CsvLog, AResumedLogKeepsTheRowsUpToTheCheckpointStep) {
+  const std::string path = (fs::temp_directory_path() / ("zdepth_log_" + std::to_string(getpid()) + ".csv")).string();
+  {
+    CsvLog log(path, {"step", "a", "b"}, false, 0);
+    for (int s = 1; s <= 5; ++s) log.Append({double(s), 0.5 * s, s == 3 ? NAN : 1.0});
+  }
+  std::ofstream(path, std::ios::app) << "6,3";  // a row cut short by a kill
+  CsvLog resumed(path, {"step", "a", "b"}, true, 4);
+  ASSERT_EQ(resumed.rows().size(), 4u);
+  EXPECT_TRUE(std::isnan(resumed.Column("b")[2]));  // the empty cell
+  resumed.Append({5, 2.5, 1});
+  std::ifstream in(path);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(text, "step,a,b\n1,0.5,1\n2,1,1\n3,1.5,\n4,2,1\n5,2.5,1\n");
+  EXPECT_THROW(CsvLog(path, {"step", "other"}, true, 4), std::runtime_error);  // another header
+  fs::remove(path);
+}
+
+}  // namespace
+}  // namespace zdepth
