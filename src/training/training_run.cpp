@@ -36,7 +36,7 @@ using Clock = std::chrono::steady_clock;
 
 const std::vector<std::string> kLogColumns = {"step", "epoch", "total", "pm",           "vr",          "ds",
                                               "dc",   "conf",  "lr",    "images_per_s", "load_wait_s", "skipped"};
-const std::vector<std::string> kValColumns = {"step", "total", "pm", "vr", "ds", "dc", "conf"};
+const std::vector<std::string> kValColumns = {"step", "total", "pm", "vr", "ds", "dc", "conf", "abs_rel", "d1_all"};
 
 std::string Duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -77,6 +77,7 @@ class Run {
   const volatile std::sig_atomic_t* stop_;
   std::FILE* progress_;
   std::optional<StereoDataset> train_, val_;
+  std::optional<std::vector<DenseGroundTruth>> val_gt_;
   std::int64_t batches_per_epoch_ = 0, total_steps_ = 0;
   std::map<std::string, std::string> defining_;
   std::unique_ptr<Trainer> trainer_;
@@ -88,7 +89,10 @@ class Run {
 void Run::Open() {
   train_ = StereoDataset::Open(o_.data_path, o_.filenames_file);
   batches_per_epoch_ = BatchesPerEpoch(*train_, o_.batch_size);
-  if (!o_.val_filenames_file.empty()) val_ = StereoDataset::Open(o_.data_path, o_.val_filenames_file);
+  if (!o_.val_filenames_file.empty()) {
+    val_ = StereoDataset::Open(o_.data_path, o_.val_filenames_file);
+    val_gt_ = FindDenseGroundTruth(*val_);
+  }
   total_steps_ = o_.max_steps >= 0 ? o_.max_steps : o_.num_epochs * batches_per_epoch_;
   defining_ = RunDefiningOptions(o_, train_->size());
   trainer_ = std::make_unique<Trainer>(MakeTrainerOptions(o_, total_steps_));
@@ -152,12 +156,18 @@ void Run::LogStep(const StepReport& r, const LoadedBatch& batch, double images_p
 }
 
 void Run::ValidateAndKeepBest() {
-  const ValidationResult v = ValidateLosses(trainer_.get(), *val_, o_.batch_size, o_.input_width, o_.input_height);
-  val_log_->Append({static_cast<double>(state_.step), v.total, v.pm, v.vr, v.ds, v.dc, v.conf});
-  char line[200];
+  const ValidationResult v = Validate(trainer_.get(), *val_, o_.batch_size, o_.input_width, o_.input_height,
+                                      val_gt_ ? &*val_gt_ : nullptr);
+  val_log_->Append({static_cast<double>(state_.step), v.total, v.pm, v.vr, v.ds, v.dc, v.conf, v.abs_rel, v.d1_all});
+  char line[240];
   std::snprintf(line, sizeof(line), "  validation (%d pairs): total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f  conf %.5f",
                 v.pairs, v.total, v.pm, v.vr, v.ds, v.dc, v.conf);
-  Say(line);
+  std::string text = line;
+  if (std::isfinite(v.abs_rel)) {
+    std::snprintf(line, sizeof(line), "  abs_rel %.4f  d1_all %.2f %%", v.abs_rel, v.d1_all);
+    text += line;
+  }
+  Say(text);
   if (std::isfinite(v.total) && v.total < state_.best_val_loss) {
     state_.best_val_loss = v.total;
     state_.best_step = state_.step;

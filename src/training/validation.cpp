@@ -1,15 +1,73 @@
 #include "src/training/validation.h"
 
 #include <algorithm>
+#include <filesystem>
 #include <vector>
 
+#include <opencv2/imgproc.hpp>
+
+#include "src/image/cv_convert.h"
+#include "src/kitti/calibration.h"
+#include "src/kitti/file_list.h"
+#include "src/kitti/focal_baseline.h"
+#include "src/kitti/kitti_png.h"
 #include "src/trainer/stereo_batch.h"
 
 namespace zdepth {
 
-ValidationResult ValidateLosses(Trainer* trainer, const StereoDataset& pairs, int batch_size, int width, int height) {
+namespace {
+constexpr double kMinDepth = 1e-3, kMaxDepth = 80.0;
+}  // namespace
+
+std::optional<std::vector<DenseGroundTruth>> FindDenseGroundTruth(const StereoDataset& pairs) {
+  std::vector<DenseGroundTruth> gt;
+  for (int i = 0; i < pairs.size(); ++i) {
+    kitti::KittiRawFrame frame;
+    try {
+      frame = kitti::ParseKittiRawPath(pairs.entry(i).left);
+    } catch (const std::invalid_argument&) {
+      return std::nullopt;
+    }
+    const std::string depth = kitti::ResolveDataPath(pairs.data_path(), kitti::GroundTruthDepthPath(frame, frame.camera));
+    const std::string calib = kitti::ResolveDataPath(pairs.data_path(), kitti::CalibrationDir(frame) + "/" +
+                                                                            kitti::kCamToCamFileName);
+    if (!std::filesystem::is_regular_file(depth) || !std::filesystem::is_regular_file(calib)) return std::nullopt;
+    const kitti::FocalBaseline fb = kitti::FocalLengthBaseline(kitti::CalibrationFile::Read(calib), frame.camera);
+    gt.push_back({depth, fb.focal * fb.baseline});
+  }
+  return gt;
+}
+
+bool DepthFigures(const Image& disparity_fraction, const Image& depth_gt, double focal_baseline, double* abs_rel,
+                  double* d1_all) {
+  cv::Mat resized;
+  cv::resize(ChannelToMat(disparity_fraction, 0), resized, cv::Size(depth_gt.width, depth_gt.height), 0, 0,
+             cv::INTER_LINEAR);
+  double rel = 0.0;
+  std::size_t bad = 0, count = 0;
+  for (int y = 0; y < depth_gt.height; ++y)
+    for (int x = 0; x < depth_gt.width; ++x) {
+      const double z_gt = depth_gt.at(0, y, x);
+      if (!(z_gt > kMinDepth && z_gt < kMaxDepth)) continue;
+      const double d = resized.at<float>(y, x) * depth_gt.width;
+      const double z = std::clamp(d > 0.0 ? focal_baseline / d : kMaxDepth, kMinDepth, kMaxDepth);
+      rel += std::abs(z - z_gt) / z_gt;
+      const double d_gt = focal_baseline / z_gt, e = std::abs(d - d_gt);
+      bad += e >= 3.0 && e >= 0.05 * d_gt;
+      ++count;
+    }
+  if (count == 0) return false;
+  *abs_rel = rel / count;
+  *d1_all = 100.0 * bad / count;
+  return true;
+}
+
+ValidationResult Validate(Trainer* trainer, const StereoDataset& pairs, int batch_size, int width, int height,
+                          const std::vector<DenseGroundTruth>* ground_truth) {
   ValidationResult r;
   StereoBatch batch;
+  double abs_rel = 0.0, d1 = 0.0;
+  int with_gt = 0;
   for (int first = 0; first < pairs.size(); first += batch_size) {
     const int n = std::min(batch_size, pairs.size() - first);
     std::vector<StereoSample> samples;
@@ -28,8 +86,26 @@ ValidationResult ValidateLosses(Trainer* trainer, const StereoDataset& pairs, in
     r.dc += n * e.depth.dc;
     r.conf += n * e.confidence;
     r.pairs += n;
+    if (ground_truth == nullptr || e.skipped) continue;
+    const std::size_t plane = static_cast<std::size_t>(width) * height;
+    for (int i = 0; i < n; ++i) {
+      Image disparity(width, height, 1);
+      const float* left = trainer->depth_net().disparity(0).data() + static_cast<std::size_t>(i) * 2 * plane;
+      std::copy(left, left + plane, disparity.data.begin());
+      const DenseGroundTruth& gt = (*ground_truth)[first + i];
+      double a = 0.0, b = 0.0;
+      if (DepthFigures(disparity, kitti::ReadKittiDepthPng(gt.depth_path), gt.focal_baseline, &a, &b)) {
+        abs_rel += a;
+        d1 += b;
+        ++with_gt;
+      }
+    }
   }
   for (double* v : {&r.total, &r.pm, &r.vr, &r.ds, &r.dc, &r.conf}) *v /= std::max(r.pairs, 1);
+  if (with_gt > 0) {
+    r.abs_rel = abs_rel / with_gt;
+    r.d1_all = d1 / with_gt;
+  }
   return r;
 }
 
