@@ -46,6 +46,12 @@ bool HasWhitespace(const std::string& s) {
   return std::any_of(s.begin(), s.end(), [](char c) { return IsBlank(c) || c == '\n'; });
 }
 
+void CheckCamera(int camera) {
+  if (camera < 0 || camera > 3) {
+    throw std::invalid_argument("KITTI raw path: camera " + std::to_string(camera) + " is not in 0..3");
+  }
+}
+
 }  // namespace
 
 std::vector<StereoListEntry> ParseStereoList(const std::string& text, const std::string& list_name) {
@@ -136,10 +142,12 @@ std::string VelodynePath(const KittiRawFrame& f) {
 }
 
 std::string ImagePath(const KittiRawFrame& f, int camera) {
+  CheckCamera(camera);
   return f.date + "/" + f.drive + "/image_0" + std::to_string(camera) + "/data/" + f.frame + f.extension;
 }
 
 std::string GroundTruthDepthPath(const KittiRawFrame& f, int camera) {
+  CheckCamera(camera);
   return f.date + "/" + f.drive + "/proj_depth/groundtruth/image_0" + std::to_string(camera) + "/" +
          f.frame + ".png";
 }

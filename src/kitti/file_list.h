@@ -52,7 +52,7 @@ struct KittiRawFrame {
 // with image_00..image_03 and "data".
 KittiRawFrame ParseKittiRawPath(const std::string& relative_image_path);
 
-// Relative paths derived from a frame:
+// Relative paths derived from a frame (camera in 0..3, else std::invalid_argument):
 std::string CalibrationDir(const KittiRawFrame& f);        // <date>
 std::string VelodynePath(const KittiRawFrame& f);          // <date>/<drive>/velodyne_points/data/<frame>.bin
 std::string ImagePath(const KittiRawFrame& f, int camera); // <date>/<drive>/image_0<camera>/data/<frame><ext>
