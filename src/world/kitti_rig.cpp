@@ -1,10 +1,41 @@
 #include "src/world/kitti_rig.h"
 
+#include <array>
+#include <string>
+
 namespace zdepth {
 namespace world {
 
-RigCalibration Kitti20110926Calibration(int width, int height) {
-  RigCalibration c;
+namespace {
+
+// One camera's block, as the numbers appear in the file (row by row).
+struct Block {
+  std::array<double, 2> S;
+  std::array<double, 9> K;
+  std::array<double, 5> D;
+  std::array<double, 9> R;
+  std::array<double, 3> T;
+  std::array<double, 2> S_rect;
+  std::array<double, 9> R_rect;
+  std::array<double, 12> P_rect;
+};
+
+template <int Rows, int Cols>
+Eigen::Matrix<double, Rows, Cols> FromRows(const double* v) {
+  Eigen::Matrix<double, Rows, Cols> m;
+  for (int i = 0; i < Rows; ++i)
+    for (int j = 0; j < Cols; ++j) m(i, j) = v[i * Cols + j];
+  return m;
+}
+
+}  // namespace
+
+kitti::CamToCamCalibration Kitti20110926CamToCam(int width, int height) {
+  struct {
+    std::string cam_calib_time;
+    double corner_dist;
+    std::array<Block, 4> cameras;
+  } c;
   c.cam_calib_time = "09-Jan-2012 13:57:47";
   c.corner_dist = 9.950000e-02;
   const std::array<double, 2> raw_size = {1.392000e+03, 5.120000e+02};
@@ -51,17 +82,11 @@ RigCalibration Kitti20110926Calibration(int width, int height) {
                    -1.683901e-02, 2.415116e-03, 9.998553e-01},
                   {7.215377e+02, 0, 6.095593e+02, -3.395242e+02, 0, 7.215377e+02, 1.728540e+02, 2.199936e+00,
                    0, 0, 1, 2.729905e-03}};
-  c.velo_calib_time = "15-Mar-2012 11:37:16";
-  c.velo_R = {7.533745e-03, -9.999714e-01, -6.166020e-04, 1.480249e-02, 7.280733e-04, -9.998902e-01,
-              9.998621e-01, 7.523790e-03, 1.480755e-02};
-  c.velo_T = {-4.069766e-03, -7.631618e-02, -2.717806e-01};
-  c.delta_f = {0.0, 0.0};
-  c.delta_c = {0.0, 0.0};
 
   if (width != kKittiWidth || height != kKittiHeight) {
     const double sx = static_cast<double>(width) / kKittiWidth;
     const double sy = static_cast<double>(height) / kKittiHeight;
-    for (CameraBlock& cam : c.cameras) {
+    for (Block& cam : c.cameras) {
       std::array<double, 12>& P = cam.P_rect;
       for (int j = 0; j < 4; ++j) {
         P[j] = sx * P[j] + 0.5 * (1.0 - sx) * P[8 + j];
@@ -70,41 +95,62 @@ RigCalibration Kitti20110926Calibration(int width, int height) {
       cam.S_rect = {static_cast<double>(width), static_cast<double>(height)};
     }
   }
-  return c;
+  kitti::CamToCamCalibration out;
+  out.calib_time = c.cam_calib_time;
+  out.corner_dist = c.corner_dist;
+  for (int k = 0; k < 4; ++k) {
+    const Block& b = c.cameras[k];
+    kitti::CameraCalibration& cam = out.cameras[k];
+    cam.S = FromRows<2, 1>(b.S.data());
+    cam.K = FromRows<3, 3>(b.K.data());
+    cam.D = FromRows<5, 1>(b.D.data());
+    cam.R = FromRows<3, 3>(b.R.data());
+    cam.T = FromRows<3, 1>(b.T.data());
+    cam.S_rect = FromRows<2, 1>(b.S_rect.data());
+    cam.R_rect = FromRows<3, 3>(b.R_rect.data());
+    cam.P_rect = FromRows<3, 4>(b.P_rect.data());
+  }
+  return out;
 }
 
-RectifiedCamera CameraFromProjection(const std::array<double, 12>& P, int width, int height) {
+kitti::VeloToCamCalibration Kitti20110926VeloToCam() {
+  kitti::VeloToCamCalibration v;
+  v.calib_time = "15-Mar-2012 11:37:16";
+  const double R[9] = {7.533745e-03, -9.999714e-01, -6.166020e-04, 1.480249e-02, 7.280733e-04,
+                       -9.998902e-01, 9.998621e-01, 7.523790e-03, 1.480755e-02};
+  v.R = FromRows<3, 3>(R);
+  v.T = {-4.069766e-03, -7.631618e-02, -2.717806e-01};
+  v.delta_f = {0.0, 0.0};
+  v.delta_c = {0.0, 0.0};
+  return v;
+}
+
+RectifiedCamera CameraFromProjection(const kitti::Matrix34d& P, int width, int height) {
   RectifiedCamera cam;
-  cam.fx = P[0];
-  cam.fy = P[5];
-  cam.cx = P[2];
-  cam.cy = P[6];
-  cam.tz = P[11];
-  const double tx = (P[3] - cam.cx * P[11]) / cam.fx;
-  const double ty = (P[7] - cam.cy * P[11]) / cam.fy;
+  cam.fx = P(0, 0);
+  cam.fy = P(1, 1);
+  cam.cx = P(0, 2);
+  cam.cy = P(1, 2);
+  cam.tz = P(2, 3);
+  const double tx = (P(0, 3) - cam.cx * cam.tz) / cam.fx;
+  const double ty = (P(1, 3) - cam.cy * cam.tz) / cam.fy;
   cam.centre = {-tx, -ty, -cam.tz};
   cam.width = width;
   cam.height = height;
   return cam;
 }
 
-double StereoFocal(const RigCalibration& calib) { return calib.cameras[2].P_rect[0]; }
-
-double StereoBaseline(const RigCalibration& calib) {
-  auto tx = [](const std::array<double, 12>& P) { return (P[3] - P[2] * P[11]) / P[0]; };
-  return tx(calib.cameras[2].P_rect) - tx(calib.cameras[3].P_rect);
-}
-
-Rigid VelodyneToRectified(const RigCalibration& calib) {
-  Rigid velo_to_cam;
+Rigid VelodyneToRectified(const kitti::CamToCamCalibration& cam_to_cam,
+                          const kitti::VeloToCamCalibration& velo_to_cam) {
+  Rigid velo_to_cam_rigid;
   Mat3 rect;
   for (int i = 0; i < 3; ++i)
     for (int j = 0; j < 3; ++j) {
-      velo_to_cam.R.m[i][j] = calib.velo_R[3 * i + j];
-      rect.m[i][j] = calib.cameras[0].R_rect[3 * i + j];
+      velo_to_cam_rigid.R.m[i][j] = velo_to_cam.R(i, j);
+      rect.m[i][j] = cam_to_cam.cameras[0].R_rect(i, j);
     }
-  velo_to_cam.t = {calib.velo_T[0], calib.velo_T[1], calib.velo_T[2]};
-  return Rigid{rect, {0, 0, 0}} * velo_to_cam;
+  velo_to_cam_rigid.t = {velo_to_cam.T(0), velo_to_cam.T(1), velo_to_cam.T(2)};
+  return Rigid{rect, {0, 0, 0}} * velo_to_cam_rigid;
 }
 
 }  // namespace world

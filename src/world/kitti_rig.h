@@ -17,9 +17,7 @@
 // under which the community's evaluation script's pixel (round(u) - 1, round(v) - 1) is the
 // pixel nearest to the projection.
 
-#include <array>
-#include <string>
-
+#include "src/kitti/calibration.h"
 #include "src/world/vec3.h"
 
 namespace zdepth {
@@ -29,34 +27,13 @@ constexpr double kVelodyneHeight = 1.73;  // KITTI's Velodyne mount height (m)
 constexpr int kKittiWidth = 1242;
 constexpr int kKittiHeight = 375;
 
-// One camera's block of calib_cam_to_cam.txt.
-struct CameraBlock {
-  std::array<double, 2> S;        // raw image size
-  std::array<double, 9> K;        // raw intrinsics
-  std::array<double, 5> D;        // raw distortion
-  std::array<double, 9> R;        // rotation from camera 0
-  std::array<double, 3> T;        // translation from camera 0
-  std::array<double, 2> S_rect;   // rectified image size
-  std::array<double, 9> R_rect;   // rectifying rotation
-  std::array<double, 12> P_rect;  // rectified projection
-};
-
-struct RigCalibration {
-  std::string cam_calib_time;
-  double corner_dist = 0.0;
-  std::array<CameraBlock, 4> cameras;
-  std::string velo_calib_time;
-  std::array<double, 9> velo_R;
-  std::array<double, 3> velo_T;
-  std::array<double, 2> delta_f;
-  std::array<double, 2> delta_c;
-};
-
-// KITTI 2011_09_26 values. At width x height other than 1242 x 375 the rectified
-// projections P_rect_0k are rescaled so that the image area maps onto the same field of
-// view (u' - 0.5 = sx (u - 0.5), sx = width / 1242, likewise v), and S_rect_0k is the new
-// size; every other value is KITTI's.
-RigCalibration Kitti20110926Calibration(int width, int height);
+// KITTI 2011_09_26 values of calib_cam_to_cam.txt. At width x height other than
+// 1242 x 375 the rectified projections P_rect_0k are rescaled so that the image area maps
+// onto the same field of view (u' - 0.5 = sx (u - 0.5), sx = width / 1242, likewise v),
+// and S_rect_0k is the new size; every other value is KITTI's.
+kitti::CamToCamCalibration Kitti20110926CamToCam(int width, int height);
+// KITTI 2011_09_26 calib_velo_to_cam.txt.
+kitti::VeloToCamCalibration Kitti20110926VeloToCam();
 
 // A rectified camera of the rig, as the renderer uses it.
 struct RectifiedCamera {
@@ -66,15 +43,11 @@ struct RectifiedCamera {
   int width, height;
 };
 
-RectifiedCamera CameraFromProjection(const std::array<double, 12>& P, int width, int height);
-
-// Focal length (px) and baseline (m) of the 02 / 03 pair: f = P_rect_02(0,0),
-// B = t_x(02) - t_x(03) with t_x = (P(0,3) - c_x P(2,3)) / f.
-double StereoFocal(const RigCalibration& calib);
-double StereoBaseline(const RigCalibration& calib);
+RectifiedCamera CameraFromProjection(const kitti::Matrix34d& P, int width, int height);
 
 // Velodyne -> rectified camera 0: R_rect_00 * [R|T].
-Rigid VelodyneToRectified(const RigCalibration& calib);
+Rigid VelodyneToRectified(const kitti::CamToCamCalibration& cam_to_cam,
+                          const kitti::VeloToCamCalibration& velo_to_cam);
 
 }  // namespace world
 }  // namespace zdepth

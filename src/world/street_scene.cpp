@@ -271,11 +271,13 @@ double ExposureGain(const StreetScene& scene, int frame) {
                                                       scene.exposure_phase) + jitter);
 }
 
-std::vector<Primitive> FramePrimitives(const StreetScene& scene, int frame, double s_min, double s_max) {
+std::vector<Primitive> FramePrimitives(const StreetScene& scene, int frame, double s_min, double s_max,
+                                       std::size_t* first_moving) {
   std::vector<Primitive> out;
   const auto lo = std::lower_bound(scene.statics.begin(), scene.statics.end(), s_min - 40.0,
                                    [](const Primitive& p, double x) { return p.centre.x < x; });
   for (auto it = lo; it != scene.statics.end() && it->centre.x <= s_max + 40.0; ++it) out.push_back(*it);
+  *first_moving = out.size();
   for (const MovingCar& car : scene.movers) {
     const double s = car.s0 + car.speed * frame;
     if (s < s_min - 10.0 || s > s_max + 10.0) continue;

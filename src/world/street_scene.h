@@ -6,6 +6,7 @@
 // trees), its lighting, and the car's trajectory along it. Everything is a pure function
 // of (seed, drive index, options), drawn from counter-based streams (hash_noise.h).
 
+#include <cstddef>
 #include <cstdint>
 #include <vector>
 
@@ -66,9 +67,9 @@ Rigid VelodynePose(const StreetScene& scene, int frame);
 double ExposureGain(const StreetScene& scene, int frame);
 
 // The static primitives whose centre lies in [s_min, s_max] (plus a margin of 40 m for long
-// façades) and the moving cars' parts at the frame.
+// façades), then the moving cars' parts at the frame from index *first_moving on.
 std::vector<Primitive> FramePrimitives(const StreetScene& scene, int frame, double s_min,
-                                       double s_max);
+                                       double s_max, std::size_t* first_moving);
 
 }  // namespace world
 }  // namespace zdepth
