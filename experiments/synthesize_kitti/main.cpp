@@ -95,6 +95,9 @@ int Generate() {
   std::printf("synthesize_kitti: %d frames (%d train, %d val, %d test), %d velodyne scans (%lld points), "
               "%d KITTI 2015 frames\n",
               s.frames, s.train, s.val, s.test, s.velodyne_scans, s.velodyne_points, s.stereo_frames);
+  std::printf("synthesize_kitti: stages: shadow maps %.1f s, rendering %.1f s, velodyne %.1f s, encoding + "
+              "writing %.1f s\n",
+              s.seconds_shadow_maps, s.seconds_render, s.seconds_velodyne, s.seconds_write);
   std::printf("synthesize_kitti: %.1f s (%.3f s per frame), %.1f MB in %s\n", seconds, seconds / s.frames,
               bytes / 1e6, options.out.c_str());
   return 0;

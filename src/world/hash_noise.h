@@ -53,17 +53,33 @@ class DrawStream {
   std::uint64_t counter_ = 0;
 };
 
-// 2D value noise in about [-1, 1] on the integer lattice, smoothstep interpolation.
+// Approximately standard normal from one hash: the sum of four 16-bit uniforms, centred
+// and scaled to unit variance (Irwin-Hall). Tails end at +-3.46 sigma, which is fine for
+// sensor noise and cheaper than Box-Muller's log and cos.
+inline double ToApproxGaussian(std::uint64_t h) {
+  const double sum = static_cast<double>(h & 0xFFFF) + static_cast<double>((h >> 16) & 0xFFFF) +
+                     static_cast<double>((h >> 32) & 0xFFFF) + static_cast<double>(h >> 48);
+  return (sum / 65536.0 - 2.0) * 1.7320508075688772;
+}
+
+// The lattice of value noise: 256 x 256 values in [-1, 1], a pure function of the index.
+const float* NoiseLattice();
+
+// 2D value noise in about [-1, 1] on the integer lattice (period 256), smoothstep
+// interpolation; seed shifts the lattice.
 inline double ValueNoise2(double x, double y, std::uint64_t seed) {
   const double fx = std::floor(x), fy = std::floor(y);
-  const auto ix = static_cast<std::int64_t>(fx), iy = static_cast<std::int64_t>(fy);
+  const std::uint64_t h = Mix64(seed);
+  const auto ix = static_cast<std::int64_t>(fx) + static_cast<std::int64_t>(h & 255);
+  const auto iy = static_cast<std::int64_t>(fy) + static_cast<std::int64_t>((h >> 8) & 255);
   const double tx = x - fx, ty = y - fy;
   const double sx = tx * tx * (3.0 - 2.0 * tx), sy = ty * ty * (3.0 - 2.0 * ty);
-  auto v = [&](std::int64_t a, std::int64_t b) {
-    return 2.0 * ToUnit(Hash(seed, static_cast<std::uint64_t>(a), static_cast<std::uint64_t>(b))) - 1.0;
-  };
-  const double v00 = v(ix, iy), v10 = v(ix + 1, iy), v01 = v(ix, iy + 1), v11 = v(ix + 1, iy + 1);
-  return (v00 + sx * (v10 - v00)) + sy * ((v01 + sx * (v11 - v01)) - (v00 + sx * (v10 - v00)));
+  const float* lattice = NoiseLattice();
+  const int x0 = static_cast<int>(ix & 255), x1 = static_cast<int>((ix + 1) & 255);
+  const int y0 = static_cast<int>(iy & 255) << 8, y1 = static_cast<int>((iy + 1) & 255) << 8;
+  const double v00 = lattice[y0 + x0], v10 = lattice[y0 + x1], v01 = lattice[y1 + x0], v11 = lattice[y1 + x1];
+  const double top = v00 + sx * (v10 - v00), bottom = v01 + sx * (v11 - v01);
+  return top + sy * (bottom - top);
 }
 
 // Band-limited fractal noise: octaves of frequency freq * 2^k whose period is shorter than

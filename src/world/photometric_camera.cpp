@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "src/world/hash_noise.h"
 
@@ -23,6 +24,13 @@ cv::Mat FormImage(const Image& radiance, double exposure, const CameraResponse& 
   const int W = radiance.width, H = radiance.height;
   cv::Mat out(H, W, CV_8UC3);
   const double exponent = 1.0 / (2.2 * response.gamma);
+  // The encoding curve v^exponent as a table over s = sqrt(v), where it is s^(2 exponent),
+  // nearly linear, interpolated linearly (pow per sample was the generator's largest cost).
+  constexpr int kKnots = 4096;
+  std::vector<double> curve(kKnots + 2);
+  for (int i = 0; i <= kKnots + 1; ++i) {
+    curve[i] = std::min(1.0, std::pow(static_cast<double>(i) / kKnots, 2.0 * exponent));
+  }
   const bool noisy = noise.shot > 0.0 || noise.read > 0.0;
 #pragma omp parallel for schedule(static)
   for (int y = 0; y < H; ++y) {
@@ -32,11 +40,13 @@ cv::Mat FormImage(const Image& radiance, double exposure, const CameraResponse& 
         double v = exposure * radiance.at(c, y, x);
         if (noisy) {
           const double sigma = std::sqrt(noise.shot * std::max(0.0, v) + noise.read * noise.read);
-          v += sigma * ToGaussian(Hash(noise_seed, static_cast<std::uint64_t>(y),
-                                       static_cast<std::uint64_t>(x) * 3 + c));
+          v += sigma * ToApproxGaussian(Hash(noise_seed, static_cast<std::uint64_t>(y),
+                                             static_cast<std::uint64_t>(x) * 3 + c));
         }
         v = std::max(0.0, response.gain * v + response.bias);
-        const double encoded = std::min(1.0, std::pow(v, exponent));
+        const double t = std::sqrt(std::min(1.0, v)) * kKnots;
+        const int i = static_cast<int>(t);
+        const double encoded = curve[i] + (t - i) * (curve[i + 1] - curve[i]);
         row[3 * x + (2 - c)] = static_cast<unsigned char>(std::lround(255.0 * encoded));
       }
     }

@@ -9,7 +9,7 @@ namespace {
 
 bool IntersectBox(const Primitive& p, const Vec3& o, const Vec3& d, double t_min, double t_max,
                   SurfaceHit* hit) {
-  const double c = std::cos(p.yaw), s = std::sin(p.yaw);
+  const double c = p.cos_yaw, s = p.sin_yaw;
   const Vec3 q = o - p.centre;
   // Ray in the box frame (rotate by -yaw about z).
   const double ol[3] = {c * q.x + s * q.y, -s * q.x + c * q.y, q.z};

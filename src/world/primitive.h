@@ -6,6 +6,7 @@
 // cylinders (poles, trunks) and spheres (tree crowns). World frame: x, y horizontal,
 // z up, ground at z = 0.
 
+#include <cmath>
 #include <cstdint>
 
 #include "src/world/material.h"
@@ -20,8 +21,10 @@ struct Primitive {
   Shape shape = Shape::kBox;
   // Box: centre; cylinder: centre of its axis; sphere: centre.
   Vec3 centre;
-  // Rotation about z (box only): local x is world (cos yaw, sin yaw, 0).
+  // Rotation about z (box only): local x is world (cos yaw, sin yaw, 0). Set with SetYaw,
+  // which caches the cosine and sine for the intersection loop.
   double yaw = 0.0;
+  double cos_yaw = 1.0, sin_yaw = 0.0;
   // Box: half extents along local x, y, z; cylinder: radius = half.x, half height = half.z;
   // sphere: radius = half.x.
   Vec3 half;
@@ -36,6 +39,12 @@ struct SurfaceHit {
   Vec3 normal;
   double u = 0.0, v = 0.0;
 };
+
+inline void SetYaw(Primitive* p, double yaw) {
+  p->yaw = yaw;
+  p->cos_yaw = std::cos(yaw);
+  p->sin_yaw = std::sin(yaw);
+}
 
 // Nearest intersection with t in (t_min, t_max); false if none. direction need not be unit.
 bool Intersect(const Primitive& p, const Vec3& origin, const Vec3& direction, double t_min,

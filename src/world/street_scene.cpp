@@ -17,7 +17,7 @@ Primitive Box(const Street& street, double s, double l, double z, double length,
   Primitive p;
   p.shape = Shape::kBox;
   p.centre = street.ToWorld(s, l, z);
-  p.yaw = street.Heading(s);
+  SetYaw(&p, street.Heading(s));
   p.half = {0.5 * length, 0.5 * width, 0.5 * height};
   p.surface = surface;
   return p;
@@ -84,7 +84,7 @@ void PlaceCar(const Street& street, const std::vector<Primitive>& parts, double 
   const Vec3 base = street.ToWorld(s, l, 0.0);
   for (Primitive p : parts) {
     p.centre = base + rot * p.centre;
-    p.yaw = heading;
+    SetYaw(&p, heading);
     out->push_back(p);
   }
 }
@@ -154,9 +154,10 @@ StreetScene GenerateStreetScene(std::uint64_t seed, int drive, const SceneOption
   st.wavelength[1] = r.Uniform(150.0, 250.0);
   st.phase[0] = r.Uniform(0.0, 2.0 * kPi);
   st.phase[1] = r.Uniform(0.0, 2.0 * kPi);
-  st.road_half_width = r.Uniform(4.0, 6.5);
+  // Two 3.5 m lanes plus a parking strip: the ego lane (l = -1.75) stays clear of parked cars.
+  st.road_half_width = r.Uniform(5.4, 7.0);
   st.sidewalk_width = r.Uniform(1.8, 4.0);
-  st.lane_offset = 0.5 * st.road_half_width;
+  st.lane_offset = 1.75;
   scene.ego_lateral = -st.lane_offset;
   st.asphalt = Make(Material::kAsphalt, Jitter(r, {0.2, 0.2, 0.21}, 0.15), static_cast<std::uint32_t>(r.Uniform() * 1e9));
   st.paving = Make(Material::kPaving, Jitter(r, {0.5, 0.48, 0.45}, 0.15), static_cast<std::uint32_t>(r.Uniform() * 1e9));
@@ -218,7 +219,7 @@ StreetScene GenerateStreetScene(std::uint64_t seed, int drive, const SceneOption
     for (s = s_lo; s < s_hi; s += 6.0) {
       if (in_side_street(s, 3.0) || !r.Chance(0.45)) continue;
       const std::vector<Primitive> parts = CarParts(r, r.Uniform(3.8, 4.8));
-      PlaceCar(st, parts, s + r.Uniform(-0.4, 0.4), side * (kerb - 1.1), side > 0 && r.Chance(0.7), &out);
+      PlaceCar(st, parts, s + r.Uniform(-0.4, 0.4), side * (kerb - 1.05), side > 0 && r.Chance(0.7), &out);
       ++scene.parked_cars;
     }
   }

@@ -1,5 +1,6 @@
 #include "src/world/synthetic_kitti_world.h"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -43,6 +44,10 @@ constexpr double kAheadOfCamera = 260.0;
 constexpr double kOcclusionTolerance = 0.01;  // relative depth step that counts as occluded
 constexpr int kPhotoMaxSide = 512;
 constexpr double kPhotoMetres = 6.0;
+
+double Since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 void Validate(const WorldOptions& o) {
   auto fail = [](const std::string& m) { throw std::invalid_argument(m); };
@@ -210,7 +215,9 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
     scene_options.frames = o.frames;
     scene_options.photos = photos ? photos->size() : 0;
     const StreetScene scene = GenerateStreetScene(o.seed, d, scene_options);
+    auto t0 = std::chrono::steady_clock::now();
     const SunShadowMap shadows(scene.statics, scene.light.to_sun, kShadowTexel, kShadowMargin, kShadowMaxSide);
+    summary.seconds_shadow_maps += Since(t0);
     const CameraResponse left_response;
     const CameraResponse right_response = RightCameraResponse(o.seed, d, o.right_photometric_jitter);
     drive_stats.push_back(DescribeDrive(scene, DriveName(o, d), is_test, right_response));
@@ -236,6 +243,7 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
       ctx.first_moving = first_moving;
       ctx.shadows = &shadows;
       ctx.photos = photos.get();
+      t0 = std::chrono::steady_clock::now();
       const CameraFrame left = RenderCamera(ctx, cam2, world_from_rect0, settings);
       const CameraFrame right = RenderCamera(ctx, cam3, world_from_rect0, settings);
       antialiased += left.antialiased_pixels + right.antialiased_pixels;
@@ -248,6 +256,7 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
       const Image left_depth = DepthImage(left, o.width, o.height);
       const Image right_depth = DepthImage(right, o.width, o.height);
 
+      summary.seconds_render += Since(t0);
       std::vector<std::function<void()>> tasks;
       const std::string ext = "." + o.format;
       tasks.push_back([&] { WriteImage((drive_dir / "image_02/data" / (id + ext)).string(), left_image, image_params); });
@@ -260,11 +269,13 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
       });
       std::vector<kitti::VelodynePoint> cloud;
       if (scans) {
+        t0 = std::chrono::steady_clock::now();
         const std::vector<float> points = ScanVelodyne(scene, prims, world_from_velo, lidar, Hash(frame_seed, 4));
         cloud.resize(points.size() / 4);
         for (std::size_t i = 0; i < cloud.size(); ++i)
           cloud[i] = {points[4 * i], points[4 * i + 1], points[4 * i + 2], points[4 * i + 3]};
         summary.velodyne_points += static_cast<long long>(cloud.size());
+        summary.seconds_velodyne += Since(t0);
         ++summary.velodyne_scans;
         tasks.push_back([&] {
           kitti::WriteVelodyneScan((drive_dir / "velodyne_points/data" / (id + ".bin")).string(), cloud);
@@ -284,7 +295,9 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
         tasks.push_back([&] { WriteDisparityPng((stereo_dir / "disp_occ_0" / stereo_name).string(), occ); });
         tasks.push_back([&] { WriteDisparityPng((stereo_dir / "disp_noc_0" / stereo_name).string(), noc); });
       }
+      t0 = std::chrono::steady_clock::now();
       RunTasks(tasks);
+      summary.seconds_write += Since(t0);
       if (is_test) ++test_position;
 
       const kitti::StereoListEntry entry{rel + "/image_02/data/" + id + ext, rel + "/image_03/data/" + id + ext, 0};

@@ -55,6 +55,8 @@ struct WorldSummary {
   int stereo_frames = 0;
   int train = 0, val = 0, test = 0;
   double antialiased_fraction = 0.0;  // of rendered pixels
+  // Wall-clock seconds per stage (not written to any file: timing is not deterministic).
+  double seconds_shadow_maps = 0.0, seconds_render = 0.0, seconds_velodyne = 0.0, seconds_write = 0.0;
 };
 
 // progress(done, total) is called after every frame (from the calling thread).
