@@ -41,7 +41,7 @@ const std::string kDict = "{'descr': '<f4', 'fortran_order': False, 'shape': (1,
 TEST(KittiNpy, ReadsAHandBuilt1x2x3ArrayInCOrder) {
   KittiTempDir dir;
   const std::string bytes = NpyV1(kDict, kSixFloats);
-  ASSERT_EQ(bytes.size(), 128u + 24u);  // 10 + 63 + padding + newline = 128
+  ASSERT_EQ(bytes.size(), 128u + 24u);  // 10 + 62-byte dict + spaces + newline = 128
   const NpyFloatStack s = ReadNpyFloatStack(dir.Write("a.npy", bytes));
   EXPECT_EQ(s.count, 1);
   EXPECT_EQ(s.height, 2);

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <filesystem>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
 
 #include "src/eval/disparity_metrics.h"
+#include "src/io/file_bytes.h"
 #include "src/io/stereo_pair.h"
 
 namespace zdepth {
@@ -39,20 +39,19 @@ void WriteScaledUint16Png(const std::string& path, const Image& map, double scal
   if (!ok) throw std::runtime_error("write " + what + " '" + path + "': could not write the file");
 }
 
-Image ReadScaledUint16Png(const std::string& path, double scale, const std::string& what) {
-  std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) {
-    throw InputError(what + " '" + path + "': no such file");
-  }
+Image DecodeScaledUint16Png(const std::string& bytes, double scale, const std::string& what,
+                            const std::string& name) {
   cv::Mat raw;
   try {
-    raw = cv::imread(path, cv::IMREAD_UNCHANGED);
+    const cv::Mat buffer(1, static_cast<int>(bytes.size()), CV_8UC1,
+                         const_cast<char*>(bytes.data()));  // imdecode only reads it
+    if (!bytes.empty()) raw = cv::imdecode(buffer, cv::IMREAD_UNCHANGED);
   } catch (const cv::Exception& e) {
-    throw InputError(what + " '" + path + "': unreadable (" + e.what() + ")");
+    throw InputError(what + " '" + name + "': unreadable (" + e.what() + ")");
   }
-  if (raw.empty()) throw InputError(what + " '" + path + "': unreadable or corrupt image");
+  if (raw.empty()) throw InputError(what + " '" + name + "': unreadable or corrupt image");
   if (raw.type() != CV_16UC1) {
-    throw InputError(what + " '" + path + "': not a single-channel 16-bit image");
+    throw InputError(what + " '" + name + "': not a single-channel 16-bit image");
   }
   Image map(raw.cols, raw.rows, 1);
   for (int y = 0; y < raw.rows; ++y) {
@@ -61,6 +60,11 @@ Image ReadScaledUint16Png(const std::string& path, double scale, const std::stri
     for (int x = 0; x < raw.cols; ++x) d[x] = static_cast<float>(v[x] / scale);
   }
   return map;
+}
+
+Image ReadScaledUint16Png(const std::string& path, double scale, const std::string& what) {
+  // 1 GiB: far above any KITTI map, and a guard against reading a wrong huge file.
+  return DecodeScaledUint16Png(ReadFileBytes(path, what, std::size_t{1} << 30), scale, what, path);
 }
 
 void WriteDisparityPng(const std::string& path, const Image& disparity) {

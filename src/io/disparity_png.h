@@ -21,6 +21,9 @@ constexpr double kDisparityPngScale = 256.0;
 // the kind of file in the messages ("disparity PNG", "depth PNG").
 void WriteScaledUint16Png(const std::string& path, const Image& map, double scale, const std::string& what);
 Image ReadScaledUint16Png(const std::string& path, double scale, const std::string& what);
+// The same on the bytes of a PNG file in memory; name is used in the messages.
+Image DecodeScaledUint16Png(const std::string& bytes, double scale, const std::string& what,
+                            const std::string& name);
 
 // Throws std::runtime_error if disparity is not 1-channel or the file cannot be written.
 void WriteDisparityPng(const std::string& path, const Image& disparity);

@@ -6,7 +6,7 @@
 #include <stdexcept>
 
 #include "src/io/stereo_pair.h"
-#include "src/kitti/file_bytes.h"
+#include "src/io/file_bytes.h"
 
 namespace zdepth::kitti {
 namespace {

@@ -10,4 +10,8 @@ void WriteKittiDepthPng(const std::string& path, const Image& depth) {
 
 Image ReadKittiDepthPng(const std::string& path) { return ReadScaledUint16Png(path, kKittiPngScale, "depth PNG"); }
 
+Image DecodeKittiDepthPng(const std::string& bytes, const std::string& name) {
+  return DecodeScaledUint16Png(bytes, kKittiPngScale, "depth PNG", name);
+}
+
 }  // namespace zdepth::kitti

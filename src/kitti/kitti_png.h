@@ -23,6 +23,8 @@ constexpr double kKittiPngScale = 256.0;
 // depth: 1 channel, metres. Throws std::runtime_error naming the file if it cannot be written.
 void WriteKittiDepthPng(const std::string& path, const Image& depth);
 Image ReadKittiDepthPng(const std::string& path);
+// The same on PNG bytes in memory; name is used in the messages.
+Image DecodeKittiDepthPng(const std::string& bytes, const std::string& name);
 
 }  // namespace zdepth::kitti
 

@@ -1,7 +1,7 @@
 #include "src/kitti/velodyne.h"
 
 #include "src/io/stereo_pair.h"
-#include "src/kitti/file_bytes.h"
+#include "src/io/file_bytes.h"
 #include "src/kitti/little_endian.h"
 
 namespace zdepth::kitti {

@@ -1,7 +1,9 @@
 #include "src/kitti/velodyne_depth.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 
@@ -79,43 +81,46 @@ std::vector<ProjectedVelodynePoint> ProjectVelodyneScan(const std::vector<Velody
   return kept;
 }
 
+// Stored as float at once: float32 conversion is monotonic, so the minimum of converted
+// depths is the converted minimum, as in the script (float64 map, then astype(float32)).
+static float ToFloat(double d) {
+  // Beyond float's range astype gives inf; a plain cast would be undefined behaviour.
+  constexpr double kFloatMax = std::numeric_limits<float>::max();
+  return d > kFloatMax ? std::numeric_limits<float>::infinity() : static_cast<float>(d);
+}
+
 Image VelodyneDepthMap(const std::vector<VelodynePoint>& scan, const Matrix34d& velo_to_image, int width,
                        int height, const VelodyneDepthOptions& options) {
   const std::vector<ProjectedVelodynePoint> points =
       ProjectVelodyneScan(scan, velo_to_image, width, height, options.depth);
-  const std::size_t pixels = static_cast<std::size_t>(width) * height;
-  std::vector<double> depth(pixels, 0.0);
-  // Scatter: the last point of a pixel wins.
-  for (const ProjectedVelodynePoint& p : points) depth[static_cast<std::size_t>(p.row) * width + p.col] = p.depth;
-
-  // Groups by the script's linear index (quirk 6) or by pixel.
-  const auto group_of = [&](const ProjectedVelodynePoint& p) -> std::int64_t {
-    if (options.script_duplicate_aliasing) {
-      return static_cast<std::int64_t>(p.row) * (width - 1) + p.col - 1 + 1;  // + 1: index -1 exists
-    }
-    return static_cast<std::int64_t>(p.row) * width + p.col;
-  };
-  const std::size_t groups = pixels + 1;
-  std::vector<int> count(groups, 0);
-  std::vector<int> first(groups, -1);
-  std::vector<double> minimum(groups, 0.0);
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const std::size_t g = static_cast<std::size_t>(group_of(points[i]));
-    if (count[g]++ == 0) {
-      first[g] = static_cast<int>(i);
-      minimum[g] = points[i].depth;
-    } else if (points[i].depth < minimum[g]) {
-      minimum[g] = points[i].depth;
-    }
-  }
-  for (std::size_t g = 0; g < groups; ++g) {
-    if (count[g] < 2) continue;
-    const ProjectedVelodynePoint& p = points[static_cast<std::size_t>(first[g])];
-    depth[static_cast<std::size_t>(p.row) * width + p.col] = minimum[g];
-  }
-
   Image map(width, height, 1);
-  for (std::size_t i = 0; i < pixels; ++i) map.data[i] = depth[i] < 0.0 ? 0.0f : static_cast<float>(depth[i]);
+  const auto pixel = [&](const ProjectedVelodynePoint& p) -> float& { return map.at(0, p.row, p.col); };
+  // Scatter in scan order: the last point of a pixel wins (numpy fancy assignment).
+  for (const ProjectedVelodynePoint& p : points) pixel(p) = ToFloat(p.depth);
+
+  // Groups of points by the script's linear index (quirk 6) or by pixel; sorting by
+  // (group, scan position) puts each group's first point at the front of its run.
+  std::vector<std::pair<std::int64_t, std::size_t>> order;
+  order.reserve(points.size());
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const ProjectedVelodynePoint& p = points[i];
+    const std::int64_t group = options.script_duplicate_aliasing
+                                   ? static_cast<std::int64_t>(p.row) * (width - 1) + p.col - 1
+                                   : static_cast<std::int64_t>(p.row) * width + p.col;
+    order.emplace_back(group, i);
+  }
+  std::sort(order.begin(), order.end());
+  for (std::size_t begin = 0; begin < order.size();) {
+    std::size_t end = begin + 1;
+    double minimum = points[order[begin].second].depth;
+    while (end < order.size() && order[end].first == order[begin].first) {
+      minimum = std::min(minimum, points[order[end].second].depth);
+      ++end;
+    }
+    if (end - begin > 1) pixel(points[order[begin].second]) = ToFloat(minimum);
+    begin = end;
+  }
+  for (float& v : map.data) v = v < 0.0f ? 0.0f : v;
   return map;
 }
 

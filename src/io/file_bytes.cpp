@@ -1,4 +1,4 @@
-#include "src/kitti/file_bytes.h"
+#include "src/io/file_bytes.h"
 
 #include <filesystem>
 #include <fstream>
@@ -6,7 +6,7 @@
 
 #include "src/io/stereo_pair.h"
 
-namespace zdepth::kitti {
+namespace zdepth {
 
 std::string ReadFileBytes(const std::string& path, const std::string& what, std::size_t max_bytes) {
   const std::string name = what + " '" + path + "': ";
@@ -38,4 +38,4 @@ void WriteFileBytes(const std::string& path, const std::string& what, const std:
   if (!out) throw std::runtime_error(what + " '" + path + "': write failed");
 }
 
-}  // namespace zdepth::kitti
+}  // namespace zdepth

@@ -1,12 +1,12 @@
-#ifndef ZDEPTH_SRC_KITTI_FILE_BYTES_H_
-#define ZDEPTH_SRC_KITTI_FILE_BYTES_H_
+#ifndef ZDEPTH_SRC_IO_FILE_BYTES_H_
+#define ZDEPTH_SRC_IO_FILE_BYTES_H_
 
-// Whole-file reads and writes shared by the KITTI readers, with the errors every reader
+// Whole-file reads and writes shared by the binary and text readers, with the errors every reader
 // gives: InputError (src/io/stereo_pair.h) "<what> '<path>': <reason>".
 
 #include <string>
 
-namespace zdepth::kitti {
+namespace zdepth {
 
 // Reads every byte of a regular file. Throws InputError naming the file if it is missing,
 // not a regular file, unreadable, or larger than max_bytes (a guard for the fuzz tests
@@ -18,6 +18,6 @@ std::string ReadFileBytes(const std::string& path, const std::string& what,
 // file if it cannot be opened or written completely.
 void WriteFileBytes(const std::string& path, const std::string& what, const std::string& bytes);
 
-}  // namespace zdepth::kitti
+}  // namespace zdepth
 
-#endif  // ZDEPTH_SRC_KITTI_FILE_BYTES_H_
+#endif  // ZDEPTH_SRC_IO_FILE_BYTES_H_
