@@ -1,5 +1,6 @@
-// build/experiments/train and build/experiments/predict end to end, on a small KITTI-layout
-// world (tests/training_world.h) with the tiny net:
+// build/experiments/train and build/experiments/predict end to end, on a tiny synthetic
+// world in KITTI's layout (src/world/, issue 10: 3 drives x 4 frames at 320x160, 6 training and
+// 2 validation pairs with dense GT) with the tiny net:
 // - the training loss falls;
 // - a run killed with SIGKILL and resumed with --resume ends with a checkpoint that is
 //   byte-identical to an uninterrupted run's (weights, Adam moments, run state), and so does
@@ -31,7 +32,12 @@
 #include "src/trainer/trainer.h"
 #include "src/training/run_state.h"
 #include "src/training/training_options.h"
-#include "tests/training_world.h"
+#include <opencv2/imgcodecs.hpp>
+
+#include "src/image/pyramid.h"
+#include "src/io/stereo_pair.h"
+#include "src/kitti/file_list.h"
+#include "src/world/synthetic_kitti_world.h"
 
 namespace zdepth {
 namespace {
@@ -109,7 +115,21 @@ class TrainingEndToEnd : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = (fs::temp_directory_path() / ("zdepth_e2e_" + std::to_string(getpid()))).string();
-    world_ = testing::WriteTrainingWorld(root_ + "/world", 6, 320, 160);
+    world::WorldOptions w;
+    w.out = root_ + "/world";
+    w.drives = 3;
+    w.frames = 4;
+    w.width = 320;
+    w.height = 160;
+    w.format = "png";
+    w.test_drives = 1;
+    w.val_every = 4;
+    w.stereo_frames = 0;
+    world::GenerateWorld(w, [](int, int) {});
+    world_.root = w.out;
+    world_.train_list = w.out + "/splits/train_files.txt";
+    world_.val_list = w.out + "/splits/val_files.txt";
+    world_.entries = kitti::ReadStereoList(world_.val_list);
   }
   static void TearDownTestSuite() { fs::remove_all(root_); }
 
@@ -151,10 +171,14 @@ class TrainingEndToEnd : public ::testing::Test {
   }
 
   static std::string root_;
-  static testing::TrainingWorld world_;
+  struct World {
+    std::string root, train_list, val_list;
+    std::vector<kitti::StereoListEntry> entries;  // the validation pairs
+  };
+  static World world_;
 };
 std::string TrainingEndToEnd::root_;
-testing::TrainingWorld TrainingEndToEnd::world_;
+TrainingEndToEnd::World TrainingEndToEnd::world_;
 
 TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   const Outcome& reference = Reference();
@@ -172,7 +196,7 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   while (std::getline(log, line)) ++rows;
   EXPECT_EQ(rows, kSteps);
   // The validation loss (fixed frames, no augmentation) after 12 steps against the untrained
-  // networks' (--max_steps 0, same seed). The numbers are fixed by the seed: 0.3257 -> 0.2608.
+  // networks' (--max_steps 0, same seed). The numbers are fixed by the seed: 0.3655 -> 0.2697.
   const Outcome& untrained = Untrained();
   ASSERT_EQ(untrained.code, 0) << untrained.output;
   auto last_val_total = [](const std::string& csv) {
@@ -183,6 +207,10 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   const double after = last_val_total(ReadFile(out + "/val.csv"));
   std::printf("validation L_total: untrained %.4f, after %d steps %.4f\n", before, kSteps, after);
   EXPECT_LT(after, 0.85 * before);
+  // The world has dense GT next to the validation images: abs_rel and D1-all are filled in.
+  const std::string val = ReadFile(out + "/val.csv");
+  EXPECT_EQ(val.substr(0, val.find('\n')), "step,total,pm,vr,ds,dc,conf,abs_rel,d1_all");
+  EXPECT_EQ(val.find(",\n"), std::string::npos) << val;  // no empty cell
   EXPECT_EQ(CheckpointStep(Latest(out)), kSteps);
   EXPECT_NE(reference.output.find("ETA"), std::string::npos);
   // samples.png: 2 validation images (rows), 4 panels of 256x128 each.
@@ -279,8 +307,13 @@ TEST_F(TrainingEndToEnd, PredictWritesMonodepthsFormats) {
     // Depth in metres from the fraction of the original 320 px width.
     ASSERT_NEAR(depth.data[i], 720 * 0.54 / (disp.data[i] * 320), 1e-5 * depth.data[i]);
   }
-  for (const char* f : {"/000000_0000000000_disp.png", "/000001_0000000001_conf.png", "/000000_0000000000_depth.png"})
-    EXPECT_TRUE(fs::exists(out + f)) << f;
+  // <index>_<stem>_{disp,conf,depth}.png per image.
+  for (int k = 0; k < 2; ++k)
+    for (const char* kind : {"_disp.png", "_conf.png", "_depth.png"}) {
+      const std::string f = out + "/00000" + std::to_string(k) + "_" +
+                            fs::path(world_.entries[k].left).stem().string() + kind;
+      EXPECT_TRUE(fs::exists(f)) << f;
+    }
 
   // The mirrored images through predict, then monodepth's post-processing by hand.
   std::vector<std::string> args = {"--checkpoint", ckpt, "--out", out + "/mirrored", "--threads", "1", "--image"};
