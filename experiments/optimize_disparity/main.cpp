@@ -24,6 +24,7 @@
 #include "experiments/optimize_disparity/baselines.h"
 #include "experiments/optimize_disparity/report.h"
 #include "src/eval/disparity_metrics.h"
+#include "src/io/integer_list.h"
 #include "src/io/stereo_pair.h"
 #include "src/optimize/coarse_to_fine.h"
 #include "src/optimize/disparity_range.h"
@@ -84,29 +85,10 @@ void Progress(const std::string& line) {
   std::fflush(stdout);
 }
 
-std::vector<int> ParsePatchSizes(const std::string& text) {
-  std::vector<int> sizes;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) throw InputError("--patch_sizes: '" + item + "' is not an integer");
-    sizes.push_back(n);
-  }
-  if (sizes.empty()) throw InputError("--patch_sizes: empty");
-  return sizes;
-}
-
 DisparityOptimizerOptions OptionsFromFlags() {
   DisparityOptimizerOptions o;
   o.weights = {FLAGS_w_p, FLAGS_w_v, FLAGS_w_d, FLAGS_w_c};
-  o.patch_sizes = ParsePatchSizes(FLAGS_patch_sizes);
+  o.patch_sizes = ParseIntegerList(FLAGS_patch_sizes, "--patch_sizes");
   if (FLAGS_disparity_unit == "width") o.unit = DisparityUnit::kWidth;
   else if (FLAGS_disparity_unit == "pixel") o.unit = DisparityUnit::kPixel;
   else throw InputError("--disparity_unit must be 'width' or 'pixel', not '" + FLAGS_disparity_unit + "'");

@@ -10,12 +10,12 @@
 
 #include <csignal>
 #include <cstdio>
-#include <sstream>
 #include <string>
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include "src/io/integer_list.h"
 #include "src/io/stereo_pair.h"
 #include "src/training/training_run.h"
 
@@ -63,20 +63,7 @@ void OnSignal(int signal) {
 }
 
 std::array<int, kPyramidLevels> ParsePatchSizes(const std::string& text) {
-  std::vector<int> sizes;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    std::size_t used = 0;
-    int n = 0;
-    try {
-      n = std::stoi(item, &used);
-    } catch (const std::exception&) {
-      used = 0;
-    }
-    if (used == 0 || used != item.size()) throw InputError("--patch_sizes: '" + item + "' is not an integer");
-    sizes.push_back(n);
-  }
+  const std::vector<int> sizes = ParseIntegerList(text, "--patch_sizes");
   if (sizes.size() != kPyramidLevels)
     throw InputError("--patch_sizes '" + text + "': need " + std::to_string(kPyramidLevels) + " sizes, got " +
                      std::to_string(sizes.size()));
