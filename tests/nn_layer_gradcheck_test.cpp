@@ -3,6 +3,11 @@
 
 #include "src/nn/layer_gradcheck.h"
 
+#include <cstdio>
+#include <vector>
+
+#include "src/nn/backward_fault.h"
+
 #include <gtest/gtest.h>
 
 namespace zdepth::nn {
@@ -25,10 +30,23 @@ TEST(LayerGradcheck, Sigmoid) { ExpectPasses(CheckSigmoid({})); }
 TEST(LayerGradcheck, Scale) { ExpectPasses(CheckScale({})); }
 TEST(LayerGradcheck, DepthNetEndToEnd) { ExpectPasses(CheckDepthNet({})); }
 
-TEST(LayerGradcheck, AWrongEluBackwardIsCaught) {
-  const GradientCheckRow row = CheckWrongEluBackward({});
-  EXPECT_FALSE(row.passed());
-  EXPECT_GT(row.max_rel_error, 1e-2);  // not a rounding-level miss: a real error
+// Each layer's production backward with a 0.1 % fault (backward_fault.h) fails its own check,
+// and the end-to-end DepthNet check sees a fault in its convolutions.
+TEST(LayerGradcheck, AFaultInEachProductionBackwardIsCaught) {
+  const std::vector<GradientCheckRow> rows = RunLayerNegativeControls({});
+  ASSERT_EQ(rows.size(), 7u);
+  for (const GradientCheckRow& row : rows) {
+    EXPECT_FALSE(row.passed()) << row.name;
+    EXPECT_GT(row.max_rel_error, 1e-4) << row.name;  // the fault's size, not a rounding-level miss
+    std::printf("%-16s max_rel %.3e (caught)\n", row.name.c_str(), row.max_rel_error);
+  }
+  EXPECT_EQ(ActiveBackwardFault().load(), BackwardFault::kNone);  // the scope ended
+}
+
+// Without a fault the same layer functions give the unperturbed gradient.
+TEST(LayerGradcheck, NoFaultIsActiveOutsideTheControls) {
+  EXPECT_EQ(ActiveBackwardFault().load(), BackwardFault::kNone);
+  ExpectPasses(CheckElu({}));
 }
 
 }  // namespace

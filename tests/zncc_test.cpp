@@ -102,18 +102,6 @@ TEST(Zncc, StaysInsideTheUnitIntervalNearFlat) {
   }
 }
 
-TEST(Zncc, BackwardMatchesForwardModeDerivative) {
-  using Jet = ceres::Jet<double, 25>;
-  const std::vector<double> l = RandomPatch(25, 21), r = RandomPatch(25, 22);
-  std::vector<Jet> rj(25);
-  for (int k = 0; k < 25; ++k) rj[k] = Jet(r[k], k);
-  const ZnccStatistics<Jet> sj = ComputeZncc(l.data(), rj.data(), 25);
-  const ZnccStatistics<double> s = ComputeZncc(l.data(), r.data(), 25);
-  std::vector<double> grad(25);
-  ZnccBackward(l.data(), r.data(), 25, s, grad.data());
-  for (int k = 0; k < 25; ++k) EXPECT_NEAR(grad[k], sj.zncc.v[k], 1e-12) << k;
-}
-
 // The trainer's fused ShiftedPatchZncc against GatherPatch + ComputeZncc with a Jet
 // shift (forward-mode derivative through the sampler) on textured, near-flat, flat and
 // binary patches, at the borders and with samples leaving the image.

@@ -37,6 +37,8 @@ DEFINE_double(floor, 1e-13, "absolute floor of the relative error's denominator 
 DEFINE_string(negative_control, "dc",
               "term whose backward sign is flipped in the negative control: pm, vr, ds or dc");
 DEFINE_uint64(layer_seed, 7, "seed of the layer and DepthNet finite-difference checks");
+DEFINE_int32(depthnet_seeds, 3, "independent DepthNet nets checked (seeds layer_seed + 100 k)");
+DEFINE_double(depthnet_step, 1e-5, "step h of DepthNet's four-point finite differences");
 
 namespace zdepth {
 namespace {
@@ -111,18 +113,22 @@ std::string Section(const std::vector<Result>& results, const std::string& secti
 }
 
 bool WriteSummary(const std::string& path, const std::vector<Result>& results,
-                  const GradientCheckRow& control, const GradientCheckRow& layer_control, bool caught) {
-  std::string rows;
+                  const GradientCheckRow& control, const std::vector<GradientCheckRow>& layer_controls,
+                  bool caught) {
+  std::string rows, layer_section;
   for (const Result& r : results) rows += "    " + JsonRow(r.row, false) + ",\n";
-  rows += "    " + JsonRow(control, true) + ",\n";
-  rows += "    " + JsonRow(layer_control, true) + "\n";
+  rows += "    " + JsonRow(control, true);
+  for (const GradientCheckRow& c : layer_controls) {
+    rows += ",\n    " + JsonRow(c, true);
+    layer_section += std::string(layer_section.empty() ? "" : ", ") + "\"" + c.name + "\": " + JsonNumber(c.max_rel_error);
+  }
+  rows += "\n";
   const std::string json = "{\n  \"terms\": " + Section(results, "terms") +
                            ",\n  \"layers\": " + Section(results, "layers") +
                            ",\n  \"negative_control_caught\": " + (caught ? "true" : "false") +
                            ",\n  \"negative_control\": {\"flipped_term\": \"" + FLAGS_negative_control +
                            "\", \"max_rel_error\": " + JsonNumber(control.max_rel_error) + "}" +
-                           ",\n  \"layer_negative_control\": {\"check\": \"" + layer_control.name +
-                           "\", \"max_rel_error\": " + JsonNumber(layer_control.max_rel_error) + "}" +
+                           ",\n  \"layer_negative_controls\": {" + layer_section + "}" +
                            ",\n  \"seed\": " + std::to_string(FLAGS_seed) + ",\n  \"rows\": [\n" + rows + "  ]\n}\n";
   const std::string tmp = path + ".tmp";
   {
@@ -150,6 +156,8 @@ int Run() {
 
   nn::LayerCheckOptions layers;
   layers.seed = FLAGS_layer_seed;
+  layers.depthnet_seeds = FLAGS_depthnet_seeds;
+  layers.depthnet_step = FLAGS_depthnet_step;
 
   PrintHeader();
   std::vector<Result> results;
@@ -162,11 +170,14 @@ int Run() {
   }
   const GradientCheckRow control = CheckTotalGradient(config, flipped);
   PrintRow(control, control.passed() ? "NOT CAUGHT" : "caught (expected to fail)");
-  const GradientCheckRow layer_control = nn::CheckWrongEluBackward(layers);
-  PrintRow(layer_control, layer_control.passed() ? "NOT CAUGHT" : "caught (expected to fail)");
-  const bool caught = !control.passed() && !layer_control.passed();
+  bool caught = !control.passed();
+  const std::vector<GradientCheckRow> layer_controls = nn::RunLayerNegativeControls(layers);
+  for (const GradientCheckRow& c : layer_controls) {
+    PrintRow(c, c.passed() ? "NOT CAUGHT" : "caught (expected to fail)");
+    caught &= !c.passed();
+  }
 
-  if (!WriteSummary(FLAGS_output, results, control, layer_control, caught)) {
+  if (!WriteSummary(FLAGS_output, results, control, layer_controls, caught)) {
     std::cerr << "gradcheck: cannot write '" << FLAGS_output << "'\n";
     return 1;
   }

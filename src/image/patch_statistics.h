@@ -95,7 +95,8 @@ T PatchMatchingLoss(const T& zncc) {
   return T(1.0) - (T(1.0) + zncc) / T(2.0);
 }
 
-// dC/dright[k] for ComputeZncc, from the forward statistics. With a_k, b_k as above:
+// dC/dright[k] for ComputeZncc, from the forward statistics (the chain rule of
+// ShiftedPatchZnccBlock below). With a_k, b_k as above:
 //   dcov/dr_k = a_k / n^2 (sum a = 0),  dvar_r/dr_k = 2 b_k / n^2,
 //   dC/dr_k = [a_k / n^2 - C * var_l * b_k / (n^2 sqrt(var_l var_r + delta))] / norm
 //           = (a_k - c_var_over_root * b_k) * scale.
@@ -109,25 +110,6 @@ ZnccGradientCoefficients ZnccGradientCoefficientsOf(const ZnccStatistics<S>& s, 
   const double var_l = static_cast<double>(s.var_l);
   const double root = std::sqrt(var_l * static_cast<double>(s.var_r) + kZnccSqrtFloor);
   return {static_cast<double>(s.zncc) * var_l / root, 1.0 / (count * static_cast<double>(s.norm))};
-}
-
-template <typename L, typename R, typename S, typename G>
-void ZnccBackward(const L* left, const R* right, int count, const ZnccStatistics<S>& s,
-                  G* dzncc_dright) {
-  double mean_l = 0.0, mean_r = 0.0;
-  for (int k = 0; k < count; ++k) {
-    mean_l += static_cast<double>(left[k]);
-    mean_r += static_cast<double>(right[k]);
-  }
-  const double inv = 1.0 / count;
-  mean_l *= inv;
-  mean_r *= inv;
-  const ZnccGradientCoefficients g = ZnccGradientCoefficientsOf(s, count);
-  for (int k = 0; k < count; ++k) {
-    const double a = static_cast<double>(left[k]) - mean_l;
-    const double b = static_cast<double>(right[k]) - mean_r;
-    dzncc_dright[k] = static_cast<G>((a - g.c_var_over_root * b) * g.scale);
-  }
 }
 
 // The trainer's fused form of GatherPatch (target at shift 0, source at `shift`) +

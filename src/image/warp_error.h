@@ -58,12 +58,6 @@ inline WarpErrorAndSlope WarpAbsErrorWithSlope(const Image& source, const double
   return out;
 }
 
-// d e / d source_x for WarpAbsError at a plain-number position (sign(0) taken as 0).
-inline double WarpAbsErrorSlope(const Image& source, const double* target_pixel, int y,
-                                double source_x) {
-  return WarpAbsErrorWithSlope(source, target_pixel, y, source_x).slope;
-}
-
 }  // namespace zdepth
 
 #endif  // ZDEPTH_SRC_IMAGE_WARP_ERROR_H_

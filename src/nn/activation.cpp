@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "src/nn/backward_fault.h"
 #include "src/nn/vector_math.h"
 
 namespace zdepth::nn {
@@ -13,6 +14,7 @@ void EluForward(const T* x, T* y, std::size_t n) {
 template <typename T>
 void EluBackward(const T* y, const T* dy, T* dx, std::size_t n) {
   for (std::size_t i = 0; i < n; ++i) dx[i] = y[i] > T(0) ? dy[i] : dy[i] * (y[i] + T(1));
+  ApplyBackwardFault(BackwardFault::kElu, dx, n);
 }
 template <typename T>
 void SigmoidForward(const T* x, T* y, std::size_t n, T scale) {
@@ -21,6 +23,7 @@ void SigmoidForward(const T* x, T* y, std::size_t n, T scale) {
 template <typename T>
 void SigmoidBackward(const T* y, const T* dy, T* dx, std::size_t n, T scale) {
   for (std::size_t i = 0; i < n; ++i) dx[i] = dy[i] * y[i] * (T(1) - y[i] / scale);
+  ApplyBackwardFault(BackwardFault::kSigmoid, dx, n);
 }
 
 #if defined(__AVX512F__)

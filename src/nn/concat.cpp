@@ -2,6 +2,8 @@
 
 #include <cstring>
 
+#include "src/nn/backward_fault.h"
+
 namespace zdepth::nn {
 
 namespace {
@@ -52,6 +54,8 @@ void ConcatBackward(const T* dout, int batch, std::size_t plane, const ConcatPar
         std::memcpy(dst, src, len * sizeof(T));
       }
     }
+  for (int k = 0; k < count; ++k)
+    ApplyBackwardFault(BackwardFault::kConcat, dparts[k].data, static_cast<std::size_t>(batch) * dparts[k].channels * plane);
 }
 
 template void ConcatForward<float>(const ConcatPart<const float>*, int, int, std::size_t, float*);

@@ -7,6 +7,7 @@
 #include <cstring>
 #include <stdexcept>
 
+#include "src/nn/backward_fault.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_kernels.h"
 
@@ -43,6 +44,9 @@ void Conv2dBackward<double>(const Conv2dShape& s, const double* in, const double
                             double* dout, double* din, bool accumulate_din, double* dweight, double* dbias,
                             ConvWorkspace*) {
   Conv2dBackwardReference(s, in, weight, out, dout, din, accumulate_din, dweight, dbias);
+  ApplyBackwardFault(BackwardFault::kConv, din, s.in_count());
+  ApplyBackwardFault(BackwardFault::kConv, dweight, s.weight_count());
+  ApplyBackwardFault(BackwardFault::kConv, dbias, static_cast<std::size_t>(s.out_channels));
 }
 
 #if !defined(__AVX512F__)

@@ -7,6 +7,7 @@
 
 #include "src/common/uniform_values.h"
 #include "src/nn/activation.h"
+#include "src/nn/backward_fault.h"
 #include "src/nn/concat.h"
 #include "src/nn/conv2d.h"
 #include "src/nn/depth_net.h"
@@ -55,6 +56,22 @@ double CentralDifference(double* theta, double h, Eval&& loss) {
   return (plus - minus) / (2.0 * h);
 }
 
+// The fourth-order stencil (-f(2h) + 8 f(h) - 8 f(-h) + f(-2h)) / 12h: its O(h^4) truncation
+// error allows a step large enough that the forward's rounding noise, ~eps |L| / h, stays far
+// below the tolerance.
+template <typename Eval>
+double FourPointDifference(double* theta, double h, Eval&& loss) {
+  const double saved = *theta;
+  double f[4];
+  const double offsets[4] = {2.0 * h, h, -h, -2.0 * h};
+  for (int k = 0; k < 4; ++k) {
+    *theta = saved + offsets[k];
+    f[k] = loss();
+  }
+  *theta = saved;
+  return (-f[0] + 8.0 * f[1] - 8.0 * f[2] + f[3]) / (12.0 * h);
+}
+
 // One convolution: dInput, dWeight and dBias for every entry.
 void ConvCase(Conv2dShape s, std::mt19937_64* rng, Comparison* cmp) {
   auto in = UniformValues(s.in_count(), -1.0, 1.0, rng);
@@ -93,6 +110,18 @@ GradientCheckRow ElementwiseCheck(const std::string& name, std::vector<double> x
   Comparison cmp;
   for (std::size_t i = 0; i < x.size(); ++i) cmp.Add(dx[i], CentralDifference(&x[i], h, loss));
   return cmp.Row(name);
+}
+
+// Rows of one check made of parts (e.g. one per seed): the worst errors, all entries.
+void MergeRows(const GradientCheckRow& part, GradientCheckRow* row) {
+  if (row->compared == 0) {
+    *row = part;
+    return;
+  }
+  row->max_abs_error = std::max(row->max_abs_error, part.max_abs_error);
+  row->max_rel_error = std::max(row->max_rel_error, part.max_rel_error);
+  row->floor = std::min(row->floor, part.floor);
+  row->compared += part.compared;
 }
 
 // Values in [-3, 3] at least 0.01 from 0, where ELU's second derivative jumps.
@@ -191,14 +220,7 @@ GradientCheckRow CheckSigmoid(const LayerCheckOptions& options) {
         [scale](const double* x, double* y, std::size_t n) { SigmoidForward(x, y, n, scale); },
         [scale](const double* y, const double* dy, double* dx, std::size_t n) { SigmoidBackward(y, dy, dx, n, scale); },
         &rng);
-    if (row.compared == 0) {
-      row = part;
-    } else {
-      row.max_abs_error = std::max(row.max_abs_error, part.max_abs_error);
-      row.max_rel_error = std::max(row.max_rel_error, part.max_rel_error);
-      row.floor = std::min(row.floor, part.floor);
-      row.compared += part.compared;
-    }
+    MergeRows(part, &row);
   }
   return row;
 }
@@ -211,16 +233,12 @@ GradientCheckRow CheckScale(const LayerCheckOptions& options) {
       [](const double*, const double* dy, double* dx, std::size_t n) { ScaleBackward(dy, dx, n, 0.3); }, &rng);
 }
 
-GradientCheckRow CheckWrongEluBackward(const LayerCheckOptions& options) {
-  return EluCheck("elu_wrong_backward", options, [](const double* y, const double* dy, double* dx, std::size_t n) {
-    for (std::size_t i = 0; i < n; ++i) dx[i] = y[i] > 0 ? dy[i] : dy[i] * y[i];  // the "+ 1" dropped
-  });
-}
+namespace {
 
-GradientCheckRow CheckDepthNet(const LayerCheckOptions& options) {
-  std::mt19937_64 rng(options.seed + 7);
+GradientCheckRow CheckDepthNetSeed(const LayerCheckOptions& options, std::uint64_t seed) {
+  std::mt19937_64 rng(seed + 7);
   DepthNet<double> net(DepthNetConfig::Tiny());
-  net.parameters().InitGlorot(options.seed);
+  net.parameters().InitGlorot(seed);
   // Biases start at 0 and would be checked only there: give them random values too.
   for (const auto& e : net.parameters().entries())
     if (e.fan_in == 0) {
@@ -247,10 +265,38 @@ GradientCheckRow CheckDepthNet(const LayerCheckOptions& options) {
     std::uniform_int_distribution<std::size_t> pick(0, e.count - 1);
     for (int k = 0; k < options.depthnet_entries_per_tensor; ++k) {
       const std::size_t i = e.offset + pick(rng);
-      cmp.Add(net.parameters().gradients()[i], CentralDifference(net.parameters().values() + i, options.depthnet_step, loss));
+      cmp.Add(net.parameters().gradients()[i], FourPointDifference(net.parameters().values() + i, options.depthnet_step, loss));
     }
   }
   return cmp.Row("depthnet");
+}
+
+}  // namespace
+
+GradientCheckRow CheckDepthNet(const LayerCheckOptions& options) {
+  GradientCheckRow row;
+  for (int k = 0; k < options.depthnet_seeds; ++k) MergeRows(CheckDepthNetSeed(options, options.seed + 100 * k), &row);
+  return row;
+}
+
+std::vector<GradientCheckRow> RunLayerNegativeControls(const LayerCheckOptions& options) {
+  struct Control {
+    BackwardFault fault;
+    GradientCheckRow (*check)(const LayerCheckOptions&);
+  };
+  const Control controls[] = {{BackwardFault::kConv, CheckConvStride1}, {BackwardFault::kConv, CheckConvStride2},
+                              {BackwardFault::kUpsample, CheckUpsample}, {BackwardFault::kConcat, CheckConcat},
+                              {BackwardFault::kElu, CheckElu},           {BackwardFault::kSigmoid, CheckSigmoid},
+                              {BackwardFault::kConv, CheckDepthNet}};
+  LayerCheckOptions single_seed = options;
+  single_seed.depthnet_seeds = 1;
+  std::vector<GradientCheckRow> rows;
+  for (const Control& c : controls) {
+    const ScopedBackwardFault fault(c.fault);
+    rows.push_back(c.check(single_seed));
+    rows.back().name += "_faulty";
+  }
+  return rows;
 }
 
 std::vector<GradientCheckRow> RunLayerGradientChecks(const LayerCheckOptions& options) {

@@ -15,8 +15,10 @@
 //   conv_s1   k = 1, 3, 5 (stride 1), odd image sizes, dInput, dWeight, dBias, with ELU epilogue for k = 3
 //   conv_s2   k = 3, 7 (stride 2), odd and even sizes (border padding), dInput, dWeight, dBias
 //   upsample, concat, elu, sigmoid (scaled by 0.3 and 1), scale
-//   depthnet  DepthNet (tiny channels, 128 x 128, batch 1) on a random subset of weights/biases
-// and the negative control: ELU's backward with the "+1" of y + 1 dropped must fail.
+//   depthnet  DepthNet (tiny channels, 128 x 128, batch 1) on a random subset of weights/biases,
+//             several seeds, four-point stencil
+// and the negative controls: each layer's production backward with a test-only fault
+// (backward_fault.h) must fail the same check.
 
 #include <cstdint>
 #include <vector>
@@ -31,9 +33,12 @@ struct LayerCheckOptions {
   std::uint64_t seed = 7;
   int depthnet_entries_per_tensor = 2;  // random weights (and biases) per DepthNet tensor
   int depthnet_batch = 1;
-  // Central-difference step for DepthNet: rounding noise ~ eps |L| / h against the O(h) error
-  // when a perturbation moves an ELU input across 0 (its second derivative jumps there).
-  double depthnet_step = 3e-6;
+  // DepthNet: independent nets (initialisation, biases, input, read-out and sampled entries
+  // from seed + 100 k, k < depthnet_seeds), each entry by the four-point stencil with this
+  // step: rounding noise ~ eps |L| / h against the error when a perturbation moves an ELU
+  // input across 0 (its second derivative jumps there).
+  int depthnet_seeds = 3;
+  double depthnet_step = 1e-5;
 };
 
 GradientCheckRow CheckConvStride1(const LayerCheckOptions& options);
@@ -45,8 +50,11 @@ GradientCheckRow CheckSigmoid(const LayerCheckOptions& options);
 GradientCheckRow CheckScale(const LayerCheckOptions& options);
 GradientCheckRow CheckDepthNet(const LayerCheckOptions& options);
 
-// ELU with a wrong backward (dx = dy * y for y <= 0): passed() must be false.
-GradientCheckRow CheckWrongEluBackward(const LayerCheckOptions& options);
+// The negative controls: the checks of conv (stride 1 and 2), upsample, concat, ELU,
+// sigmoid and DepthNet end to end, each run with a ScopedBackwardFault of its layer kind
+// (backward_fault.h; DepthNet with the conv fault, one seed), rows named "<check>_faulty".
+// Every row's passed() must be false.
+std::vector<GradientCheckRow> RunLayerNegativeControls(const LayerCheckOptions& options = LayerCheckOptions());
 
 // All rows above except the negative control, in summary.json order.
 std::vector<GradientCheckRow> RunLayerGradientChecks(const LayerCheckOptions& options = LayerCheckOptions());

@@ -2,6 +2,8 @@
 
 #include <cstdint>
 
+#include "src/nn/backward_fault.h"
+
 namespace zdepth::nn {
 
 template <typename T>
@@ -30,6 +32,7 @@ void Upsample2xBackward(const T* dout, T* din, std::size_t planes, int height, i
       dst[x] = accumulate ? dst[x] + sum : sum;
     }
   }
+  ApplyBackwardFault(BackwardFault::kUpsample, din, planes * static_cast<std::size_t>(height) * width);
 }
 
 template void Upsample2xForward<float>(const float*, float*, std::size_t, int, int);

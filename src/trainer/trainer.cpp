@@ -63,9 +63,10 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
     nn::Tensor<float>& g = confidence_.confidence_gradient();
     g.Zero();
     const std::size_t plane = lpm_.shape.image();
+    const double sign = options_.flipped_confidence_backward ? -1.0 : 1.0;
     for (int b = 0; b < n; ++b)
       report.confidence += per_item * ConfidenceLoss(lpm_.data() + b * plane, confidence_.confidence().data() + b * plane,
-                                                     plane, with_gradients ? g.data() + b * plane : nullptr, per_item);
+                                                     plane, with_gradients ? g.data() + b * plane : nullptr, sign * per_item);
   }
   return report;
 }

@@ -34,6 +34,9 @@ struct TrainerOptions {
   double decay_factor = 0.5;        // the paper gives none; an assumption (flag)
   std::uint64_t seed = 1;           // Glorot initialisation of both networks
   bool train_confidence = true;
+  // Negative control of the learning test only: ConfidenceNet's loss gradient runs with its
+  // sign flipped (the depth terms have StereoLossOptions::flipped_backward).
+  bool flipped_confidence_backward = false;
 };
 
 struct StepReport {
