@@ -1,21 +1,26 @@
 #!/usr/bin/env bash
 # Our CPU trainer against the PyTorch peer (/work/shared/bench/depthnet_torch.py, same
-# architecture, oneDNN AVX-512 kernels), measured alternately in one run:
-#   forward_512x256_b1   DepthNet inference, batch 1            (peer: fwd)
-#   train_512x256_b4     full training step, batch 4, 512 x 256  (peer: train --loss monodepth --with-conf)
-#   train_256x128_b4     the same at 256 x 128
+# architecture, oneDNN AVX-512 kernels), like for like as the peer's README pairs them,
+# measured alternately in one run:
+#   forward_512x256_b1       DepthNet inference, batch 1                 (peer: fwd)
+#   forward_conf_512x256_b1  DepthNet + ConfidenceNet inference, batch 1 (peer: fwdc)
+#   network_512x256_b4       DepthNet fwd + bwd of the mean + Adam       (peer: train --loss mean)
+#   step_512x256_b4          full training step: both networks, Eq. 2 at 4 scales and both
+#                            views, Eq. 9, Adam on both                  (peer: train --loss paper --with-conf)
+#   step_256x128_b4          the same at 256 x 128
+# Both sides run under the same allocator environment, the peer's best (its README).
 # Each round runs every configuration once for us and once for the peer, one process per
 # measurement (so peak RSS belongs to it), each reporting the median of its timed steps; the
 # figures are the medians over the rounds. Prints the ratios ours / peer and writes
 # results/benchmarks/trainer.json (and trainer_runs.json with every run and the load).
 #
-#   benchmarks/compare_pytorch.sh [rounds]      (default 3; needs python3-torch:
+#   benchmarks/compare_pytorch.sh [rounds]      (default 5; needs python3-torch:
 #                                                 scripts/setup.sh --bench)
 # PEER=/path/to/depthnet_torch.py overrides the peer's location.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-rounds=${1:-3}
+rounds=${1:-5}
 peer=${PEER:-/work/shared/bench/depthnet_torch.py}
 ours=build/benchmarks/trainer_benchmark
 python=/usr/bin/python3
@@ -37,14 +42,22 @@ if ! [[ "$rounds" =~ ^[1-9][0-9]*$ ]]; then
   exit 2
 fi
 
-# The peer's best allocator settings (its README: about 4x faster for batch 4 at 512 x 256).
-peer_env=(MALLOC_MMAP_THRESHOLD_=4294967296 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824)
+# The peer's best allocator settings (its README: about 4x faster for batch 4 at 512 x 256),
+# applied to both programs.
+alloc_env=(MALLOC_MMAP_THRESHOLD_=4294967296 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824)
 
 configs=(
   "forward_512x256_b1|--mode fwd --height 256 --width 512 --batch 1 --warm 3 --reps 9|fwd --h 256 --w 512 --batch 1 --warm 3 --reps 9"
-  "train_512x256_b4|--mode step --height 256 --width 512 --batch 4 --warm 2 --reps 5|train --h 256 --w 512 --batch 4 --loss monodepth --with-conf --warm 2 --reps 5"
-  "train_256x128_b4|--mode step --height 128 --width 256 --batch 4 --warm 2 --reps 7|train --h 128 --w 256 --batch 4 --loss monodepth --with-conf --warm 2 --reps 7"
+  "forward_conf_512x256_b1|--mode fwdc --height 256 --width 512 --batch 1 --warm 3 --reps 9|fwdc --h 256 --w 512 --batch 1 --warm 3 --reps 9"
+  "network_512x256_b4|--mode train --height 256 --width 512 --batch 4 --warm 2 --reps 5|train --h 256 --w 512 --batch 4 --loss mean --warm 2 --reps 5"
+  "step_512x256_b4|--mode step --height 256 --width 512 --batch 4 --warm 2 --reps 5|train --h 256 --w 512 --batch 4 --loss paper --with-conf --warm 2 --reps 5"
+  "step_256x128_b4|--mode step --height 128 --width 256 --batch 4 --warm 2 --reps 7|train --h 128 --w 256 --batch 4 --loss paper --with-conf --warm 2 --reps 7"
 )
+names="forward_512x256_b1 forward_conf_512x256_b1 network_512x256_b4 step_512x256_b4 step_256x128_b4"
+
+cpu_model=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
+peak=$(build/benchmarks/fma_peak_benchmark --threads 2 --seconds 2)
+echo "compare_pytorch.sh: CPU '$cpu_model', FMA peak: $peak"
 
 runs=$(mktemp)
 trap 'rm -f "$runs"' EXIT
@@ -54,12 +67,12 @@ for ((r = 1; r <= rounds; ++r)); do
     IFS='|' read -r name our_args peer_args <<<"$entry"
     load=$(cut -d' ' -f1 /proc/loadavg)
     # shellcheck disable=SC2086
-    line=$("$ours" $our_args --threads 2)
+    line=$(env "${alloc_env[@]}" "$ours" $our_args --threads 2)
     echo "{\"round\": $r, \"config\": \"$name\", \"who\": \"ours\", \"load1\": $load, \"result\": $line}" >>"$runs"
     echo "  round $r $name ours: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
     load=$(cut -d' ' -f1 /proc/loadavg)
     # shellcheck disable=SC2086
-    line=$(env "${peer_env[@]}" "$python" "$peer" $peer_args --threads 2 | tail -n 1)
+    line=$(env "${alloc_env[@]}" "$python" "$peer" $peer_args --threads 2 | tail -n 1)
     echo "{\"round\": $r, \"config\": \"$name\", \"who\": \"peer\", \"load1\": $load, \"result\": $line}" >>"$runs"
     echo "  round $r $name peer: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
   done
@@ -67,17 +80,21 @@ done
 echo "compare_pytorch.sh: load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 mkdir -p results/benchmarks
-"$python" - "$runs" <<'PY'
+"$python" - "$runs" "$names" "$cpu_model" "$peak" <<'PY'
 import json, statistics, sys
 runs = [json.loads(l) for l in open(sys.argv[1])]
-out, table = {}, []
-for name in ("forward_512x256_b1", "train_512x256_b4", "train_256x128_b4"):
+names = sys.argv[2].split()
+out, table = {"cpu_model": sys.argv[3], "fma_peak": json.loads(sys.argv[4]),
+              "allocator_env_both_sides": "MALLOC_MMAP_THRESHOLD_=4294967296 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824",
+              "rounds": max(r["round"] for r in runs)}, []
+for name in names:
     ours = [r["result"]["median_s"] for r in runs if r["config"] == name and r["who"] == "ours"]
     peer = [r["result"]["median_s"] for r in runs if r["config"] == name and r["who"] == "peer"]
     o, p = statistics.median(ours), statistics.median(peer)
-    out[name] = {"ours_s": round(o, 4), "peer_s": round(p, 4), "ratio": round(o / p, 3)}
+    per_round = [round(a / b, 3) for a, b in zip(ours, peer)]
+    out[name] = {"ours_s": round(o, 4), "peer_s": round(p, 4), "ratio": round(o / p, 3), "ratio_per_round": per_round}
     table.append((name, o, p, o / p))
-big = "train_512x256_b4"
+big = "step_512x256_b4"
 out["peak_rss_mb"] = {
     "ours": max(r["result"]["peak_rss_MB"] for r in runs if r["config"] == big and r["who"] == "ours"),
     "peer": max(r["result"]["peak_rss_MB"] for r in runs if r["config"] == big and r["who"] == "peer"),

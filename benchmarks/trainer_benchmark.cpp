@@ -2,8 +2,10 @@
 // the shape of the PyTorch peer's (/work/shared/bench/depthnet_torch.py), so that
 // benchmarks/compare_pytorch.sh can put the two side by side.
 //
-//   trainer_benchmark --mode fwd   --height 256 --width 512 --batch 1
-//   trainer_benchmark --mode train --height 256 --width 512 --batch 4   (DepthNet, mean-disparity loss)
+//   trainer_benchmark --mode fwd   --height 256 --width 512 --batch 1   (DepthNet; peer: fwd)
+//   trainer_benchmark --mode fwdc  --height 256 --width 512 --batch 1   (DepthNet + ConfidenceNet; peer: fwdc)
+//   trainer_benchmark --mode train --height 256 --width 512 --batch 4   (DepthNet, mean-disparity loss,
+//                     Adam; peer: train --loss mean)
 //   trainer_benchmark --mode step  --height 256 --width 512 --batch 4   (the full training step:
 //                     DepthNet + ConfidenceNet + all losses + Adam, src/trainer/trainer.h)
 //   trainer_benchmark --mode count --height 256 --width 512            (parameters and MACs)
@@ -26,8 +28,9 @@
 #include "src/trainer/trainer.h"
 
 DEFINE_string(mode, "fwd",
-              "fwd: DepthNet forward; train: DepthNet forward + backward of the mean disparity; "
-              "step: full training step (both networks, all losses, Adam); count: sizes only");
+              "fwd: DepthNet forward; fwdc: DepthNet + ConfidenceNet forward; train: DepthNet forward + "
+              "backward of the mean disparity + Adam; step: full training step (both networks, all "
+              "losses, Adam); count: sizes only");
 DEFINE_int32(height, 256, "input height (multiple of 128)");
 DEFINE_int32(width, 512, "input width (multiple of 128)");
 DEFINE_int32(batch, 1, "images per step");
@@ -145,8 +148,9 @@ std::vector<float> RandomValues(std::size_t n, std::uint64_t seed) {
 }
 
 int Run() {
-  if (FLAGS_mode != "fwd" && FLAGS_mode != "train" && FLAGS_mode != "step" && FLAGS_mode != "count")
-    LOG(FATAL) << "--mode must be fwd, train, step or count, got " << FLAGS_mode;
+  if (FLAGS_mode != "fwd" && FLAGS_mode != "fwdc" && FLAGS_mode != "train" && FLAGS_mode != "step" &&
+      FLAGS_mode != "count")
+    LOG(FATAL) << "--mode must be fwd, fwdc, train, step or count, got " << FLAGS_mode;
   if (FLAGS_reps < 1 || FLAGS_warm < 0 || FLAGS_batch < 1) LOG(FATAL) << "--reps >= 1, --warm >= 0, --batch >= 1";
   if (FLAGS_threads > 0) omp_set_num_threads(FLAGS_threads);
   const int n = FLAGS_batch, h = FLAGS_height, w = FLAGS_width;
@@ -197,21 +201,26 @@ int Run() {
   }
   DepthNet<float> net;
   net.parameters().InitGlorot(FLAGS_seed);
+  ConfidenceNet<float> conf;
+  conf.parameters().InitGlorot(FLAGS_seed + 1);
+  Adam<float> adam(net.parameter_count(), HalfwayDecaySchedule{1e-4, FLAGS_warm + FLAGS_reps, 0.5});
   const std::vector<float> input = RandomValues(static_cast<std::size_t>(n) * 3 * h * w, FLAGS_seed);
-  const bool train = FLAGS_mode == "train";
+  const bool train = FLAGS_mode == "train", with_conf = FLAGS_mode == "fwdc";
   auto step = [&] {
     net.Forward(input.data(), n, h, w);
+    if (with_conf) conf.Forward(input.data(), n, h, w);
     if (!train) return;
     net.parameters().ZeroGradients();
     for (int s = 0; s < kDisparityScales; ++s) {
-      // The gradient of the mean disparity: the peer's "--loss mean".
+      // The gradient of the mean disparity: the peer's "--loss mean" (which also runs Adam).
       Tensor<float>& g = net.disparity_gradient(s);
       std::fill(g.data(), g.data() + g.count(), 1.0f / static_cast<float>(g.count()));
     }
     net.Backward();
+    adam.Step(&net.parameters());
   };
-  const Timing t = TimeSteps(step, &net.profiler(), nullptr);
-  const double macs = net.MacsPerImage(h, w);
+  const Timing t = TimeSteps(step, &net.profiler(), with_conf ? &conf.profiler() : nullptr);
+  const double macs = net.MacsPerImage(h, w) + (with_conf ? conf.MacsPerImage(h, w) : 0.0);
   PrintJson(t, macs, (train ? 6.0 : 2.0) * macs * n);
   if (FLAGS_profile) PrintProfile(net.profiler(), FLAGS_reps);
   return 0;
