@@ -185,6 +185,15 @@ TEST(KittiCalibration, LineErrorsNameTheFileAndTheLine) {
   }
 }
 
+TEST(KittiCalibration, ManyKeysParseInLinearTime) {
+  // Duplicate detection is a hash lookup: 100,000 keys parse at once, not in 5e9 comparisons.
+  std::string text;
+  for (int i = 0; i < 100000; ++i) text += "key" + std::to_string(i) + ": " + std::to_string(i) + "\n";
+  const CalibrationFile f = CalibrationFile::Parse(text, "many");
+  EXPECT_EQ(f.entries().size(), 100000u);
+  EXPECT_EQ(f.Number("key99999"), 99999.0);
+}
+
 TEST(KittiCalibration, RectifiedImageSizeMustBeWholePositiveNumbers) {
   for (const std::string value : {"1242.5 375", "0 375", "-1242 375", "1242 1e30"}) {
     const CalibrationFile f = CalibrationFile::Parse("S_rect_02: " + value + "\n", "s.txt");

@@ -5,26 +5,12 @@
 #include <cstdio>
 #include <stdexcept>
 
-#include "src/io/stereo_pair.h"
 #include "src/io/file_bytes.h"
+#include "src/io/stereo_pair.h"
+#include "src/kitti/text_fields.h"
 
 namespace zdepth::kitti {
 namespace {
-
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::string Trim(const std::string& s) {
-  std::size_t b = 0, e = s.size();
-  while (b < e && IsBlank(s[b])) ++b;
-  while (e > b && IsBlank(s[e - 1])) --e;
-  return s.substr(b, e - b);
-}
-
-std::string Printable(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s.substr(0, 60)) out += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
-  return s.size() > 60 ? out + "..." : out;
-}
 
 // One decimal floating-point token, fully consumed, finite.
 bool ParseNumber(const std::string& token, double* value) {
@@ -48,34 +34,29 @@ CalibrationFile CalibrationFile::Read(const std::string& path) {
 
 CalibrationFile CalibrationFile::Parse(const std::string& text, const std::string& name) {
   CalibrationFile file(name);
-  std::size_t start = 0;
-  int line_number = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++line_number;
+  const std::vector<std::string> lines = SplitLines(text);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const int line_number = static_cast<int>(i) + 1;
     if (Trim(line).empty()) continue;
     const std::string where = "calibration '" + name + "' line " + std::to_string(line_number) + ": ";
     if (line.find('\0') != std::string::npos) throw InputError(where + "contains a NUL byte");
     const std::size_t colon = line.find(':');
-    if (colon == std::string::npos) throw InputError(where + "no ':' in '" + Printable(line) + "'");
+    if (colon == std::string::npos) throw InputError(where + "no ':' in '" + Printable(line, 60) + "'");
     const std::string key = Trim(line.substr(0, colon));
     if (key.empty()) throw InputError(where + "empty key");
     if (const Entry* old = file.Find(key)) {
-      throw InputError(where + "key '" + Printable(key) + "' repeats line " + std::to_string(old->line));
+      throw InputError(where + "key '" + Printable(key, 60) + "' repeats line " + std::to_string(old->line));
     }
+    file.index_.emplace(key, file.entries_.size());
     file.entries_.push_back({key, Trim(line.substr(colon + 1)), line_number});
   }
   return file;
 }
 
 const CalibrationFile::Entry* CalibrationFile::Find(const std::string& key) const {
-  for (const Entry& e : entries_) {
-    if (e.key == key) return &e;
-  }
-  return nullptr;
+  const auto it = index_.find(key);
+  return it == index_.end() ? nullptr : &entries_[it->second];
 }
 
 bool CalibrationFile::Has(const std::string& key) const { return Find(key) != nullptr; }
@@ -93,21 +74,13 @@ const std::string& CalibrationFile::Text(const std::string& key) const {
 }
 
 std::vector<double> CalibrationFile::Numbers(const std::string& key) const {
-  const std::string& value = Text(key);
   std::vector<double> numbers;
-  std::size_t i = 0;
-  while (i < value.size()) {
-    while (i < value.size() && IsBlank(value[i])) ++i;
-    std::size_t j = i;
-    while (j < value.size() && !IsBlank(value[j])) ++j;
-    if (j == i) break;
-    const std::string token = value.substr(i, j - i);
+  for (const std::string& token : SplitFields(Text(key))) {
     double v = 0.0;
     if (!ParseNumber(token, &v)) {
-      Fail(key, "malformed number '" + Printable(token) + "' (value " + std::to_string(numbers.size() + 1) + ")");
+      Fail(key, "malformed number '" + Printable(token, 60) + "' (value " + std::to_string(numbers.size() + 1) + ")");
     }
     numbers.push_back(v);
-    i = j;
   }
   return numbers;
 }
@@ -128,12 +101,12 @@ Eigen::MatrixXd CalibrationFile::Matrix(const std::string& key, int rows, int co
 }
 
 void CalibrationFile::Set(const std::string& key, const std::string& value) {
-  for (Entry& e : entries_) {
-    if (e.key == key) {
-      e.value = value;
-      return;
-    }
+  const auto it = index_.find(key);
+  if (it != index_.end()) {
+    entries_[it->second].value = value;
+    return;
   }
+  index_.emplace(key, entries_.size());
   entries_.push_back({key, value, 0});
 }
 

@@ -15,6 +15,7 @@
 // of spaces and tabs.
 
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 #include <Eigen/Core>
@@ -62,6 +63,7 @@ class CalibrationFile {
 
   std::string name_;
   std::vector<Entry> entries_;
+  std::unordered_map<std::string, std::size_t> index_;  // key -> position in entries_
 };
 
 // Formats numbers KITTI's way, printf "%.<digits>e" separated by single spaces

@@ -5,26 +5,12 @@
 #include <filesystem>
 #include <stdexcept>
 
-#include "src/io/stereo_pair.h"
 #include "src/io/file_bytes.h"
+#include "src/io/stereo_pair.h"
+#include "src/kitti/text_fields.h"
 
 namespace zdepth::kitti {
 namespace {
-
-bool IsBlank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
-
-std::vector<std::string> SplitFields(const std::string& line) {
-  std::vector<std::string> fields;
-  std::size_t i = 0;
-  while (i < line.size()) {
-    while (i < line.size() && IsBlank(line[i])) ++i;
-    std::size_t j = i;
-    while (j < line.size() && !IsBlank(line[j])) ++j;
-    if (j > i) fields.push_back(line.substr(i, j - i));
-    i = j;
-  }
-  return fields;
-}
 
 std::string Lower(std::string s) {
   std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
@@ -34,12 +20,6 @@ std::string Lower(std::string s) {
 bool IsImagePath(const std::string& path) {
   const std::string ext = Lower(std::filesystem::path(path).extension().string());
   return ext == ".jpg" || ext == ".jpeg" || ext == ".png";
-}
-
-std::string Printable(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s.substr(0, 200)) out += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
-  return out;
 }
 
 bool HasWhitespace(const std::string& s) {
@@ -56,24 +36,20 @@ void CheckCamera(int camera) {
 
 std::vector<StereoListEntry> ParseStereoList(const std::string& text, const std::string& list_name) {
   std::vector<StereoListEntry> entries;
-  std::size_t start = 0;
-  int line_number = 0;
-  while (start < text.size()) {
-    std::size_t end = text.find('\n', start);
-    if (end == std::string::npos) end = text.size();
-    const std::string line = text.substr(start, end - start);
-    start = end + 1;
-    ++line_number;
+  const std::vector<std::string> lines = SplitLines(text);
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    const std::string& line = lines[i];
+    const int line_number = static_cast<int>(i) + 1;
     const std::vector<std::string> fields = SplitFields(line);
     if (fields.empty()) continue;
     const std::string where = "file list '" + list_name + "' line " + std::to_string(line_number) + ": ";
     if (line.find('\0') != std::string::npos) throw InputError(where + "contains a NUL byte");
     if (fields.size() != 2) {
       throw InputError(where + "expected '<left path> <right path>', found " +
-                       std::to_string(fields.size()) + " field(s) in '" + Printable(line) + "'");
+                       std::to_string(fields.size()) + " field(s) in '" + Printable(line, 200) + "'");
     }
     for (const std::string& f : fields) {
-      if (!IsImagePath(f)) throw InputError(where + "'" + Printable(f) + "' is not a .jpg, .jpeg or .png path");
+      if (!IsImagePath(f)) throw InputError(where + "'" + Printable(f, 200) + "' is not a .jpg, .jpeg or .png path");
     }
     entries.push_back({fields[0], fields[1], line_number});
   }

@@ -8,18 +8,13 @@
 #include "src/io/stereo_pair.h"
 #include "src/io/file_bytes.h"
 #include "src/kitti/little_endian.h"
+#include "src/kitti/text_fields.h"
 
 namespace zdepth::kitti {
 namespace {
 
 constexpr char kMagic[] = "\x93NUMPY";
 constexpr std::size_t kMagicSize = 6;
-
-std::string Printable(const std::string& s) {
-  std::string out;
-  for (unsigned char c : s.substr(0, 80)) out += (c >= 32 && c < 127) ? static_cast<char>(c) : '?';
-  return s.size() > 80 ? out + "..." : out;
-}
 
 // The header dict's three values.
 struct NpyHeader {
