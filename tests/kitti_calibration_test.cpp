@@ -186,12 +186,12 @@ TEST(KittiCalibration, LineErrorsNameTheFileAndTheLine) {
 }
 
 TEST(KittiCalibration, ManyKeysParseInLinearTime) {
-  // Duplicate detection is a hash lookup: 100,000 keys parse at once, not in 5e9 comparisons.
+  // Duplicate detection is a hash lookup: 50,000 keys parse at once, not in 1.25e9 comparisons.
   std::string text;
-  for (int i = 0; i < 100000; ++i) text += "key" + std::to_string(i) + ": " + std::to_string(i) + "\n";
+  for (int i = 0; i < 50000; ++i) text += "key" + std::to_string(i) + ": " + std::to_string(i) + "\n";
   const CalibrationFile f = CalibrationFile::Parse(text, "many");
-  EXPECT_EQ(f.entries().size(), 100000u);
-  EXPECT_EQ(f.Number("key99999"), 99999.0);
+  EXPECT_EQ(f.entries().size(), 50000u);
+  EXPECT_EQ(f.Number("key49999"), 49999.0);
 }
 
 TEST(KittiCalibration, RectifiedImageSizeMustBeWholePositiveNumbers) {

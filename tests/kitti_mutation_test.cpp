@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <functional>
@@ -139,9 +140,12 @@ class SilencedStderr {
   int saved_;
 };
 
-Matrix34d KittiProjection() {
-  return VelodyneToImageProjection(CalibrationFile::Parse(testing::KittiCamToCamText(), "c"),
-                                   CalibrationFile::Parse(testing::KittiVeloToCamText(), "v"), 2);
+// KITTI's velodyne-to-camera transform and R_rect_00 with a 64 x 32 camera (f = 30 px),
+// so that scan points land in a small image and each depth map stays cheap under ASan.
+Matrix34d SmallKittiProjection() {
+  CamToCamCalibration c2c = CamToCamFromFile(CalibrationFile::Parse(testing::KittiCamToCamText(), "c"));
+  c2c.cameras[2].P_rect << 30, 0, 32, 0, 0, 30, 16, 0, 0, 0, 1, 0;
+  return VelodyneToImageProjection(c2c, VeloToCamFromFile(CalibrationFile::Parse(testing::KittiVeloToCamText(), "v")), 2);
 }
 
 // Both depth kinds on a few points; every value must be a depth or 0.
@@ -198,12 +202,13 @@ TEST(KittiMutation, CamToCamCalibration) {
 
 TEST(KittiMutation, VeloToCamCalibration) {
   const std::vector<VelodynePoint> scan = {{20, 1, -1, 0}, {10, 0, 0, 0}, {0.1f, 0, 0, 0}, {5, -2, 0.5f, 0}};
-  const CalibrationFile c2c = CalibrationFile::Parse(testing::KittiCamToCamText(), "c2c");
+  CalibrationFile c2c = CalibrationFile::Parse(testing::KittiCamToCamText(), "c2c");
+  c2c.Set("P_rect_02", "30 0 32 0 0 30 16 0 0 0 1 0");  // the 64 x 32 camera of SmallKittiProjection
   const Outcomes o = Fuzz(testing::KittiVeloToCamText(), "calib_velo_to_cam.txt", 303, [&](const std::string* bytes, const std::string& name) {
     const CalibrationFile file = bytes ? CalibrationFile::Parse(*bytes, name) : CalibrationFile::Read(name);
     const VeloToCamCalibration v = VeloToCamFromFile(file);
     ASSERT_TRUE(v.R.allFinite() && v.T.allFinite());
-    CheckDepthMaps(scan, VelodyneToImageProjection(c2c, file, 2), 1242, 375);
+    CheckDepthMaps(scan, VelodyneToImageProjection(c2c, file, 2), 64, 32);
   });
   EXPECT_GT(o.valid, 0);
   EXPECT_GT(o.errors, 0);
@@ -214,12 +219,14 @@ TEST(KittiMutation, VelodyneScan) {
   std::mt19937 rng(7);
   std::uniform_real_distribution<float> coord(-40.0f, 40.0f);
   for (int i = 0; i < 48; ++i) points.push_back({coord(rng), coord(rng), coord(rng) / 10, 0.5f});
-  const Matrix34d p = KittiProjection();
+  const Matrix34d p = SmallKittiProjection();
+  const Image fixture_map = VelodyneDepthMap(points, p, 64, 32);
+  ASSERT_GT(std::count_if(fixture_map.data.begin(), fixture_map.data.end(), [](float v) { return v > 0.0f; }), 5);
   int expected_valid = 0;
   const Outcomes o = Fuzz(VelodyneScanBytes(points), "0000000000.bin", 404, [&](const std::string* bytes, const std::string& name) {
     const auto scan = bytes ? ParseVelodyneScan(*bytes, name) : ReadVelodyneScan(name);
     ++expected_valid;
-    CheckDepthMaps(scan, p, 1242, 375);
+    CheckDepthMaps(scan, p, 64, 32);
   });
   // A mutant is valid exactly when its size is a multiple of 16; the reader accepted
   // every such mutant (no spurious errors) and rejected the rest.
