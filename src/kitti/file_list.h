@@ -43,7 +43,8 @@ struct KittiRawFrame {
   std::string date;    // "2011_09_26"
   std::string drive;   // "2011_09_26_drive_0002_sync"
   int camera = 2;      // k of image_0k: 2 = left colour, 3 = right colour (0, 1 grey)
-  std::string frame;   // "0000000069" (the file name without extension)
+  std::string frame;   // "0000000069": the file name without extension (the script takes its
+                       // first 10 characters, the same for KITTI's 10-digit names)
   std::string extension;  // ".jpg"
 };
 
