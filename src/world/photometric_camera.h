@@ -22,8 +22,8 @@ struct CameraResponse {
 };
 
 struct SensorNoise {
-  double shot = 3e-4;   // variance per unit of linear signal
-  double read = 0.003;  // standard deviation (linear units)
+  double shot = 2e-4;   // variance per unit of linear signal
+  double read = 0.002;  // standard deviation (linear units)
 };
 
 // The right camera's response for a drive: gain 1 + 0.06 j a, bias 0.01 j b, gamma
