@@ -143,9 +143,9 @@ TEST_F(SyntheticWorldLayout, ScansComeFromTheSixtyFourBeamScanner) {
   const auto test = kitti::ReadStereoList(dir_->path() + "/splits/test_files.txt");
   const auto scan = kitti::ReadVelodyneScan(
       kitti::ResolveDataPath(dir_->path(), kitti::VelodynePath(kitti::ParseKittiRawPath(test[0].left))));
-  // 64 beams x 1800 azimuth steps of 0.2 degrees; nearly every beam returns in a street.
-  EXPECT_GT(scan.size(), 64u * 1800u * 9 / 10);
-  EXPECT_LE(scan.size(), 64u * 1800u);
+  // 64 beams x 1440 azimuth steps of 0.25 degrees; nearly every beam returns in a street.
+  EXPECT_GT(scan.size(), 64u * 1440u * 9 / 10);
+  EXPECT_LE(scan.size(), 64u * 1440u);
   bool ahead = false, behind = false, left = false, right = false;
   for (const auto& p : scan) {
     const double range = std::sqrt(p.x * p.x + p.y * p.y + p.z * p.z);

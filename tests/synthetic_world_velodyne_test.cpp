@@ -44,6 +44,7 @@ TestFrame LoadGeneratedFrame(const KittiTempDir& dir, int width, int height) {
   o.height = height;
   o.frames = 1;
   o.velodyne_range_noise = 0.0;
+  o.velodyne_azimuth_step = 0.09;  // the sensor's finest step: more hit pixels to compare
   o.stereo_frames = 0;
   world::GenerateWorld(o, nullptr);
   const std::vector<kitti::StereoListEntry> test = kitti::ReadStereoList(dir.File("splits/test_files.txt"));

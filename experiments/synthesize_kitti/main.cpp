@@ -39,9 +39,10 @@ DEFINE_int32(test_drives, 2, "The last N drives are test drives (disjoint from t
 DEFINE_int32(val_every, 20, "Every N-th frame of a train drive goes to val_files.txt.");
 DEFINE_int32(stereo_frames, 200, "KITTI 2015 folder: up to N test frames, evenly spaced.");
 DEFINE_string(velodyne, "test", "Drives with velodyne scans: test (what the evaluation reads) or all.");
-DEFINE_double(velodyne_azimuth_step, 0.2,
-              "Velodyne azimuth step in degrees. 0.2 gives about KITTI's 120k points per scan (its "
-              "HDL-64E spins at 10 Hz); 0.09 is the sensor's finest step (at 5 Hz), 3.9 MB per scan.");
+DEFINE_double(velodyne_azimuth_step, 0.25,
+              "Velodyne azimuth step in degrees: 0.25 gives ~92k points (1.5 MB) per scan, which keeps "
+              "the default world under 1 GB (KITTI's HDL-64E at 10 Hz: ~0.17 deg, ~120k points); 0.09 is "
+              "the sensor's finest step (at 5 Hz), 3.9 MB per scan.");
 DEFINE_double(velodyne_range_noise, 0.01, "Velodyne range noise sigma in metres.");
 DEFINE_bool(antialias, true, "2 x 2 supersampling of pixels at geometric edges.");
 DEFINE_double(shot_noise, 2e-4, "Sensor shot-noise variance per unit of linear signal.");

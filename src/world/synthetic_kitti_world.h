@@ -41,7 +41,7 @@ struct WorldOptions {
   int val_every = 20;
   int stereo_frames = 200;     // KITTI 2015 folder: at most this many test frames
   std::string velodyne = "test";  // which drives get scans: test | all
-  double velodyne_azimuth_step = 0.2;  // KITTI's ~120k points per scan; 0.09 = HDL-64E at 5 Hz
+  double velodyne_azimuth_step = 0.25;  // ~92k points per scan (KITTI ~120k); 0.09 = HDL-64E at 5 Hz
   double velodyne_range_noise = 0.01;
   bool antialias = true;
   SensorNoise noise;
