@@ -22,10 +22,10 @@
 namespace zdepth {
 namespace {
 
-constexpr double kTexturelessStd = 0.01;
+constexpr double kTexturelessStd = 0.006;
 constexpr double kDarkMean = 0.08;
 constexpr int kWindow = 7;
-constexpr double kNearestDepth = 3.0;  // metres at the top of the colour scale
+constexpr double kNearestDepth = 4.0;  // metres at the top of the colour scale
 
 cv::Mat Labelled(cv::Mat panel, const std::string& text) {
   cv::putText(panel, text, {8, 22}, cv::FONT_HERSHEY_SIMPLEX, 0.6, {0, 0, 0}, 3, cv::LINE_AA);
@@ -89,7 +89,7 @@ void DrawFramesFigure(const std::string& world_dir, const std::string& png_path,
       if (p.depth <= 0.0) continue;
       one.data[0] = static_cast<float>(fb.focal * fb.baseline / p.depth);
       const cv::Vec3b c = ColourDisparity(one, max_disparity).at<cv::Vec3b>(0, 0);
-      with_points.at<cv::Vec3b>(p.row, p.col) = c;
+      cv::circle(with_points, {p.col, p.row}, 1, cv::Scalar(c[0], c[1], c[2]), cv::FILLED);
     }
     std::vector<cv::Mat> panels = {
         Labelled(with_points, "image_02 + velodyne (" + f.drive + " " + f.frame + ")"),
@@ -102,8 +102,9 @@ void DrawFramesFigure(const std::string& world_dir, const std::string& png_path,
   if (rows.empty()) throw std::runtime_error("figure: no frame in " + world_dir + "/eigen_test_files.txt");
   cv::Mat figure;
   cv::vconcat(rows, figure);
-  if (figure.cols > 2400) cv::resize(figure, figure, {}, 2400.0 / figure.cols, 2400.0 / figure.cols, cv::INTER_AREA);
-  fs::create_directories(fs::path(png_path).parent_path());
+  if (figure.cols > 1800) cv::resize(figure, figure, {}, 1800.0 / figure.cols, 1800.0 / figure.cols, cv::INTER_AREA);
+  const fs::path parent = fs::path(png_path).parent_path();
+  if (!parent.empty()) fs::create_directories(parent);
   if (!cv::imwrite(png_path, figure)) throw std::runtime_error("cannot write " + png_path);
 }
 

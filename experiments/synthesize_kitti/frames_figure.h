@@ -5,7 +5,7 @@
 // per test frame: image_02 with the velodyne points projected by P_rect_02 R_rect_00 [R|T]
 // (coloured by camera-Z depth), the dense depth colour map (disparity f B / Z, turbo), and
 // the regions where a photometric loss has nothing to match: textureless (7 x 7 grey
-// standard deviation < 0.01, blue) and dark (7 x 7 mean < 0.08, magenta).
+// standard deviation < 0.006, blue) and dark (7 x 7 mean < 0.08, magenta).
 
 #include <string>
 

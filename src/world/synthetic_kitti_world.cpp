@@ -162,6 +162,10 @@ std::string WorldCommand(const WorldOptions& o) {
 
 WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, int)>& progress) {
   Validate(o);
+  std::unique_ptr<TextureLibrary> photos;
+  if (!o.textures.empty()) {
+    photos = std::make_unique<TextureLibrary>(TextureLibrary::Load(o.textures, kPhotoMaxSide, kPhotoMetres));
+  }
   const fs::path root(o.out);
   const fs::path date_dir = root / o.date;
   MakeDirs(date_dir);
@@ -177,10 +181,6 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
   const kitti::FocalBaseline fb =
       kitti::FocalLengthBaseline(cam_to_cam.cameras[2].P_rect, cam_to_cam.cameras[3].P_rect, 2);
 
-  std::unique_ptr<TextureLibrary> photos;
-  if (!o.textures.empty()) {
-    photos = std::make_unique<TextureLibrary>(TextureLibrary::Load(o.textures, kPhotoMaxSide, kPhotoMetres));
-  }
 
   const int first_test = o.drives - o.test_drives;
   const int test_frames = o.test_drives * o.frames;
@@ -194,8 +194,7 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
 
   const std::vector<int> image_params =
       o.format == "jpg" ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, o.jpeg_quality} : std::vector<int>{};
-  const RenderSettings render;
-  RenderSettings settings = render;
+  RenderSettings settings;
   settings.antialias = o.antialias;
   VelodyneSettings lidar;
   lidar.azimuth_step_deg = o.velodyne_azimuth_step;
