@@ -45,6 +45,7 @@ TEST(DisparityMetrics, NonOccludedMaskFollowsTheOrderingRule) {
 
 TEST(DisparityMetrics, AllKnownPixelsOfTheHandExample) {
   // 14 known pixels, 11 with a value. Errors: 0.5 0 0 1.5 0 3 0 2.5 0 1 0.25.
+  //   bad0.5: > 0.5 px: 1.5, 3, 2.5, 1 (0.5 is not > 0.5) + 3 without value = 7 / 14
   //   bad1: > 1 px: 1.5, 3, 2.5 (1 is not > 1) + 3 without value = 6 / 14
   //   bad2: 3, 2.5 + 3 = 5 / 14;  bad4: 0 + 3 = 3 / 14
   //   avgerr = 8.75 / 11;  rms = sqrt(18.8125 / 11)
@@ -52,6 +53,7 @@ TEST(DisparityMetrics, AllKnownPixelsOfTheHandExample) {
   const DisparityMetrics m = EvaluateDisparity(FromRows(kEstimate), FromRows(kGt));
   EXPECT_EQ(m.evaluated, 14u);
   EXPECT_EQ(m.with_value, 11u);
+  EXPECT_NEAR(m.bad05, 100.0 * 7 / 14, 1e-9);
   EXPECT_NEAR(m.bad1, 100.0 * 6 / 14, 1e-9);
   EXPECT_NEAR(m.bad2, 100.0 * 5 / 14, 1e-9);
   EXPECT_NEAR(m.bad4, 100.0 * 3 / 14, 1e-9);
@@ -63,12 +65,13 @@ TEST(DisparityMetrics, AllKnownPixelsOfTheHandExample) {
 
 TEST(DisparityMetrics, NonOccludedPixelsOfTheHandExample) {
   // The 8 visible pixels: errors 0.5 0 - 3 2.5 0 0.25 -: 6 with a value.
-  //   bad1 = bad2: 3, 2.5 + 2 without value = 4 / 8;  bad4: 2 / 8
+  //   bad0.5 = bad1 = bad2: 3, 2.5 + 2 without value = 4 / 8;  bad4: 2 / 8
   //   avgerr = 6.25 / 6;  rms = sqrt(15.5625 / 6);  a90: ceil(5.4) = 6th smallest = 3
   const DisparityEvaluation e = EvaluateAgainstGt(FromRows(kEstimate), FromRows(kGt));
   const DisparityMetrics& m = e.nonocc;
   EXPECT_EQ(m.evaluated, 8u);
   EXPECT_EQ(m.with_value, 6u);
+  EXPECT_NEAR(m.bad05, 50.0, 1e-9);
   EXPECT_NEAR(m.bad1, 50.0, 1e-9);
   EXPECT_NEAR(m.bad2, 50.0, 1e-9);
   EXPECT_NEAR(m.bad4, 25.0, 1e-9);

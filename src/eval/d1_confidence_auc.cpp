@@ -52,6 +52,8 @@ D1ConfidenceAuc ComputeD1ConfidenceAuc(const std::vector<std::uint8_t>& outlier,
   for (int k = 1; k <= steps; ++k) {
     const std::size_t c = std::max<std::size_t>(1, (static_cast<unsigned long long>(k) * n + steps - 1) / steps);
     result.roc.push_back(cumulative[c] / static_cast<double>(c));
+    const double p = static_cast<double>(k) / steps;
+    result.optimal_roc.push_back(std::max(0.0, (p - (1.0 - result.eps)) / p));
   }
   return result;
 }

@@ -19,7 +19,7 @@
 // comparison with the closed form is fair (a 5 % trapezoid of the optimal curve can fall
 // below it).
 // The ROC is also reported at the densities k / S, k = 1 .. S (c = ceil(k n / S) pixels),
-// for plotting.
+// with the optimal curve at the same densities, for plotting.
 
 #include <cstdint>
 #include <vector>
@@ -30,7 +30,8 @@ struct D1ConfidenceAuc {
   double eps = 0.0;          // D1 rate of the image, fraction in [0, 1]
   double auc = 0.0;          // of the given confidence
   double optimal_auc = 0.0;  // eps + (1 - eps) ln(1 - eps)
-  std::vector<double> roc;   // D1 rate at densities k / S, k = 1 .. S
+  std::vector<double> roc;          // D1 rate at densities k / S, k = 1 .. S
+  std::vector<double> optimal_roc;  // max(0, (p - (1 - eps)) / p) at the same densities
 };
 
 double OptimalD1Auc(double eps);

@@ -42,8 +42,8 @@ DisparityMetrics EvaluateDisparity(const Image& disparity, const Image& gt, cons
   CheckSameSize(disparity, gt, "the disparity");
   if (mask != nullptr) CheckSameSize(*mask, gt, "the mask");
   DisparityMetrics m;
-  std::size_t over[3] = {0, 0, 0};
-  const double thresholds[3] = {1.0, 2.0, 4.0};
+  std::size_t over[4] = {0, 0, 0, 0};
+  const double thresholds[4] = {0.5, 1.0, 2.0, 4.0};
   double sum_abs = 0.0, sum_sq = 0.0;
   std::vector<double> errors;
   for (std::size_t i = 0; i < gt.data.size(); ++i) {
@@ -54,7 +54,7 @@ DisparityMetrics EvaluateDisparity(const Image& disparity, const Image& gt, cons
       continue;
     }
     const double e = std::abs(static_cast<double>(disparity.data[i]) - gt.data[i]);
-    for (int t = 0; t < 3; ++t) over[t] += e > thresholds[t];
+    for (int t = 0; t < 4; ++t) over[t] += e > thresholds[t];
     sum_abs += e;
     sum_sq += e * e;
     errors.push_back(e);
@@ -62,9 +62,10 @@ DisparityMetrics EvaluateDisparity(const Image& disparity, const Image& gt, cons
   if (m.evaluated == 0) throw std::invalid_argument("EvaluateDisparity: no pixel to evaluate");
   m.with_value = errors.size();
   const double n = static_cast<double>(m.evaluated);
-  m.bad1 = 100.0 * over[0] / n;
-  m.bad2 = 100.0 * over[1] / n;
-  m.bad4 = 100.0 * over[2] / n;
+  m.bad05 = 100.0 * over[0] / n;
+  m.bad1 = 100.0 * over[1] / n;
+  m.bad2 = 100.0 * over[2] / n;
+  m.bad4 = 100.0 * over[3] / n;
   m.density = static_cast<double>(m.with_value) / n;
   if (errors.empty()) {
     m.avgerr = m.rms = m.a90 = std::numeric_limits<double>::quiet_NaN();

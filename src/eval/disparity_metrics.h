@@ -7,7 +7,7 @@
 // A method's pixel "has a value" when its disparity is finite and > 0 (KITTI's PNG
 // convention, src/io/disparity_png.h: 0 = no value). Over the evaluated pixels (GT known,
 // and inside the mask if one is given):
-//   bad_t   = 100 * #{no value, or |d - gt| > t} / #evaluated          (t = 1, 2, 4 px)
+//   bad_t   = 100 * #{no value, or |d - gt| > t} / #evaluated          (t = 0.5, 1, 2, 4 px)
 //   avgerr  = mean |d - gt|,  rms = sqrt(mean (d - gt)^2),
 //   a90     = 90th percentile of |d - gt| (nearest rank: the ceil(0.9 m)-th smallest),
 //             these three over the m evaluated pixels that have a value (NaN if m = 0),
@@ -22,7 +22,8 @@
 namespace zdepth {
 
 struct DisparityMetrics {
-  double bad1 = 0.0;  // percent
+  double bad05 = 0.0;  // percent
+  double bad1 = 0.0;
   double bad2 = 0.0;
   double bad4 = 0.0;
   double avgerr = 0.0;  // pixels
