@@ -21,7 +21,7 @@
 #include "src/io/disparity_png.h"
 #include "src/io/pfm.h"
 #include "src/io/stereo_pair.h"
-#include "src/kitti/file_bytes.h"
+#include "src/io/file_bytes.h"
 #include "src/kitti/npy.h"
 
 namespace zdepth {
@@ -58,7 +58,7 @@ TEST_F(DisparityFileTest, PfmRowsAreStoredBottomUp) {
   // so the image is  row 0: 3 4,  row 1: 1 2.
   std::string bytes = "Pf\n2 2\n1.0\n";
   for (float v : {1.0f, 2.0f, 3.0f, 4.0f}) bytes += BigEndianFloat(v);
-  kitti::WriteFileBytes(Path("be.pfm"), "PFM", bytes);
+  WriteFileBytes(Path("be.pfm"), "PFM", bytes);
   const Image m = ReadPfm(Path("be.pfm"));
   EXPECT_EQ(m.data, (std::vector<float>{3, 4, 1, 2}));
   // Our writer (little-endian) round-trips, inf included.
@@ -99,14 +99,14 @@ TEST_F(DisparityFileTest, NpyOfOneMap) {
 }
 
 TEST_F(DisparityFileTest, BadFilesNameThemselves) {
-  kitti::WriteFileBytes(Path("colour.pfm"), "PFM", "PF\n1 1\n-1\n" + std::string(12, '\0'));
+  WriteFileBytes(Path("colour.pfm"), "PFM", "PF\n1 1\n-1\n" + std::string(12, '\0'));
   EXPECT_NE(Message([&] { ReadPfm(Path("colour.pfm")); }).find("3-channel"), std::string::npos);
-  kitti::WriteFileBytes(Path("short.pfm"), "PFM", "Pf\n2 2\n-1\n" + std::string(12, '\0'));
+  WriteFileBytes(Path("short.pfm"), "PFM", "Pf\n2 2\n-1\n" + std::string(12, '\0'));
   EXPECT_NE(Message([&] { ReadPfm(Path("short.pfm")); }).find("PFM '" + Path("short.pfm") + "': 12 data bytes, need 16"),
             std::string::npos);
-  kitti::WriteFileBytes(Path("bad.pfm"), "PFM", "Pf\n2 x\n-1\n");
+  WriteFileBytes(Path("bad.pfm"), "PFM", "Pf\n2 x\n-1\n");
   EXPECT_NE(Message([&] { ReadPfm(Path("bad.pfm")); }).find("malformed header"), std::string::npos);
-  kitti::WriteFileBytes(Path("text.pfm"), "PFM", "hello");
+  WriteFileBytes(Path("text.pfm"), "PFM", "hello");
   EXPECT_NE(Message([&] { ReadPfm(Path("text.pfm")); }).find("not a PFM file"), std::string::npos);
   EXPECT_NE(Message([&] { ReadDisparityFile(Path("x.tiff"), 0, "estimate"); }).find("unknown extension '.tiff'"),
             std::string::npos);

@@ -46,7 +46,7 @@
 #include "src/io/disparity_png.h"
 #include "src/io/pfm.h"
 #include "src/kitti/calibration.h"
-#include "src/kitti/file_bytes.h"
+#include "src/io/file_bytes.h"
 #include "src/kitti/file_list.h"
 #include "src/kitti/kitti_png.h"
 #include "src/kitti/npy.h"
@@ -221,7 +221,7 @@ inline EvalFixture WriteEvalFixture(const std::string& root) {
   WritePfm(f.disparity_4px_pfm(), FixtureMap(2 * wall_disparity));
   WriteDisparityPng(root + "/half.png", Image(EvalFixture::kWidth / 2, EvalFixture::kHeight / 2, 1, 2.0f));
   WriteDisparityPng(root + "/zero.png", Image(EvalFixture::kWidth, EvalFixture::kHeight, 1, 0.0f));
-  kitti::WriteFileBytes(f.disparity_npy(), "npy",
+  WriteFileBytes(f.disparity_npy(), "npy",
                         EditNpyHeader(kitti::NpyFloatStackBytes(kitti::StackImages({FixtureMap(wall_disparity)})),
                                       "(1, 24, 64)", "(24, 64)"));
 
@@ -237,8 +237,8 @@ inline EvalFixture WriteEvalFixture(const std::string& root) {
   with_nan[2].at(0, 20, 40) = std::numeric_limits<float>::quiet_NaN();
   kitti::WriteNpyFloatStack(f.predictions_nan(), kitti::StackImages(with_nan));
   const std::string one = kitti::NpyFloatStackBytes(kitti::StackImages({predictions[0]}));
-  kitti::WriteFileBytes(f.predictions_rank2(), "npy", EditNpyHeader(one, "(1, 24, 64)", "(24, 64)"));
-  kitti::WriteFileBytes(f.predictions_f8(), "npy", EditNpyHeader(kitti::NpyFloatStackBytes(kitti::StackImages(predictions)), "<f4", "<f8"));
+  WriteFileBytes(f.predictions_rank2(), "npy", EditNpyHeader(one, "(1, 24, 64)", "(24, 64)"));
+  WriteFileBytes(f.predictions_f8(), "npy", EditNpyHeader(kitti::NpyFloatStackBytes(kitti::StackImages(predictions)), "<f4", "<f8"));
   return f;
 }
 

@@ -5,7 +5,7 @@
 #include <utility>
 
 #include "src/io/stereo_pair.h"
-#include "src/kitti/file_bytes.h"
+#include "src/io/file_bytes.h"
 #include "src/kitti/little_endian.h"
 
 namespace zdepth {
@@ -24,7 +24,7 @@ bool NextToken(const std::string& bytes, std::size_t* pos, std::string* token) {
 }  // namespace
 
 Image ReadPfm(const std::string& path) {
-  const std::string bytes = kitti::ReadFileBytes(path, "PFM");
+  const std::string bytes = ReadFileBytes(path, "PFM");
   const auto fail = [&](const std::string& why) { return InputError("PFM '" + path + "': " + why); };
   std::size_t pos = 0;
   std::string magic, w_text, h_text, scale_text;
@@ -73,7 +73,7 @@ void WritePfm(const std::string& path, const Image& map) {
   std::string bytes = "Pf\n" + std::to_string(map.width) + " " + std::to_string(map.height) + "\n-1\n";
   for (int y = map.height - 1; y >= 0; --y)
     for (int x = 0; x < map.width; ++x) kitti::AppendLeFloat(map.at(0, y, x), &bytes);
-  kitti::WriteFileBytes(path, "PFM", bytes);
+  WriteFileBytes(path, "PFM", bytes);
 }
 
 }  // namespace zdepth
