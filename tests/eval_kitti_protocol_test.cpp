@@ -17,6 +17,7 @@
 #include "src/eval/kitti_report.h"
 #include "src/eval/kitti_test_set.h"
 #include "src/image/bilinear_resize.h"
+#include "src/io/file_bytes.h"
 #include "src/io/stereo_pair.h"
 #include "tests/eval_kitti_fixture.h"
 
@@ -130,6 +131,24 @@ TEST(EvalKittiProtocol, PerImageFiguresByHandOnEverySplit) {
       EXPECT_NEAR(s.d1_all, 50.0 / 3, 1e-9);
     }
   }
+}
+
+TEST(EvalKittiProtocol, KittiSplitFromMonodepthsStereoList) {
+  // kitti_stereo_2015_test_files.txt lines name training/image_2/<id>_10.<ext>; the GT of
+  // each is training/disp_noc_0/<id>_10.png, in list order.
+  TestSetOptions o = Options(EvalSplit::kKitti);
+  o.filenames_file = World().root + "/kitti_list.txt";
+  WriteFileBytes(o.filenames_file, "list",
+                 "training/image_2/000002_10.jpg training/image_3/000002_10.jpg\n"
+                 "training/image_2/000000_10.jpg training/image_3/000000_10.jpg\n");
+  const std::vector<TestFrame> frames = ListTestFrames(o);
+  ASSERT_EQ(frames.size(), 2u);
+  EXPECT_EQ(frames[0].name, "000002_10.png");
+  EXPECT_EQ(frames[1].gt_file, World().kitti_root() + "/training/disp_noc_0/000000_10.png");
+  WriteFileBytes(o.filenames_file, "list", "training/image_2/000002_11.jpg training/image_3/000002_11.jpg\n");
+  EXPECT_NE(Message([&] { ListTestFrames(o); }).find("kitti_list.txt' line 1"), std::string::npos);
+  // Without a list: every <6 digits>_10.png of disp_noc_0, in name order.
+  EXPECT_EQ(ListTestFrames(Options(EvalSplit::kKitti)).size(), 3u);
 }
 
 TEST(EvalKittiProtocol, CropsApplyToEigenAndDenseButNotToKitti) {

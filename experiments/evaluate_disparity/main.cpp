@@ -67,8 +67,8 @@ int Run() {
   if (FLAGS_pred_unit == "width")
     for (float& v : pred.data) v *= static_cast<float>(pred.width);
   const DisparityEvaluation e = EvaluateAgainstGt(pred, gt);
-  std::printf("%8s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "pixels", "bad0.5", "bad1", "bad2", "bad4", "avgerr", "rms",
-              "A90", "density", "count");
+  std::printf("%8s %8s %8s %8s %8s %8s %8s %8s %8s %8s\n", "set", "bad0.5", "bad1", "bad2", "bad4", "avgerr", "rms",
+              "A90", "density", "pixels");
   PrintRow("all", e.all);
   if (e.nonocc.evaluated > 0) PrintRow("nonocc", e.nonocc);
   if (!FLAGS_out.empty()) {

@@ -36,11 +36,11 @@ std::string CsvField(const std::string& s) {
   return out + "\"";
 }
 
-std::string Header(const std::vector<std::string>& names) {
+std::string Header(const std::vector<std::string>& names, int width = 10) {
   std::string line;
   for (std::size_t i = 0; i < names.size(); ++i) {
     char buf[64];
-    std::snprintf(buf, sizeof buf, "%10s", names[i].c_str());
+    std::snprintf(buf, sizeof buf, "%*s", width, names[i].c_str());
     line += (i ? ", " : "") + std::string(buf);
   }
   return line + "\n";
@@ -66,14 +66,14 @@ std::string FormatConfidenceTable(const EvaluationSummary& s) {
     names.push_back(name + "_ause");
     names.push_back(name + "_aurg");
     const MetricSparsification& r = s.sparsification.metric[m];
-    row += (m ? ", " : "") + Printf("%10.4f", r.ause) + ", " + Printf("%10.4f", r.aurg);
+    row += (m ? ", " : "") + Printf("%12.4f", r.ause) + ", " + Printf("%12.4f", r.aurg);
   }
   if (s.has_d1) {
     names.push_back("d1_auc");
     names.push_back("d1_opt_auc");
-    row += ", " + Printf("%10.4f", s.d1_auc) + ", " + Printf("%10.4f", s.d1_optimal_auc);
+    row += ", " + Printf("%12.4f", s.d1_auc) + ", " + Printf("%12.4f", s.d1_optimal_auc);
   }
-  return Header(names) + row + "\n";
+  return Header(names, 12) + row + "\n";
 }
 
 std::string MetricsJson(const EvaluationRun& run, const EvaluationSummary& s) {

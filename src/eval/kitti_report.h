@@ -7,7 +7,8 @@
 //    means with abs_rel and sq_rel as %10.4f and the other six as %10.3f
 //    (d1_all is "nan" where the split has none: the script prints 0.000 there because it
 //    never computes it);
-//  - the confidence table (AUSE / AURG per metric, D1 AUC and its optimum), same style;
+//  - the confidence table (AUSE / AURG per metric, D1 AUC and its optimum), the same style
+//    in 12 characters (the names are longer), %12.4f;
 //  - metrics.json: every figure under the keys abs_rel, sq_rel, rms, log_rms, a1, a2, a3,
 //    d1_all (null where none), and with a confidence
 //    confidence.{abs_rel,rmse,a1}.{ause,aurg,aurg_sampled} and confidence.d1.{auc,optimal_auc};

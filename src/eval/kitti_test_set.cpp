@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <regex>
 #include <stdexcept>
 
 #include <opencv2/imgcodecs.hpp>
@@ -36,6 +35,14 @@ double KittiFocalBaseline(const TestSetOptions& o, int width, const std::string&
   } catch (const std::invalid_argument& e) {
     throw InputError("ground truth '" + gt_file + "': " + e.what() + "; give --kitti_focal for other widths");
   }
+}
+
+// "<6 digits>_10": the stem of a KITTI 2015 reference frame.
+bool IsKittiFrameStem(const std::string& stem) {
+  if (stem.size() != 9 || stem.compare(6, 3, "_10") != 0) return false;
+  for (int i = 0; i < 6; ++i)
+    if (stem[i] < '0' || stem[i] > '9') return false;
+  return true;
 }
 
 // Depth <-> disparity where known (> 0): z = f B / d.
@@ -76,14 +83,14 @@ std::vector<TestFrame> ListKittiFrames(const TestSetOptions& o) {
   const fs::path folder = fs::path(o.gt_path) / kKittiGtFolder;
   if (!o.filenames_file.empty()) {
     // monodepth's kitti_stereo_2015_test_files.txt: training/image_2/<id>_10.<ext> ...
-    static const std::regex left_form(R"((.*/)?image_2/([0-9]{6}_10)\.[A-Za-z]+)");
     for (const kitti::StereoListEntry& e : kitti::ReadStereoList(o.filenames_file)) {
-      std::smatch m;
-      if (!std::regex_match(e.left, m, left_form)) {
+      const fs::path left(e.left);
+      const std::string stem = left.stem().string();
+      if (left.parent_path().filename() != "image_2" || !IsKittiFrameStem(stem)) {
         throw InputError("file list '" + o.filenames_file + "' line " + std::to_string(e.line) + ": '" + e.left +
                          "' is not of the form training/image_2/<6 digits>_10.<ext>");
       }
-      frames.push_back({m[2].str() + ".png", "", (folder / (m[2].str() + ".png")).string(), ""});
+      frames.push_back({stem + ".png", "", (folder / (stem + ".png")).string(), ""});
     }
     return frames;
   }
@@ -91,11 +98,10 @@ std::vector<TestFrame> ListKittiFrames(const TestSetOptions& o) {
   if (!fs::is_directory(folder, ec)) {
     throw InputError("ground truth folder '" + folder.string() + "': no such directory");
   }
-  static const std::regex gt_name(R"([0-9]{6}_10\.png)");
   std::vector<std::string> names;
   for (const fs::directory_entry& entry : fs::directory_iterator(folder)) {
-    const std::string name = entry.path().filename().string();
-    if (std::regex_match(name, gt_name)) names.push_back(name);
+    const fs::path& p = entry.path();
+    if (p.extension() == ".png" && IsKittiFrameStem(p.stem().string())) names.push_back(p.filename().string());
   }
   std::sort(names.begin(), names.end());
   if (names.empty()) throw InputError("ground truth folder '" + folder.string() + "': no <6 digits>_10.png file");
