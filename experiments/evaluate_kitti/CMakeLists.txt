@@ -2,6 +2,8 @@
 # (zdepth_core) so the tests link it.
 zdepth_add_experiment(evaluate_kitti main.cpp sparsification_plot.cpp)
 target_include_directories(evaluate_kitti PRIVATE ${PROJECT_SOURCE_DIR})
+# GT-derived stand-in predictions (not a network's) for exercising the evaluation.
+zdepth_add_experiment(evaluate_kitti_gt_predictions gt_predictions.cpp)
 
 # Command-line tests on the tiny KITTI-layout world of tests/eval_kitti_fixture.h, which
 # make_fixture writes first (a CTest fixture). They write only below this build folder.
