@@ -63,4 +63,11 @@ if(ZDEPTH_BUILD_TESTS)
   evaluate_kitti_cli_writes(KittiSplit metrics.json ${kitti} --predicted_disp_path ${world}/disparities.npy)
   evaluate_kitti_cli_writes(DenseSplit per_image.csv --split dense --gt_path ${world}
                             --predicted_disp_path ${world}/disparities.npy --predicted_conf_path ${world}/confidence.npy)
+  # The three splits on a tiny world of the synthetic-world generator (issue 10).
+  if(EXISTS ${PROJECT_SOURCE_DIR}/experiments/synthesize_kitti/CMakeLists.txt)
+    add_test(NAME EvaluateKittiCli.ThreeSplitsOnASyntheticWorld
+             COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/synthetic_world_test.sh $<TARGET_FILE:synthesize_kitti>
+                     $<TARGET_FILE:evaluate_kitti_gt_predictions> $<TARGET_FILE:evaluate_kitti>
+                     ${CMAKE_CURRENT_BINARY_DIR}/synthetic)
+  endif()
 endif()
