@@ -3,14 +3,15 @@
 # synthetic world (issue 10's generator: 3 drives x 8 frames, the last drive's 8 frames for
 # testing) with predictions MADE FROM THE GT WITH NOISE (evaluate_kitti_gt_predictions), not
 # by a network, plus a constant prediction; the README's worked example 2. The world lives in
-# a temporary folder and is deleted afterwards. Run from the repository root after the
+# /tmp/evaluate_kitti_world and is deleted afterwards. Run from the repository root after the
 # Release build.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
 bin=build/experiments
 out=results/evaluate_kitti
-world=$(mktemp -d /tmp/evaluate_kitti_world.XXXXXX)
+world=/tmp/evaluate_kitti_world  # a fixed path, so that the files in results/ do not change between runs
+rm -rf "$world"
 trap 'rm -rf "$world"' EXIT
 "$bin/synthesize_kitti" --out "$world" --drives 3 --frames 8 --test_drives 1 --stereo_frames 8 | tail -1
 "$bin/evaluate_kitti_gt_predictions" --split dense --gt_path "$world" \
