@@ -6,7 +6,7 @@
 //                and the confidence loss; right: L_total of Eq. 2, with the validation
 //                total of val.csv when there is one);
 //   samples.png  one row per fixed image, as the paper's confidence figure: the input, the
-//                left disparity (turbo, 0 .. 0.3 of the width, DepthNet's range), the L_PM map
+//                left disparity (turbo, 0 .. the image's largest value), the L_PM map
 //                (grey, 0 black .. 1 white) and the confidence map (grey, 0 .. 1).
 
 #include <string>

@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <filesystem>
@@ -142,7 +143,8 @@ void Run::WritePictures() {
     const float* disparity = trainer_->depth_net().disparity(0).data() + b * 2 * plane;  // channel 0: left view
     const float* lpm = trainer_->lpm_left().data() + b * plane;
     const float* conf = o_.train_confidence ? trainer_->confidence_net().confidence().data() + b * plane : nullptr;
-    rows.push_back(SampleRow(*lefts[b], disparity, lpm, conf, DepthConfigFor(o_.net).disparity_scale));
+    const double max_fraction = *std::max_element(disparity, disparity + plane);
+    rows.push_back(SampleRow(*lefts[b], disparity, lpm, conf, max_fraction > 0.0 ? max_fraction : 1.0));
   }
   cv::Mat picture;
   cv::vconcat(rows, picture);
