@@ -6,6 +6,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "src/eval/d1_error.h"
+#include "src/eval/depth_metrics.h"
 #include "src/image/cv_convert.h"
 #include "src/kitti/calibration.h"
 #include "src/kitti/file_list.h"
@@ -43,22 +45,20 @@ bool DepthFigures(const Image& disparity_fraction, const Image& depth_gt, double
   cv::Mat resized;
   cv::resize(ChannelToMat(disparity_fraction, 0), resized, cv::Size(depth_gt.width, depth_gt.height), 0, 0,
              cv::INTER_LINEAR);
-  double rel = 0.0;
-  std::size_t bad = 0, count = 0;
+  std::vector<double> z_gt, z, d_gt, d;
   for (int y = 0; y < depth_gt.height; ++y)
     for (int x = 0; x < depth_gt.width; ++x) {
-      const double z_gt = depth_gt.at(0, y, x);
-      if (!(z_gt > kMinDepth && z_gt < kMaxDepth)) continue;
-      const double d = resized.at<float>(y, x) * depth_gt.width;
-      const double z = std::clamp(d > 0.0 ? focal_baseline / d : kMaxDepth, kMinDepth, kMaxDepth);
-      rel += std::abs(z - z_gt) / z_gt;
-      const double d_gt = focal_baseline / z_gt, e = std::abs(d - d_gt);
-      bad += e >= 3.0 && e >= 0.05 * d_gt;
-      ++count;
+      const double g = depth_gt.at(0, y, x);
+      if (!(g > kMinDepth && g < kMaxDepth)) continue;
+      const double p = resized.at<float>(y, x) * depth_gt.width;
+      z_gt.push_back(g);
+      z.push_back(ClipDepth(p > 0.0 ? focal_baseline / p : INFINITY, kMinDepth, kMaxDepth));
+      d_gt.push_back(focal_baseline / g);
+      d.push_back(p);
     }
-  if (count == 0) return false;
-  *abs_rel = rel / count;
-  *d1_all = 100.0 * bad / count;
+  if (z_gt.empty()) return false;
+  *abs_rel = ComputeDepthErrors(z_gt, z).abs_rel;
+  *d1_all = D1All(d, d_gt, D1Rule::kMonodepth);
   return true;
 }
 

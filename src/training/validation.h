@@ -13,7 +13,8 @@
 //   abs_rel = mean |z - z*| / z*;
 //   d1_all  = 100 * fraction with |d - d*| >= 3 px and |d - d*| >= 0.05 d*, d* = f B / z*
 //             (monodepth's rule for KITTI's D1-all).
-// f and B are the focal length and baseline of the colour pair (src/kitti/focal_baseline.h).
+// f and B are the focal length and baseline of the colour pair (src/kitti/focal_baseline.h);
+// the measures are those of src/eval/ (depth_metrics.h, d1_error.h, D1Rule::kMonodepth).
 
 #include <cmath>
 #include <optional>
