@@ -2,8 +2,9 @@
 //
 // Loss terms: the trainer's hand-written backward passes (src/losses/) against the sum of
 // the Ceres autodiff functors of cost_functions/ over every pixel, in double precision on
-// random data (src/gradcheck/loss_gradient_checks.h). A negative control runs the total
-// with one term's backward sign flipped, and must be reported as failing.
+// random data (src/gradcheck/loss_gradient_checks.h), the total under both appearance
+// losses (the paper's and ssim_l1). A negative control runs the total with one term's
+// backward sign flipped, and must be reported as failing.
 //
 // Layers: every layer's dInput, dWeight and dBias (conv stride 1 and 2 with border padding,
 // upsample, concat, ELU, sigmoid, scale) and DepthNet end to end (tiny channels, a random
@@ -35,7 +36,8 @@ DEFINE_uint32(seed, 5, "seed of the random images, disparities and confidence ma
 DEFINE_double(tolerance, 1e-8, "maximum relative error of the loss-term checks");
 DEFINE_double(floor, 1e-13, "absolute floor of the relative error's denominator (loss terms)");
 DEFINE_string(negative_control, "dc",
-              "term whose backward sign is flipped in the negative control: pm, vr, ds or dc");
+              "term whose backward sign is flipped in the negative control: pm, vr, ds, dc or ssim "
+              "(ssim: under the ssim_l1 appearance loss)");
 DEFINE_uint64(layer_seed, 7, "seed of the layer and DepthNet finite-difference checks");
 DEFINE_int32(depthnet_seeds, 3, "independent DepthNet nets checked (seeds layer_seed + 100 k)");
 DEFINE_double(depthnet_step, 1e-5, "step h of DepthNet's four-point finite differences");
@@ -57,8 +59,11 @@ std::vector<Check> RegisteredChecks(const LossCheckConfig& config, const nn::Lay
       {"terms", "vr", [=] { return CheckViewReconstructionGradient(config); }},
       {"terms", "ds", [=] { return CheckSmoothnessGradient(config); }},
       {"terms", "dc", [=] { return CheckConsistencyGradient(config); }},
+      {"terms", "ssim", [=] { return CheckSsimGradient(config); }},
       {"terms", "conf", [=] { return CheckConfidenceGradient(config); }},
       {"terms", "total", [=] { return CheckTotalGradient(config); }},
+      {"terms", "total_ssim_l1",
+       [=] { return CheckTotalGradient(config, LossTerm::kNone, AppearanceLoss::kSsimL1); }},
       {"layers", "conv_s1", [=] { return nn::CheckConvStride1(layers); }},
       {"layers", "conv_s2", [=] { return nn::CheckConvStride2(layers); }},
       {"layers", "upsample", [=] { return nn::CheckUpsample(layers); }},
@@ -141,7 +146,7 @@ bool WriteSummary(const std::string& path, const std::vector<Result>& results,
 int Run() {
   LossTerm flipped;
   if (!ParseLossTerm(FLAGS_negative_control, &flipped) || flipped == LossTerm::kNone) {
-    std::cerr << "gradcheck: --negative_control must be pm, vr, ds or dc, got '"
+    std::cerr << "gradcheck: --negative_control must be pm, vr, ds, dc or ssim, got '"
               << FLAGS_negative_control << "'\n";
     return 2;
   }
@@ -168,7 +173,10 @@ int Run() {
     all_passed &= row.passed();
     results.push_back({check, row});
   }
-  const GradientCheckRow control = CheckTotalGradient(config, flipped);
+  // L_SSIM has a weight only under ssim_l1, L_PM only under the paper's appearance loss.
+  const AppearanceLoss control_appearance =
+      flipped == LossTerm::kSsim ? AppearanceLoss::kSsimL1 : AppearanceLoss::kZnccL1;
+  const GradientCheckRow control = CheckTotalGradient(config, flipped, control_appearance);
   PrintRow(control, control.passed() ? "NOT CAUGHT" : "caught (expected to fail)");
   bool caught = !control.passed();
   const std::vector<GradientCheckRow> layer_controls = nn::RunLayerNegativeControls(layers);

@@ -9,6 +9,7 @@
 #include "cost_functions/confidence_cost.h"
 #include "cost_functions/edge_aware_smoothness_cost.h"
 #include "cost_functions/lr_consistency_cost.h"
+#include "cost_functions/ssim_cost.h"
 #include "cost_functions/view_reconstruction_cost.h"
 #include "cost_functions/zncc_patch_cost.h"
 
@@ -103,11 +104,30 @@ void AddConsistencyReference(View view, int width, int height, const double* dis
   });
 }
 
+void AddSsimReference(const Image& target, const Image& source_image, View view, const double* disparity,
+                      double weight, double* value, double* grad) {
+  const auto source = std::make_shared<const Image>(source_image);
+  const int w = target.width, h = target.height;
+  const double per_pixel = weight / TermPixelCount(LossTerm::kSsim, w, h);
+  ForEachPixel(w, h, [&](int x, int y, int) {
+    if (x < 1 || x > w - 2 || y < 1 || y > h - 2) return;
+    std::vector<double> window;
+    std::vector<double*> window_grads;
+    for (int j = -1; j <= 1; ++j)
+      for (int i = -1; i <= 1; ++i) {
+        const int k = (y + j) * w + (x + i);
+        window.push_back(disparity[k]);
+        window_grads.push_back(grad + k);
+      }
+    *value += EvaluateAndScatter(SsimCost::Create(view, target, source, x, y), window, per_pixel, window_grads);
+  });
+}
+
 LossTerms StereoLossReference(const StereoPyramid& pyramid,
                               const std::array<const double*, kPyramidLevels>& disparity,
                               const StereoLossOptions& options,
                               const std::array<double*, kPyramidLevels>& grad) {
-  std::array<std::array<std::array<double, kLossViews>, 4>, kLossScales> means{};
+  ScaleViewMeans means{};
   for (int s = 0; s < kPyramidLevels; ++s) {
     const int w = pyramid.width(s), h = pyramid.height(s);
     const std::size_t plane = static_cast<std::size_t>(w) * h;
@@ -115,9 +135,9 @@ LossTerms StereoLossReference(const StereoPyramid& pyramid,
     std::vector<double> pixels(2 * plane), grad_pixels(2 * plane, 0.0);
     for (std::size_t k = 0; k < 2 * plane; ++k) pixels[k] = disparity[s][k] * static_cast<double>(w);
     // d L_total / d L_X^{s,v} of each term, L_X^{s,v} in the definition's unit.
-    std::array<double, 4> weight{};
-    for (int t = 0; t < 4; ++t) {
-      weight[t] = kScaleViewMean * options.weights.of(kPaperTerms[t]) * TermUnitFactor(kPaperTerms[t], w);
+    std::array<double, kLossTermCount> weight{};
+    for (int t = 0; t < kLossTermCount; ++t) {
+      weight[t] = kScaleViewMean * TotalWeight(options, kLossTerms[t]) * TermUnitFactor(kLossTerms[t], w);
     }
     for (int v = 0; v < 2; ++v) {
       const View view = v == 0 ? View::kLeft : View::kRight;
@@ -127,8 +147,8 @@ LossTerms StereoLossReference(const StereoPyramid& pyramid,
       double* g = grad_pixels.data() + v * plane;
       double* g_other = grad_pixels.data() + (1 - v) * plane;
       // Per term: the pixel-unit mean of the functors and its gradient (weight 1).
-      std::array<double, 4> pixel_mean{};
-      std::array<std::vector<double>, 4> g_term;
+      std::array<double, kLossTermCount> pixel_mean{};
+      std::array<std::vector<double>, kLossTermCount> g_term;
       for (auto& gt : g_term) gt.assign(plane, 0.0);
       std::vector<double> g_dc_other(plane, 0.0);
       AddPatchMatchingReference(pyramid.grey(view, s), pyramid.grey(other, s), view, options.patch_sizes[s],
@@ -137,15 +157,19 @@ LossTerms StereoLossReference(const StereoPyramid& pyramid,
                                      &pixel_mean[1], g_term[1].data());
       AddSmoothnessReference(pyramid.colour(view, s), d, 1.0, &pixel_mean[2], g_term[2].data());
       AddConsistencyReference(view, w, h, d, d_other, 1.0, &pixel_mean[3], g_term[3].data(), g_dc_other.data());
+      if (TermComputed(options, LossTerm::kSsim)) {
+        AddSsimReference(pyramid.colour(view, s), pyramid.colour(other, s), view, d, 1.0, &pixel_mean[4],
+                         g_term[4].data());
+      }
       for (std::size_t k = 0; k < plane; ++k) {
-        for (int t = 0; t < 4; ++t) g[k] += weight[t] * g_term[t][k];
+        for (int t = 0; t < kLossTermCount; ++t) g[k] += weight[t] * g_term[t][k];
         g_other[k] += weight[3] * g_dc_other[k];
       }
-      for (int t = 0; t < 4; ++t) means[s][t][v] = pixel_mean[t] * TermUnitFactor(kPaperTerms[t], w);
+      for (int t = 0; t < kLossTermCount; ++t) means[s][t][v] = pixel_mean[t] * TermUnitFactor(kLossTerms[t], w);
     }
     for (std::size_t k = 0; k < 2 * plane; ++k) grad[s][k] += static_cast<double>(w) * grad_pixels[k];
   }
-  return CombineScaleViewMeans(means, options.weights);
+  return CombineScaleViewMeans(means, options);
 }
 
 double ConfidenceReference(const double* target_lpm, const double* confidence, std::size_t count,

@@ -43,9 +43,15 @@ void AddConsistencyReference(View view, int width, int height, const double* dis
                              const double* other, double weight, double* value, double* grad,
                              double* grad_other);
 
-// The one definition of src/losses/paper_loss.h summed from the functors: disparity[s]
+// SsimCost(view) at every interior pixel (its 9 window disparities), the mean over the
+// (H - 2)(W - 2) interior pixels instead of H W.
+void AddSsimReference(const Image& target, const Image& source, View view, const double* disparity,
+                      double weight, double* value, double* grad);
+
+// The one definition of src/losses/paper_loss.h summed from the functors (either
+// appearance loss): disparity[s]
 // (2, H_s, W_s) width fractions; grad[s] (2, H_s, W_s) += d L_total / d disparity[s].
-// Returns the terms (pm, vr, ds, dc, total) summed the same way.
+// Returns the terms (pm, vr, ds, dc, ssim, total) summed the same way.
 LossTerms StereoLossReference(const StereoPyramid& pyramid,
                               const std::array<const double*, kPyramidLevels>& disparity,
                               const StereoLossOptions& options,

@@ -10,6 +10,7 @@
 #include "src/common/uniform_values.h"
 #include "src/gradcheck/ceres_loss_reference.h"
 #include "src/losses/confidence_loss.h"
+#include "src/losses/ssim_loss.h"
 #include "src/losses/stereo_pyramid.h"
 
 namespace zdepth {
@@ -149,13 +150,34 @@ GradientCheckRow CheckConsistencyGradient(const LossCheckConfig& config) {
   });
 }
 
-GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flipped) {
-  GradientCheckRow row = NewRow(flipped == LossTerm::kNone ? "total" : "total, " + LossTermName(flipped) +
-                                                                           " backward sign flipped",
-                                config);
+GradientCheckRow CheckSsimGradient(const LossCheckConfig& config) {
+  GradientCheckRow row = NewRow("ssim", config);
+  std::mt19937 rng(config.seed + 6);
+  for (const auto& [w, h] : {std::pair{64, 32}, {37, 21}, {5, 3}}) {
+    const PairData p = RandomPair(w, h, &rng);
+    for (View view : {View::kLeft, View::kRight}) {
+      const std::vector<double>& d = p.disparity[Index(view)];
+      Gradients g(d.size());
+      SsimCache cache;
+      const double value = SsimForward(p.colour(view), p.colour(Other(view)), view, d.data(), 1.0,
+                                       static_cast<double*>(nullptr), &cache);
+      SsimBackward(cache, 1.0, g.analytic.data());
+      double ref_value = 0.0;
+      AddSsimReference(p.colour(view), p.colour(Other(view)), view, d.data(), 1.0, &ref_value, g.reference.data());
+      g.FoldInto(value, ref_value, &row);
+    }
+  }
+  return row;
+}
+
+GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flipped, AppearanceLoss appearance) {
+  std::string name = appearance == AppearanceLoss::kSsimL1 ? "total (ssim_l1)" : "total";
+  if (flipped != LossTerm::kNone) name += ", " + LossTermName(flipped) + " backward sign flipped";
+  GradientCheckRow row = NewRow(name, config);
   std::mt19937 rng(config.seed + 4);
   StereoLossOptions options;
   options.flipped_backward = flipped;
+  options.appearance = appearance;
   for (const auto& [w, h] : kTotalSizes) {
     const StereoPyramid pyramid = BuildStereoPyramid(RandomImage(w, h, 3, &rng), RandomImage(w, h, 3, &rng));
     std::array<std::vector<double>, kPyramidLevels> disparity, grad, ref_grad;
@@ -173,7 +195,7 @@ GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flip
     const LossTerms terms = StereoLossForwardBackward<double>(pyramid, disparity_ptr, grad_ptr, 1.0, options);
     const LossTerms ref = StereoLossReference(pyramid, disparity_ptr, options, ref_grad_ptr);
     for (const auto& [a, b] : {std::pair{terms.pm, ref.pm}, {terms.vr, ref.vr}, {terms.ds, ref.ds},
-                               {terms.dc, ref.dc}, {terms.total, ref.total}}) {
+                               {terms.dc, ref.dc}, {terms.ssim, ref.ssim}, {terms.total, ref.total}}) {
       CompareValue(a, b, &row);
     }
     for (int s = 0; s < kPyramidLevels; ++s) CompareGradients(grad[s].data(), ref_grad[s].data(), grad[s].size(), &row);

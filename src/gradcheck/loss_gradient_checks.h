@@ -33,11 +33,16 @@ GradientCheckRow CheckPatchMatchingGradient(const LossCheckConfig& config);  // 
 GradientCheckRow CheckViewReconstructionGradient(const LossCheckConfig& config);  // "vr"
 GradientCheckRow CheckSmoothnessGradient(const LossCheckConfig& config);          // "ds"
 GradientCheckRow CheckConsistencyGradient(const LossCheckConfig& config);         // "dc"
+// "ssim": SsimForward/SsimBackward vs summed SsimCost, both views, on 64x32, 37x21 and
+// 5x3 images (the last: 3 interior windows sharing most of their samples).
+GradientCheckRow CheckSsimGradient(const LossCheckConfig& config);
 
 // StereoLossForwardBackward (4 scales, both views, every term, paper weights) vs
-// StereoLossReference on 64x32 and 72x40 pairs. flipped: the negative control (a term
-// whose backward sign is flipped; the row must then fail).
-GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flipped = LossTerm::kNone);
+// StereoLossReference on 64x32 and 72x40 pairs, with either appearance loss ("total",
+// "total (ssim_l1)"). flipped: the negative control (a term whose backward sign is
+// flipped; the row must then fail; kSsim needs kSsimL1, kPatchMatching kZnccL1).
+GradientCheckRow CheckTotalGradient(const LossCheckConfig& config, LossTerm flipped = LossTerm::kNone,
+                                    AppearanceLoss appearance = AppearanceLoss::kZnccL1);
 
 // ConfidenceLoss vs ConfidenceReference on a random 64x32 target and confidence map.
 GradientCheckRow CheckConfidenceGradient(const LossCheckConfig& config);

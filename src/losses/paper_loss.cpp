@@ -12,6 +12,7 @@ std::string LossTermName(LossTerm term) {
     case LossTerm::kViewReconstruction: return "vr";
     case LossTerm::kSmoothness: return "ds";
     case LossTerm::kConsistency: return "dc";
+    case LossTerm::kSsim: return "ssim";
     case LossTerm::kNone: break;
   }
   return "none";
@@ -19,7 +20,7 @@ std::string LossTermName(LossTerm term) {
 
 bool ParseLossTerm(const std::string& name, LossTerm* term) {
   for (LossTerm t : {LossTerm::kNone, LossTerm::kPatchMatching, LossTerm::kViewReconstruction,
-                     LossTerm::kSmoothness, LossTerm::kConsistency}) {
+                     LossTerm::kSmoothness, LossTerm::kConsistency, LossTerm::kSsim}) {
     if (LossTermName(t) == name) {
       *term = t;
       return true;
@@ -34,6 +35,7 @@ double LossWeights::of(LossTerm term) const {
     case LossTerm::kViewReconstruction: return vr;
     case LossTerm::kSmoothness: return ds;
     case LossTerm::kConsistency: return dc;
+    case LossTerm::kSsim:  // not a term of Eq. 2
     case LossTerm::kNone: break;
   }
   return 0.0;
@@ -42,6 +44,25 @@ double LossWeights::of(LossTerm term) const {
 double TermUnitFactor(LossTerm term, int width) {
   const bool disparity_valued = term == LossTerm::kSmoothness || term == LossTerm::kConsistency;
   return disparity_valued ? 1.0 / static_cast<double>(width) : 1.0;
+}
+
+double TermPixelCount(LossTerm term, int width, int height) {
+  if (term == LossTerm::kSsim) return static_cast<double>(width - 2) * (height - 2);
+  return static_cast<double>(width) * height;
+}
+
+double TotalWeight(const StereoLossOptions& options, LossTerm term) {
+  if (options.appearance == AppearanceLoss::kZnccL1) return options.weights.of(term);
+  switch (term) {
+    case LossTerm::kSsim: return options.ssim_alpha;
+    case LossTerm::kViewReconstruction: return 1.0 - options.ssim_alpha;
+    case LossTerm::kPatchMatching: return 0.0;
+    default: return options.weights.of(term);
+  }
+}
+
+bool TermComputed(const StereoLossOptions& options, LossTerm term) {
+  return term != LossTerm::kSsim || options.appearance == AppearanceLoss::kSsimL1;
 }
 
 std::string ValidateStereoLossOptions(const StereoLossOptions& options) {
@@ -67,6 +88,13 @@ std::string ValidateStereoLossOptions(const StereoLossOptions& options) {
     message << "ZNCC epsilon must be finite and > 0, got " << options.zncc_epsilon;
     return message.str();
   }
+  if (!std::isfinite(options.ssim_alpha) || options.ssim_alpha < 0.0 || options.ssim_alpha > 1.0) {
+    message << "SSIM alpha must be in [0, 1], got " << options.ssim_alpha;
+    return message.str();
+  }
+  if (options.appearance != AppearanceLoss::kZnccL1 && options.appearance != AppearanceLoss::kSsimL1) {
+    return "unknown appearance loss";
+  }
   return "";
 }
 
@@ -74,20 +102,25 @@ double WeightedTotal(const LossWeights& w, double pm, double vr, double ds, doub
   return w.pm * pm + w.vr * vr + w.ds * ds + w.dc * dc;
 }
 
-LossTerms CombineScaleViewMeans(const std::array<std::array<std::array<double, kLossViews>, 4>, kLossScales>& means,
-                                const LossWeights& weights) {
+LossTerms CombineScaleViewMeans(const ScaleViewMeans& means, const StereoLossOptions& options) {
   LossTerms terms;
   for (int s = 0; s < kLossScales; ++s) {
     ScaleLossTerms& out = terms.per_scale[s];
-    double* scale_terms[4] = {&out.pm, &out.vr, &out.ds, &out.dc};
-    double* mean_terms[4] = {&terms.pm, &terms.vr, &terms.ds, &terms.dc};
-    for (int t = 0; t < 4; ++t) {
+    double* scale_terms[kLossTermCount] = {&out.pm, &out.vr, &out.ds, &out.dc, &out.ssim};
+    double* mean_terms[kLossTermCount] = {&terms.pm, &terms.vr, &terms.ds, &terms.dc, &terms.ssim};
+    for (int t = 0; t < kLossTermCount; ++t) {
       const double sum_views = means[s][t][0] + means[s][t][1];
       *scale_terms[t] = sum_views / kLossViews;
       *mean_terms[t] += kScaleViewMean * sum_views;
     }
   }
-  terms.total = WeightedTotal(weights, terms.pm, terms.vr, terms.ds, terms.dc);
+  if (options.appearance == AppearanceLoss::kZnccL1) {
+    terms.total = WeightedTotal(options.weights, terms.pm, terms.vr, terms.ds, terms.dc);
+  } else {
+    terms.total = TotalWeight(options, LossTerm::kSsim) * terms.ssim +
+                  TotalWeight(options, LossTerm::kViewReconstruction) * terms.vr +
+                  options.weights.ds * terms.ds + options.weights.dc * terms.dc;
+  }
   return terms;
 }
 

@@ -32,6 +32,20 @@
 // (Implementation Details; "Multi-scale Implementation": "all of our loss functions are
 // computed for each of these 4 scales, and for each of left and right images/disparities.
 // We take the means of these loss functions as the final loss").
+//
+// Appearance variant (issue 11, --loss ssim_l1): Godard et al.'s (monodepth, CVPR 2017)
+// appearance term in place of w_p L_PM + w_v L_VR:
+//
+//   L_SSIM^{s,v} = 1 / ((H_s - 2)(W_s - 2)) * sum_{interior x,y} l_SSIM(x, y)   (SsimCost)
+//   L_total      = alpha L_SSIM + (1 - alpha) L_VR + w_d L_DS + w_c L_DC,  alpha = 0.85
+//
+// l_SSIM(x, y) = (1/C) sum_c clip((1 - SSIM_c(x, y)) / 2, 0, 1) of the 3x3 window centred
+// at (x, y) of the target view against the same window of the other view warped at each
+// sample's own disparity (src/losses/ssim_loss.h). monodepth pools with VALID padding, so
+// SSIM exists on the (H_s - 2) x (W_s - 2) interior only and its mean is over those
+// pixels and the channels (tf.reduce_mean of the (N, H-2, W-2, 3) map); its L1 term,
+// mean |I - I_warped| over all pixels and channels, is L_VR exactly. L_PM is still
+// computed (the ConfidenceNet target) and reported, with weight 0.
 
 #include <array>
 #include <string>
@@ -41,13 +55,18 @@
 
 namespace zdepth {
 
-enum class LossTerm { kNone, kPatchMatching, kViewReconstruction, kSmoothness, kConsistency };
+enum class LossTerm { kNone, kPatchMatching, kViewReconstruction, kSmoothness, kConsistency, kSsim };
 
 // The four terms of Eq. 2 in the order every array of per-term values uses.
 constexpr LossTerm kPaperTerms[4] = {LossTerm::kPatchMatching, LossTerm::kViewReconstruction,
                                      LossTerm::kSmoothness, LossTerm::kConsistency};
+// Every term the loss computes: Eq. 2's four, then the SSIM appearance term.
+constexpr int kLossTermCount = 5;
+constexpr LossTerm kLossTerms[kLossTermCount] = {LossTerm::kPatchMatching, LossTerm::kViewReconstruction,
+                                                 LossTerm::kSmoothness, LossTerm::kConsistency,
+                                                 LossTerm::kSsim};
 
-// "pm", "vr", "ds", "dc" ("none" for kNone); ParseLossTerm returns false on other names.
+// "pm", "vr", "ds", "dc", "ssim" ("none" for kNone); ParseLossTerm returns false on other names.
 std::string LossTermName(LossTerm term);
 bool ParseLossTerm(const std::string& name, LossTerm* term);
 
@@ -68,8 +87,17 @@ struct LossWeights {  // Eq. 2
 // width `width`) to the definition's unit.
 double TermUnitFactor(LossTerm term, int width);
 
+// The pixels a term's per-pixel mean runs over: W H, or (W - 2)(H - 2) for L_SSIM.
+double TermPixelCount(LossTerm term, int width, int height);
+
+// The appearance part of the total: the paper's w_p L_PM + w_v L_VR, or Godard et al.'s
+// alpha L_SSIM + (1 - alpha) L_VR (--loss ssim_l1).
+enum class AppearanceLoss { kZnccL1, kSsimL1 };
+
 struct StereoLossOptions {
   LossWeights weights;
+  AppearanceLoss appearance = AppearanceLoss::kZnccL1;
+  double ssim_alpha = 0.85;  // alpha of kSsimL1 (monodepth's alpha_image_loss)
   std::array<int, kLossScales> patch_sizes{{5, 5, 7, 9}};  // full to 1/8, odd, <= 15
   double zncc_epsilon = kZnccEpsilon;
   // Negative control of the gradient checks and the learning test only: the backward of
@@ -81,20 +109,29 @@ struct StereoLossOptions {
 // Empty if the options are usable, else a message naming the bad value.
 std::string ValidateStereoLossOptions(const StereoLossOptions& options);
 
+// d L_total / d L_X: Eq. 2's w_X (0 for L_SSIM) under kZnccL1; alpha, 1 - alpha, w_d,
+// w_c for L_SSIM, L_VR, L_DS, L_DC (0 for L_PM) under kSsimL1.
+double TotalWeight(const StereoLossOptions& options, LossTerm term);
+
+// Whether the loss computes the term at all (L_SSIM only under kSsimL1).
+bool TermComputed(const StereoLossOptions& options, LossTerm term);
+
 struct ScaleLossTerms {  // L_X^{s,left} + L_X^{s,right}, halved: one scale's mean over the views
-  double pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0;
+  double pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0, ssim = 0.0;
 };
 
 struct LossTerms {
   double pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0;  // L_X, averaged over views and scales
-  double total = 0.0;                              // Eq. 2
+  double ssim = 0.0;                               // L_SSIM (0 unless kSsimL1)
+  double total = 0.0;                              // Eq. 2, or its kSsimL1 variant
   std::array<ScaleLossTerms, kLossScales> per_scale;
 };
 
-// The terms from the per-scale, per-view means in the definition's unit (L_X^{s,v}, in
-// the order pm, vr, ds, dc): fills per_scale, the means and the total.
-LossTerms CombineScaleViewMeans(const std::array<std::array<std::array<double, kLossViews>, 4>, kLossScales>& means,
-                                const LossWeights& weights);
+// Per-scale, per-view means L_X^{s,v} in the definition's unit, [s][term of kLossTerms][v].
+using ScaleViewMeans = std::array<std::array<std::array<double, kLossViews>, kLossTermCount>, kLossScales>;
+
+// The terms from the per-scale, per-view means: fills per_scale, the means and the total.
+LossTerms CombineScaleViewMeans(const ScaleViewMeans& means, const StereoLossOptions& options);
 
 double WeightedTotal(const LossWeights& weights, double pm, double vr, double ds, double dc);
 

@@ -32,24 +32,29 @@ double Sign(const StereoLossOptions& options, LossTerm term) {
 // The per-row scratch of one thread: the local derivatives of L_PM and L_VR and the
 // L_DC cache entries of the row being finished (sized to the widest row, reused).
 struct RowScratch {
-  std::vector<double> pm, vr;
+  std::vector<double> pm, vr, ssim;
   std::vector<LrConsistencyCache::Pixel> dc;
   void Reserve(int width) {
     if (static_cast<int>(pm.size()) >= width) return;
     pm.resize(width);
     vr.resize(width);
+    ssim.resize(width);
     dc.resize(width);
   }
 };
 
+constexpr int kSsimTerm = 4;  // index of LossTerm::kSsim in kLossTerms
+
 // Row y of scale s, both views, every term: the row sums into sums[term * 2 + view] and,
-// if grad is non-null, the row's gradient. factor[t]: d L_total / d (the row sum of term
-// t of one view at this scale, in the layer's pixel values) times pixels_per_unit, the
-// chain rule from the layers' pixel derivatives to the fractions.
+// if grad is non-null, the row's gradient (L_SSIM's: its window coefficients into
+// ssim_coefficients[view], gathered by SsimGradientRow). factor[t]: d L_total / d (the
+// row sum of term t of one view at this scale, in the layer's pixel values) times
+// pixels_per_unit, the chain rule from the layers' pixel derivatives to the fractions.
 template <typename T>
 void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T* grad,
-               const StereoLossOptions& options, const std::array<double, 4>& factor,
-               double pixels_per_unit, T* lpm_left_full, RowScratch* scratch, double* sums) {
+               const StereoLossOptions& options, const std::array<double, kLossTermCount>& factor,
+               double pixels_per_unit, T* lpm_left_full, RowScratch* scratch, double* sums,
+               const std::array<double*, kLossViews>& ssim_coefficients) {
   const int width = pyramid.width(s);
   const std::size_t plane = pyramid.left[s].plane_size(), row = static_cast<std::size_t>(y) * width;
   const bool backward = grad != nullptr;
@@ -68,6 +73,13 @@ void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T
     sums[2 * 2 + v] = DisparitySmoothnessRow(pyramid.edges(view, s), d, pixels_per_unit, y, static_cast<T*>(nullptr));
     sums[3 * 2 + v] = LrConsistencyRow(view, width, d, d_other, pixels_per_unit, y, static_cast<T*>(nullptr),
                                        backward ? scratch->dc.data() : nullptr);
+    sums[kSsimTerm * 2 + v] = 0.0;
+    if (TermComputed(options, LossTerm::kSsim)) {
+      const Image& target = pyramid.colour(view, s);
+      sums[kSsimTerm * 2 + v] =
+          SsimRow(target, pyramid.colour(other, s), view, d, pixels_per_unit, y, static_cast<T*>(nullptr),
+                  backward ? ssim_coefficients[v] + y * SsimCoefficientRow(target) : nullptr);
+    }
     if (!backward) continue;
     T* g = grad + v * plane;
     T* g_row = g + row;
@@ -76,6 +88,24 @@ void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T
     }
     DisparitySmoothnessBackwardRow(pyramid.edges(view, s), d, pixels_per_unit, y, factor[2], g);
     LrConsistencyBackwardRow(scratch->dc.data(), width, y, factor[3], g, grad + (1 - v) * plane);
+  }
+}
+
+// L_SSIM's gradient of row y of scale s, both views, from the window coefficients of
+// every row (FinishRow's).
+template <typename T>
+void SsimGradientRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T* grad, double factor,
+                     double pixels_per_unit, const std::array<double*, kLossViews>& ssim_coefficients,
+                     RowScratch* scratch) {
+  const int width = pyramid.width(s);
+  const std::size_t plane = pyramid.left[s].plane_size(), row = static_cast<std::size_t>(y) * width;
+  for (int v = 0; v < 2; ++v) {
+    const View view = v == 0 ? View::kLeft : View::kRight;
+    const View other = v == 0 ? View::kRight : View::kLeft;
+    SsimGatherRow(pyramid.colour(view, s), pyramid.colour(other, s), view, disparity + v * plane,
+                  pixels_per_unit, y, ssim_coefficients[v], scratch->ssim.data());
+    T* g_row = grad + v * plane + row;
+    for (int x = 0; x < width; ++x) g_row[x] += static_cast<T>(factor * scratch->ssim[x]);
   }
 }
 
@@ -94,23 +124,41 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
 
   // Rows of all scales in one index: row_start[s] .. row_start[s + 1].
   std::array<int, kPyramidLevels + 1> row_start{};
-  std::array<std::array<double, 4>, kPyramidLevels> factor{};
+  std::array<std::array<double, kLossTermCount>, kPyramidLevels> factor{};
+  const bool ssim = TermComputed(options, LossTerm::kSsim);
+  const bool backward = grad[0] != nullptr;
   if (pyramid.levels() != kPyramidLevels) throw std::invalid_argument("StereoLoss: the pyramid needs 4 levels");
   for (int s = 0; s < kPyramidLevels; ++s) {
     const int width = pyramid.width(s), height = pyramid.height(s);
     if (width < 2 || pyramid.right[s].width != width || pyramid.right[s].height != height) {
       throw std::invalid_argument("StereoLoss: pyramid scale " + std::to_string(s) + " is malformed");
     }
+    if (ssim && (width < 3 || height < 3)) {
+      throw std::invalid_argument("StereoLoss: pyramid scale " + std::to_string(s) + " is " +
+                                  std::to_string(width) + "x" + std::to_string(height) +
+                                  "; the SSIM appearance loss needs at least 3x3");
+    }
     CheckFinite(disparity[s], s, width, height);
     row_start[s + 1] = row_start[s] + height;
-    const double per_row_sum = scale * kScaleViewMean / (static_cast<double>(width) * height);
-    for (int t = 0; t < 4; ++t) {
-      factor[s][t] = options.weights.of(kPaperTerms[t]) * Sign(options, kPaperTerms[t]) * per_row_sum *
-                     TermUnitFactor(kPaperTerms[t], width) * width;
+    for (int t = 0; t < kLossTermCount; ++t) {
+      const LossTerm term = kLossTerms[t];
+      const double per_row_sum = scale * kScaleViewMean / TermPixelCount(term, width, height);
+      factor[s][t] = TotalWeight(options, term) * Sign(options, term) * per_row_sum *
+                     TermUnitFactor(term, width) * width;
     }
   }
   const int rows = row_start[kPyramidLevels];
   ws.row_sums.resize(rows);
+  std::array<std::array<double*, kLossViews>, kPyramidLevels> ssim_coefficients{};
+  if (ssim && backward) {
+    for (int s = 0; s < kPyramidLevels; ++s) {
+      for (int v = 0; v < kLossViews; ++v) {
+        std::vector<double>& c = ws.ssim_coefficients[s][v];
+        c.resize(SsimCoefficientRow(pyramid.left[s]) * pyramid.height(s));
+        ssim_coefficients[s][v] = c.data();
+      }
+    }
+  }
 
 #pragma omp parallel
   {
@@ -121,21 +169,33 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
       int s = 0;
       while (r >= row_start[s + 1]) ++s;
       FinishRow(pyramid, s, r - row_start[s], disparity[s], grad[s], options, factor[s],
-                static_cast<double>(pyramid.width(s)), lpm_left_full, &scratch, ws.row_sums[r].data());
+                static_cast<double>(pyramid.width(s)), lpm_left_full, &scratch, ws.row_sums[r].data(),
+                ssim_coefficients[s]);
+    }
+    // The implicit barrier above: every row's SSIM window coefficients are stored.
+    if (ssim && backward) {
+#pragma omp for schedule(dynamic, 2)
+      for (int r = 0; r < rows; ++r) {
+        int s = 0;
+        while (r >= row_start[s + 1]) ++s;
+        SsimGradientRow(pyramid, s, r - row_start[s], disparity[s], grad[s], factor[s][kSsimTerm],
+                        static_cast<double>(pyramid.width(s)), ssim_coefficients[s], &scratch);
+      }
     }
   }
 
-  std::array<std::array<std::array<double, kLossViews>, 4>, kLossScales> means{};
+  ScaleViewMeans means{};
   for (int s = 0; s < kPyramidLevels; ++s) {
-    std::array<double, 8> sum{};
+    std::array<double, 2 * kLossTermCount> sum{};
     for (int r = row_start[s]; r < row_start[s + 1]; ++r)
-      for (int i = 0; i < 8; ++i) sum[i] += ws.row_sums[r][i];
-    const double pixels = static_cast<double>(pyramid.left[s].plane_size());
-    for (int t = 0; t < 4; ++t)
+      for (int i = 0; i < 2 * kLossTermCount; ++i) sum[i] += ws.row_sums[r][i];
+    for (int t = 0; t < kLossTermCount; ++t) {
+      const double pixels = TermPixelCount(kLossTerms[t], pyramid.width(s), pyramid.height(s));
       for (int v = 0; v < kLossViews; ++v)
-        means[s][t][v] = sum[t * 2 + v] * TermUnitFactor(kPaperTerms[t], pyramid.width(s)) / pixels;
+        means[s][t][v] = sum[t * 2 + v] * TermUnitFactor(kLossTerms[t], pyramid.width(s)) / pixels;
+    }
   }
-  return CombineScaleViewMeans(means, options.weights);
+  return CombineScaleViewMeans(means, options);
 }
 
 template LossTerms StereoLossForwardBackward<float>(const StereoPyramid&,

@@ -18,6 +18,11 @@
 // gradient checks): T is the storage type of the network's tensors, so the float path
 // runs exactly the code the double checks verify.
 //
+// Under AppearanceLoss::kSsimL1 the SSIM layer (ssim_loss.h) joins the row kernels. Its
+// backward reads the window coefficients of rows y-1..y+1, so it runs as a second
+// parallel loop over all rows after the first has stored them (one barrier), each row
+// again writing only its own gradient row.
+//
 // Forward and backward are fused: L_total is a fixed linear combination of the per-scale,
 // per-view means, so each term's upstream gradient (scale * w / 8) is known before the
 // forward, and every row of every scale is finished (all terms, both views, values and
@@ -37,6 +42,7 @@
 #include "src/losses/lr_consistency_loss.h"
 #include "src/losses/paper_loss.h"
 #include "src/losses/patch_matching_loss.h"
+#include "src/losses/ssim_loss.h"
 #include "src/losses/stereo_pyramid.h"
 #include "src/losses/view_reconstruction_loss.h"
 
@@ -46,7 +52,10 @@ namespace zdepth {
 // sums of every row of every scale. One per thread that calls StereoLossForwardBackward
 // concurrently.
 struct StereoLossWorkspace {
-  std::vector<std::array<double, 8>> row_sums;  // [row of any scale][term pm, vr, ds, dc][view]
+  // [row of any scale][term of kLossTerms * 2 + view]
+  std::vector<std::array<double, 2 * kLossTermCount>> row_sums;
+  // [scale][view]: SsimCache::coefficients of that scale and view (kSsimL1 backward only)
+  std::array<std::array<std::vector<double>, kLossViews>, kPyramidLevels> ssim_coefficients;
 };
 
 // pyramid:         BuildStereoPyramid of the item's (left, right) pair
