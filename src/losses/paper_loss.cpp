@@ -102,6 +102,19 @@ double WeightedTotal(const LossWeights& w, double pm, double vr, double ds, doub
   return w.pm * pm + w.vr * vr + w.ds * ds + w.dc * dc;
 }
 
+namespace {
+
+// Not inlined: products shared with Eq. 2's total would change how the compiler fuses
+// that total's multiply-adds, and so its last bit, against the paper's path as it was
+// before this variant existed.
+[[gnu::noinline]] double SsimL1Total(const StereoLossOptions& options, const LossTerms& terms) {
+  return TotalWeight(options, LossTerm::kSsim) * terms.ssim +
+         TotalWeight(options, LossTerm::kViewReconstruction) * terms.vr + options.weights.ds * terms.ds +
+         options.weights.dc * terms.dc;
+}
+
+}  // namespace
+
 LossTerms CombineScaleViewMeans(const ScaleViewMeans& means, const StereoLossOptions& options) {
   LossTerms terms;
   for (int s = 0; s < kLossScales; ++s) {
@@ -114,13 +127,9 @@ LossTerms CombineScaleViewMeans(const ScaleViewMeans& means, const StereoLossOpt
       *mean_terms[t] += kScaleViewMean * sum_views;
     }
   }
-  if (options.appearance == AppearanceLoss::kZnccL1) {
-    terms.total = WeightedTotal(options.weights, terms.pm, terms.vr, terms.ds, terms.dc);
-  } else {
-    terms.total = TotalWeight(options, LossTerm::kSsim) * terms.ssim +
-                  TotalWeight(options, LossTerm::kViewReconstruction) * terms.vr +
-                  options.weights.ds * terms.ds + options.weights.dc * terms.dc;
-  }
+  terms.total = options.appearance == AppearanceLoss::kSsimL1
+                    ? SsimL1Total(options, terms)
+                    : WeightedTotal(options.weights, terms.pm, terms.vr, terms.ds, terms.dc);
   return terms;
 }
 
