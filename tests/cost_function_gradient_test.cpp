@@ -7,6 +7,7 @@
 #include <ceres/ceres.h>
 #include <ceres/gradient_checker.h>
 
+#include <algorithm>
 #include <cmath>
 #include <functional>
 #include <memory>
@@ -17,6 +18,7 @@
 #include "cost_functions/edge_aware_smoothness_cost.h"
 #include "cost_functions/lr_consistency_cost.h"
 #include "cost_functions/photometric_l1_cost.h"
+#include "cost_functions/ssim_cost.h"
 #include "cost_functions/sqrt_residual.h"
 #include "cost_functions/view_reconstruction_cost.h"
 #include "cost_functions/zncc_patch_cost.h"
@@ -82,7 +84,26 @@ bool Negligible(const ceres::GradientChecker::ProbeResults& results) {
   return true;
 }
 
-Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsigned seed) {
+// For functors with many parameter blocks (SsimCost: 9) one entry can be orders of
+// magnitude below the others, where Ridders' ~1e-12 absolute error exceeds the per-entry
+// relative bound: such a point passes if every entry agrees to kRelativePrecision of the
+// Jacobian's largest entry. The off-derivative twin is judged by the same rule (its
+// largest entry is off by 1%).
+bool WithinJacobianScale(const ceres::GradientChecker::ProbeResults& results) {
+  double scale = 0.0, error = 0.0;
+  for (size_t b = 0; b < results.jacobians.size(); ++b) {
+    const auto& user = results.jacobians[b];
+    const auto& numeric = results.numeric_jacobians[b];
+    for (int i = 0; i < user.size(); ++i) {
+      scale = std::max({scale, std::abs(user.data()[i]), std::abs(numeric.data()[i])});
+      error = std::max(error, std::abs(user.data()[i] - numeric.data()[i]));
+    }
+  }
+  return error <= kRelativePrecision * scale;
+}
+
+Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsigned seed,
+               bool jacobian_scale_floor = false) {
   std::mt19937 rng(seed);
   Tally t;
   // GradientChecker differentiates with Ridders' extrapolation, whose default first step
@@ -96,7 +117,8 @@ Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsig
     for (const double& v : p.parameters) blocks.push_back(&v);
     ceres::GradientChecker::ProbeResults results;
     const ceres::GradientChecker checker(p.cost.get(), kNoManifolds, numeric);
-    const bool ok = checker.Probe(blocks.data(), kRelativePrecision, &results) || Negligible(results);
+    const bool ok = checker.Probe(blocks.data(), kRelativePrecision, &results) || Negligible(results) ||
+                    (jacobian_scale_floor && WithinJacobianScale(results));
     ++t.probed;
     t.passed += ok;
     EXPECT_TRUE(ok) << "point " << k << " at (" << p.x << ", " << p.y << "):\n" << results.error_log;
@@ -109,7 +131,9 @@ Tally CheckAll(const std::function<Point(int, std::mt19937&)>& make_point, unsig
     ++t.with_derivative;
     OffDerivative off(std::move(p.cost), 1.01);
     const ceres::GradientChecker off_checker(&off, kNoManifolds, numeric);
-    t.off_rejected += !off_checker.Probe(blocks.data(), kRelativePrecision, &results);
+    const bool off_ok = off_checker.Probe(blocks.data(), kRelativePrecision, &results) ||
+                        (jacobian_scale_floor && WithinJacobianScale(results));
+    t.off_rejected += !off_ok;
   }
   return t;
 }
@@ -246,6 +270,28 @@ TEST_F(CostFunctionGradients, ViewReconstructionCostBothViews) {
                        {d}, x, y};
         },
         view == View::kLeft ? 3 : 4));
+  }
+}
+
+// The 9 window disparities: the pick's whole part plus a sub-pixel offset each, so every
+// sample keeps its own kink distance; the pixel moved inside, where a window exists.
+TEST_F(CostFunctionGradients, SsimCostBothViews) {
+  for (View view : {View::kLeft, View::kRight}) {
+    ExpectAllPassAndOffCaught(CheckAll(
+        [&](int k, std::mt19937& rng) {
+          auto [x, y, d] = PickPixel(k, rng);
+          if (view == View::kRight) d = -d;
+          x = std::min(std::max(x, 1), kWidth - 2);
+          y = std::min(std::max(y, 1), kHeight - 2);
+          const int whole = static_cast<int>(std::floor(d));
+          std::vector<double> window(9);
+          for (double& v : window) v = SubPixel(rng, whole - 1, whole);
+          const auto& target = view == View::kLeft ? left_rgb_ : right_rgb_;
+          const auto& source = view == View::kLeft ? right_rgb_ : left_rgb_;
+          return Point{std::unique_ptr<ceres::CostFunction>(SsimCost::Create(view, *target, source, x, y)),
+                       window, x, y};
+        },
+        view == View::kLeft ? 11 : 12, /*jacobian_scale_floor=*/true));
   }
 }
 
