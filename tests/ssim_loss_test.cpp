@@ -49,6 +49,17 @@ std::vector<double> RandomDisparity(std::size_t n, double lo, double hi, unsigne
   return d;
 }
 
+// Disparity 0 at every scale and view, forward only.
+struct ZeroDisparities {
+  explicit ZeroDisparities(const StereoPyramid& pyramid) {
+    for (int s = 0; s < kPyramidLevels; ++s) value[s].assign(2 * pyramid.left[s].plane_size(), 0.0);
+  }
+  std::array<const double*, kPyramidLevels> values() const {
+    return {value[0].data(), value[1].data(), value[2].data(), value[3].data()};
+  }
+  std::array<std::vector<double>, kPyramidLevels> value;
+};
+
 TEST(SsimLoss, IdenticalViewsAtZeroDisparityHaveLossAndGradientZero) {
   const Image image = testing::TexturedImage(24, 12, 3, 4);
   const std::vector<double> d(24 * 12, 0.0);
@@ -85,15 +96,10 @@ TEST(SsimLoss, FlatImagesWithConstantOffsetsGiveTheClosedForm) {
   // every scale and view (the right view sees the offsets mirrored, |.| and SSIM are
   // symmetric), L_DS = L_DC = 0, so total = 0.85 L_SSIM + 0.15 L1.
   const StereoPyramid pyramid = BuildStereoPyramid(target, source);
-  std::array<std::vector<double>, kPyramidLevels> zero;
-  std::array<const double*, kPyramidLevels> zero_ptr;
-  for (int s = 0; s < kPyramidLevels; ++s) {
-    zero[s].assign(2 * pyramid.left[s].plane_size(), 0.0);
-    zero_ptr[s] = zero[s].data();
-  }
+  const ZeroDisparities zero(pyramid);
   StereoLossOptions options;
   options.appearance = AppearanceLoss::kSsimL1;
-  const LossTerms terms = StereoLossForwardBackward<double>(pyramid, zero_ptr, {}, 1.0, options);
+  const LossTerms terms = StereoLossForwardBackward<double>(pyramid, zero.values(), {}, 1.0, options);
   EXPECT_NEAR(terms.ssim, expected, 1e-14);
   EXPECT_NEAR(terms.vr, expected_l1, 1e-14);
   EXPECT_NEAR(terms.total, 0.85 * expected + 0.15 * expected_l1, 1e-14);
@@ -286,17 +292,12 @@ TEST(SsimLossErrors, SmallOrMismatchedImagesAreClearErrors) {
 
   // 16x16: the 1/8 scale is 2x2, too small for a 3x3 window.
   const StereoPyramid pyramid = BuildStereoPyramid(Image(16, 16, 3, 0.5f), Image(16, 16, 3, 0.5f));
-  std::array<std::vector<double>, kPyramidLevels> zero;
-  std::array<const double*, kPyramidLevels> zero_ptr;
-  for (int s = 0; s < kPyramidLevels; ++s) {
-    zero[s].assign(2 * pyramid.left[s].plane_size(), 0.0);
-    zero_ptr[s] = zero[s].data();
-  }
+  const ZeroDisparities zero(pyramid);
   StereoLossOptions options;
-  EXPECT_NO_THROW(StereoLossForwardBackward<double>(pyramid, zero_ptr, {}, 1.0, options));
+  EXPECT_NO_THROW(StereoLossForwardBackward<double>(pyramid, zero.values(), {}, 1.0, options));
   options.appearance = AppearanceLoss::kSsimL1;
   try {
-    StereoLossForwardBackward<double>(pyramid, zero_ptr, {}, 1.0, options);
+    StereoLossForwardBackward<double>(pyramid, zero.values(), {}, 1.0, options);
     ADD_FAILURE() << "expected an error";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("scale 3 is 2x2"), std::string::npos) << e.what();
