@@ -1,6 +1,7 @@
 // Speed of the trainer's stereo losses (src/losses/) in the training configuration: a
 // batch of 4 pairs at 512x256 (and 256x128), all 4 scales, both views, every term,
-// forward + analytic backward in float, as the trainer calls them per batch item.
+// forward + analytic backward in float, as the trainer calls them per batch item; with
+// the paper's appearance loss and with ssim_l1 (Godard et al.'s SSIM + L1).
 //
 //   build/benchmarks/stereo_loss_benchmark [--benchmark_filter=...]
 //
@@ -13,6 +14,7 @@
 #include <array>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "src/losses/stereo_loss.h"
@@ -87,16 +89,21 @@ void BM_StereoLossForwardBackward(benchmark::State& state) {
   Batch b = MakeBatch(static_cast<int>(state.range(0)), static_cast<int>(state.range(1)));
   const bool backward = state.range(2) != 0;
   StereoLossWorkspace ws;
-  const StereoLossOptions options;
+  StereoLossOptions options;
+  if (state.range(3) != 0) options.appearance = AppearanceLoss::kSsimL1;
   RunBatch(b, options, backward, &ws);  // sizes the workspace
   for (auto _ : state) RunBatch(b, options, backward, &ws);
   state.SetItemsProcessed(state.iterations() * kBatch);
-  state.SetLabel(backward ? "batch 4, forward + backward" : "batch 4, forward only");
+  state.SetLabel(std::string(backward ? "batch 4, forward + backward" : "batch 4, forward only") +
+                 (state.range(3) != 0 ? ", ssim_l1" : ", paper"));
 }
+// Args: width, height, backward, appearance (0: the paper's ZNCC + L1, 1: ssim_l1).
 BENCHMARK(BM_StereoLossForwardBackward)
-    ->Args({512, 256, 1})
-    ->Args({512, 256, 0})
-    ->Args({256, 128, 1})
+    ->Args({512, 256, 1, 0})
+    ->Args({512, 256, 0, 0})
+    ->Args({256, 128, 1, 0})
+    ->Args({512, 256, 1, 1})
+    ->Args({256, 128, 1, 1})
     ->Unit(benchmark::kMillisecond)
     ->UseRealTime();
 

@@ -51,12 +51,14 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
     report.depth.vr += per_item * t.vr;
     report.depth.ds += per_item * t.ds;
     report.depth.dc += per_item * t.dc;
+    report.depth.ssim += per_item * t.ssim;
     report.depth.total += per_item * t.total;
     for (int s = 0; s < kPyramidLevels; ++s) {
       report.depth.per_scale[s].pm += per_item * t.per_scale[s].pm;
       report.depth.per_scale[s].vr += per_item * t.per_scale[s].vr;
       report.depth.per_scale[s].ds += per_item * t.per_scale[s].ds;
       report.depth.per_scale[s].dc += per_item * t.per_scale[s].dc;
+      report.depth.per_scale[s].ssim += per_item * t.per_scale[s].ssim;
     }
   }
   if (options_.train_confidence) {
