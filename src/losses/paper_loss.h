@@ -80,7 +80,7 @@ struct LossWeights {  // Eq. 2
   double vr = 1.0;  // w_v
   double ds = 0.1;  // w_d
   double dc = 1.0;  // w_c
-  double of(LossTerm term) const;  // 0 for kNone
+  double of(LossTerm term) const;  // 0 for kNone and kSsim (not a term of Eq. 2)
 };
 
 // Factor u_X(W_s) from the per-pixel functor value (disparity in pixels of a scale of
