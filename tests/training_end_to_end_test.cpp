@@ -105,7 +105,7 @@ std::string LossColumns(const std::string& csv) {
     std::string c;
     while (std::getline(s, c, ',')) cells.push_back(c);
     for (std::size_t i = 0; i < cells.size(); ++i)
-      if (i != 9 && i != 10) out += cells[i] + ",";
+      if (i != 10 && i != 11) out += cells[i] + ",";
     out += "\n";
   }
   return out;
@@ -191,12 +191,12 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   std::istringstream log(ReadFile(out + "/log.csv"));
   std::string line;
   std::getline(log, line);
-  EXPECT_EQ(line, "step,epoch,total,pm,vr,ds,dc,conf,lr,images_per_s,load_wait_s,skipped");
+  EXPECT_EQ(line, "step,epoch,total,pm,vr,ds,dc,ssim,conf,lr,images_per_s,load_wait_s,skipped");
   int rows = 0;
   while (std::getline(log, line)) ++rows;
   EXPECT_EQ(rows, kSteps);
   // The validation loss (fixed frames, no augmentation) after 12 steps against the untrained
-  // networks' (--max_steps 0, same seed). The numbers are fixed by the seed: 0.3655 -> 0.2697.
+  // networks' (--max_steps 0, same seed). The numbers are fixed by the seed: 0.3664 -> 0.2583.
   const Outcome& untrained = Untrained();
   ASSERT_EQ(untrained.code, 0) << untrained.output;
   auto last_val_total = [](const std::string& csv) {
@@ -209,7 +209,7 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   EXPECT_LT(after, 0.85 * before);
   // The world has dense GT next to the validation images: abs_rel and D1-all are filled in.
   const std::string val = ReadFile(out + "/val.csv");
-  EXPECT_EQ(val.substr(0, val.find('\n')), "step,total,pm,vr,ds,dc,conf,abs_rel,d1_all");
+  EXPECT_EQ(val.substr(0, val.find('\n')), "step,total,pm,vr,ds,dc,ssim,conf,abs_rel,d1_all");
   EXPECT_EQ(val.find(",\n"), std::string::npos) << val;  // no empty cell
   EXPECT_EQ(CheckpointStep(Latest(out)), kSteps);
   EXPECT_NE(reference.output.find("ETA"), std::string::npos);
@@ -358,6 +358,7 @@ TEST_F(TrainingEndToEnd, BadInputIsAClearErrorAndANonZeroExit) {
       {{"--lr_schedule", "cosine"}, "--lr_schedule must be 'paper' or 'monodepth', not 'cosine'"},
       {{"--loss", "l2"}, "--loss must be 'zncc', 'l1' or 'ssim_l1', not 'l2'"},
       {{"--loss", "l1", "--w_p", "0.5"}, "--loss l1 is Eq. 2 with w_p = 0"},
+      {{"--loss", "ssim_l1", "--w_v", "2"}, "--w_v does not apply"},
       {{"--batch_size", "0"}, "--batch_size must be >= 1, got 0"},
       {{"--batch_size", "8"}, "has 6 pairs, fewer than one batch of 8"},
       {{"--patch_sizes", "5,5,7"}, "need 4 sizes, got 3"},

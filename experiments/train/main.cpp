@@ -98,6 +98,11 @@ TrainingOptions OptionsFromFlags() {
       throw InputError("--loss l1 is Eq. 2 with w_p = 0; --w_p " + std::to_string(FLAGS_w_p) + " contradicts it");
     o.loss_options.weights.pm = 0.0;
   }
+  if (o.loss == AppearanceChoice::kSsimL1)
+    for (const char* flag : {"w_p", "w_v"})
+      if (!gflags::GetCommandLineFlagInfoOrDie(flag).is_default)
+        throw InputError(std::string("--loss ssim_l1 replaces w_p L_PM + w_v L_VR by 0.85 L_SSIM + 0.15 L_VR; --") +
+                         flag + " does not apply");
   if (!ParseNetworkSize(FLAGS_net, &o.net))
     throw InputError("--net must be 'paper', 'half' or 'tiny', not '" + FLAGS_net + "'");
   o.train_confidence = FLAGS_train_confidence;

@@ -74,9 +74,6 @@ std::string ValidateTrainingOptions(const TrainingOptions& o) {
     return "--learning_rate must be a finite number > 0, got " + std::to_string(o.learning_rate);
   if (!(o.decay_factor > 0.0) || !(o.decay_factor <= 1.0))
     return "--decay_factor must be in (0, 1], got " + std::to_string(o.decay_factor);
-  if (o.loss == AppearanceChoice::kSsimL1)
-    return "--loss ssim_l1 is not available in this build (the SSIM appearance term has not landed yet); "
-           "use zncc or l1";
   const std::string bad_loss = ValidateStereoLossOptions(o.loss_options);
   if (!bad_loss.empty()) return bad_loss;
   return "";
@@ -87,6 +84,7 @@ TrainerOptions MakeTrainerOptions(const TrainingOptions& o, std::int64_t total_s
   t.depth = DepthConfigFor(o.net);
   t.confidence = ConfidenceConfigFor(o.net);
   t.loss = o.loss_options;
+  t.loss.appearance = o.loss == AppearanceChoice::kSsimL1 ? AppearanceLoss::kSsimL1 : AppearanceLoss::kZnccL1;
   t.learning_rate = o.learning_rate;
   t.schedule = o.lr_schedule;
   t.total_steps = std::max<std::int64_t>(total_steps, 1);

@@ -23,7 +23,9 @@ bool ParseNetworkSize(const std::string& name, NetworkSize* size);
 nn::DepthNetConfig DepthConfigFor(NetworkSize size);
 nn::ConfidenceNetConfig ConfidenceConfigFor(NetworkSize size);
 
-// zncc: Eq. 2 as published; l1: Eq. 2 with w_p = 0 (the appearance term is L_VR alone).
+// zncc: Eq. 2 as published; l1: Eq. 2 with w_p = 0 (the appearance term is L_VR alone);
+// ssim_l1: Godard et al.'s 0.85 L_SSIM + 0.15 L_VR in place of w_p L_PM + w_v L_VR
+// (AppearanceLoss::kSsimL1, src/losses/paper_loss.h).
 enum class AppearanceChoice { kZncc, kL1, kSsimL1 };
 std::string AppearanceChoiceName(AppearanceChoice choice);
 bool ParseAppearanceChoice(const std::string& name, AppearanceChoice* choice);

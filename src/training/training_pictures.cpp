@@ -47,6 +47,9 @@ void WriteLossCurves(const std::string& path, const CsvLog& log, const CsvLog* v
   const char* names[] = {"pm", "vr", "ds", "dc", "conf"};
   const char* labels[] = {"L_PM", "L_VR", "L_DS", "L_DC", "L_conf"};
   for (int k = 0; k < 5; ++k) terms.series.push_back(Series(log, names[k], labels[k], k));
+  const std::vector<double> ssim = log.Column("ssim");
+  if (std::any_of(ssim.begin(), ssim.end(), [](double v) { return v != 0.0 && std::isfinite(v); }))
+    terms.series.push_back(Series(log, "ssim", "L_SSIM", 5));  // --loss ssim_l1
   PlotPanel total{"L_total (Eq. 2)", "step", "loss", {Series(log, "total", "training", 0)}, {}};
   if (val != nullptr && !val->rows().empty()) total.series.push_back(Series(*val, "total", "validation", 1));
   const cv::Mat canvas = DrawPanelsSideBySide({terms, total}, 640, 460);

@@ -2,8 +2,8 @@
 #define ZDEPTH_SRC_TRAINING_TRAINING_PICTURES_H_
 
 // The pictures a training run writes at every checkpoint:
-//   curves.png   the loss terms of log.csv against the step (left: L_PM, L_VR, L_DS, L_DC
-//                and the confidence loss; right: L_total of Eq. 2, with the validation
+//   curves.png   the loss terms of log.csv against the step (left: L_PM, L_VR, L_DS, L_DC,
+//                the confidence loss and, with --loss ssim_l1, L_SSIM; right: L_total of Eq. 2, with the validation
 //                total of val.csv when there is one);
 //   samples.png  one row per fixed image, as the paper's confidence figure: the input, the
 //                left disparity (turbo, 0 .. the image's largest value), the L_PM map

@@ -35,9 +35,9 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-const std::vector<std::string> kLogColumns = {"step", "epoch", "total", "pm",           "vr",          "ds",
-                                              "dc",   "conf",  "lr",    "images_per_s", "load_wait_s", "skipped"};
-const std::vector<std::string> kValColumns = {"step", "total", "pm", "vr", "ds", "dc", "conf", "abs_rel", "d1_all"};
+const std::vector<std::string> kLogColumns = {"step", "epoch", "total", "pm", "vr", "ds", "dc", "ssim", "conf", "lr",
+                                              "images_per_s", "load_wait_s", "skipped"};
+const std::vector<std::string> kValColumns = {"step", "total", "pm", "vr", "ds", "dc", "ssim", "conf", "abs_rel", "d1_all"};
 
 std::string Duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
@@ -154,13 +154,14 @@ void Run::WritePictures() {
 void Run::LogStep(const StepReport& r, const LoadedBatch& batch, double images_per_s, double wait) {
   const double epoch = static_cast<double>(batch.state.epoch + 1);
   log_->Append({static_cast<double>(state_.step), epoch, r.depth.total, r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
-                r.confidence, r.learning_rate, images_per_s, wait, static_cast<double>(state_.skipped_steps)});
+                r.depth.ssim, r.confidence, r.learning_rate, images_per_s, wait, static_cast<double>(state_.skipped_steps)});
 }
 
 void Run::ValidateAndKeepBest() {
   const ValidationResult v = Validate(trainer_.get(), *val_, o_.batch_size, o_.input_width, o_.input_height,
                                       val_gt_ ? &*val_gt_ : nullptr);
-  val_log_->Append({static_cast<double>(state_.step), v.total, v.pm, v.vr, v.ds, v.dc, v.conf, v.abs_rel, v.d1_all});
+  val_log_->Append(
+      {static_cast<double>(state_.step), v.total, v.pm, v.vr, v.ds, v.dc, v.ssim, v.conf, v.abs_rel, v.d1_all});
   char line[240];
   std::snprintf(line, sizeof(line), "  validation (%d pairs): total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f  conf %.5f",
                 v.pairs, v.total, v.pm, v.vr, v.ds, v.dc, v.conf);
@@ -241,12 +242,14 @@ TrainingRunResult Run::Execute() {
       const double mean_step = step_seconds / static_cast<double>(state_.step - first_step);
       LogStep(r, loaded, images_per_s, window_wait / window_steps);
       std::snprintf(line, sizeof(line),
-                    "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f  conf %.5f  lr %.1e  "
+                    "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f%s  conf %.5f  lr %.1e  "
                     "%.2f img/s  ETA %s",
                     static_cast<long long>(loaded.state.epoch + 1),
                     static_cast<long long>((total_steps_ + batches_per_epoch_ - 1) / batches_per_epoch_),
                     static_cast<long long>(state_.step), static_cast<long long>(total_steps_), r.depth.total,
-                    r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc, r.confidence, r.learning_rate, images_per_s,
+                    r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
+                    o_.loss == AppearanceChoice::kSsimL1 ? (" ssim " + std::to_string(r.depth.ssim)).c_str() : "",
+                    r.confidence, r.learning_rate, images_per_s,
                     Duration(mean_step * static_cast<double>(total_steps_ - state_.step)).c_str());
       Say(line);
       window_start = Clock::now();

@@ -84,6 +84,7 @@ ValidationResult Validate(Trainer* trainer, const StereoDataset& pairs, int batc
     r.vr += n * e.depth.vr;
     r.ds += n * e.depth.ds;
     r.dc += n * e.depth.dc;
+    r.ssim += n * e.depth.ssim;
     r.conf += n * e.confidence;
     r.pairs += n;
     if (ground_truth == nullptr || e.skipped) continue;
@@ -101,7 +102,7 @@ ValidationResult Validate(Trainer* trainer, const StereoDataset& pairs, int batc
       }
     }
   }
-  for (double* v : {&r.total, &r.pm, &r.vr, &r.ds, &r.dc, &r.conf}) *v /= std::max(r.pairs, 1);
+  for (double* v : {&r.total, &r.pm, &r.vr, &r.ds, &r.dc, &r.ssim, &r.conf}) *v /= std::max(r.pairs, 1);
   if (with_gt > 0) {
     r.abs_rel = abs_rel / with_gt;
     r.d1_all = d1 / with_gt;

@@ -28,7 +28,7 @@ namespace zdepth {
 
 struct ValidationResult {
   int pairs = 0;
-  double total = 0.0, pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0, conf = 0.0;  // means over the pairs
+  double total = 0.0, pm = 0.0, vr = 0.0, ds = 0.0, dc = 0.0, ssim = 0.0, conf = 0.0;  // means over the pairs
   double abs_rel = NAN, d1_all = NAN;  // NaN without ground truth
 };
 
