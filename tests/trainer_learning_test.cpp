@@ -4,7 +4,7 @@
 //
 // After training, each of these must hold (the thresholds are set well inside what the
 // honest run reaches and are stated in the test names' comments):
-//   L_PM, L_VR fall to at most kPmVrFraction of their initial values;
+//   L_PM, L_VR fall to at most kPmVrFraction (60 %) of their initial values;
 //   L_conf falls to at most kConfFraction of its initial value;
 //   L_DS and L_DC stay at most kRegulariserFactor times those of the true disparity
 //   fields (a flipped smoothness or consistency gradient makes the fields rough or the
@@ -43,7 +43,9 @@ constexpr bool kSanitized = false;
 
 constexpr int kWidth = kSanitized ? 128 : 256, kHeight = 128;
 constexpr int kSteps = 300;
-constexpr double kPmVrFraction = 0.8, kConfFraction = 0.7, kRegulariserFactor = 3.0;
+// 0.6: the right trainer reaches 47 % (L_PM) and 50-54 % (L_VR) at both sizes; with L_VR's
+// gradient flipped, L_PM still pulls the disparity and L_VR ends at 65-67 %.
+constexpr double kPmVrFraction = 0.6, kConfFraction = 0.7, kRegulariserFactor = 3.0;
 // w_d raised from the paper's 0.1: in width units the smoothness gradient is so small that
 // 300 steps could not tell a flipped one from a right one (measured: L_DS 0.0058 flipped
 // vs 0.0049 right at w_d = 0.1; 0.033 vs 0.0039 at w_d = 1). The other weights are the paper's.
