@@ -294,7 +294,8 @@ TEST_F(TrainingEndToEnd, PredictWritesMonodepthsFormats) {
   const kitti::NpyFloatStack pp = kitti::ReadNpyFloatStack(out + "/disparities_pp.npy");
   const kitti::NpyFloatStack conf = kitti::ReadNpyFloatStack(out + "/confidences.npy");
   const kitti::NpyFloatStack depth = kitti::ReadNpyFloatStack(out + "/depths.npy");
-  for (const kitti::NpyFloatStack* s : {&disp, &pp, &conf, &depth}) {
+  const kitti::NpyFloatStack pm = kitti::ReadNpyFloatStack(out + "/pm_confidences.npy");
+  for (const kitti::NpyFloatStack* s : {&disp, &pp, &conf, &depth, &pm}) {
     EXPECT_EQ(s->count, 2);
     EXPECT_EQ(s->height, 128);
     EXPECT_EQ(s->width, 256);
@@ -304,6 +305,8 @@ TEST_F(TrainingEndToEnd, PredictWritesMonodepthsFormats) {
     ASSERT_LT(disp.data[i], 0.3f);  // DepthNet's 0.3 sigmoid
     ASSERT_GE(conf.data[i], 0.0f);
     ASSERT_LE(conf.data[i], 1.0f);
+    ASSERT_GE(pm.data[i], 0.0f);  // 1 - l with l in (0, 1]
+    ASSERT_LT(pm.data[i], 1.0f);
     // Depth in metres from the fraction of the original 320 px width.
     ASSERT_NEAR(depth.data[i], 720 * 0.54 / (disp.data[i] * 320), 1e-5 * depth.data[i]);
   }

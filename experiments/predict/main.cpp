@@ -4,6 +4,8 @@
 //                       network's input size (monodepth's test output)
 //   disparities_pp.npy  the same after monodepth's post-processing (src/inference/)
 //   confidences.npy     (N, H, W) float32 in [0, 1] (if the run trained ConfidenceNet)
+//   pm_confidences.npy  (N, H, W) float32, 1 - L_PM per pixel with the right image (list
+//                       mode): the stereo quantity ConfidenceNet learns (Eq. 8-9)
 //   depths.npy          (N, H, W) float32 metres, with --focal/--baseline or --kitti_calibration
 //   <name>_disp.png, <name>_conf.png (and <name>_depth.png, KITTI uint16) per image
 //
@@ -27,6 +29,7 @@
 
 #include "src/data/stereo_dataset.h"
 #include "src/image/pyramid.h"
+#include "src/inference/patch_matching_confidence.h"
 #include "src/inference/predictor.h"
 #include "src/io/stereo_pair.h"
 #include "src/kitti/calibration.h"
@@ -34,6 +37,7 @@
 #include "src/kitti/focal_baseline.h"
 #include "src/kitti/kitti_png.h"
 #include "src/kitti/npy.h"
+#include "src/losses/paper_loss.h"
 #include "src/viz/colour_maps.h"
 
 DEFINE_string(checkpoint, "", "A training checkpoint (RUN/checkpoints/latest.ckpt or best.ckpt).");
@@ -46,6 +50,8 @@ DEFINE_double(focal, 0.0, "Focal length in pixels of the original image, for dep
 DEFINE_double(baseline, 0.0, "Stereo baseline in metres, for depths.npy (with --focal).");
 DEFINE_bool(kitti_calibration, false, "Depth from each frame's KITTI calibration (<data_path>/<date>/"
                                       "calib_cam_to_cam.txt, focal and baseline as the Eigen-split evaluation).");
+DEFINE_bool(pm_confidence, true, "List mode: also write pm_confidences.npy, 1 - L_PM of each left pixel computed "
+                                  "with the right image and the predicted disparity (the ConfidenceNet target).");
 DEFINE_bool(pictures, true, "Write the per-image PNGs.");
 DEFINE_int32(threads, 2, "OpenMP threads.");
 
@@ -56,6 +62,7 @@ struct Input {
   std::string path;      // the image file
   std::string relative;  // as listed (list mode), for the KITTI calibration
   std::string name;      // output name stem
+  std::string right;     // the right image (list mode), for pm_confidences.npy
 };
 
 std::vector<Input> CollectInputs(int argc, char** argv) {
@@ -74,11 +81,11 @@ std::vector<Input> CollectInputs(int argc, char** argv) {
                           : "nothing to predict: give --data_path D --filenames_file F, or --image A.png ...");
   if (list) {
     const StereoDataset d = StereoDataset::Open(FLAGS_data_path, FLAGS_filenames_file);
-    for (int i = 0; i < d.size(); ++i) inputs.push_back({d.LeftPath(i), d.entry(i).left, ""});
+    for (int i = 0; i < d.size(); ++i) inputs.push_back({d.LeftPath(i), d.entry(i).left, "", d.RightPath(i)});
   } else {
     for (const std::string& p : images) {
       if (!std::filesystem::is_regular_file(p)) throw InputError("image '" + p + "' does not exist");
-      inputs.push_back({p, "", ""});
+      inputs.push_back({p, "", "", ""});
     }
   }
   for (std::size_t i = 0; i < inputs.size(); ++i) {
@@ -120,6 +127,13 @@ double FocalTimesBaseline(const Input& in) {
   return fb.focal * fb.baseline;
 }
 
+// The full-scale patch size and ZNCC regularisation the run trained with (its record).
+int FullScalePatchSize(const Predictor& predictor) {
+  const auto it = predictor.record().options.find("patch_sizes");
+  if (it == predictor.record().options.end()) throw InputError("--checkpoint: the run record has no patch_sizes");
+  return std::stoi(it->second.substr(0, it->second.find(',')));
+}
+
 void WritePng(const std::string& path, const cv::Mat& picture) {
   if (!cv::imwrite(path, picture)) throw std::runtime_error("cannot write '" + path + "'");
 }
@@ -135,7 +149,10 @@ int Run(int argc, char** argv) {
   std::filesystem::create_directories(FLAGS_out);
   const double max_fraction = DepthConfigFor(predictor.net()).disparity_scale;
   const bool depth = FLAGS_focal > 0.0 || FLAGS_kitti_calibration;
-  std::vector<Image> disparities, pps, confidences, depths;
+  const bool pm_confidence = FLAGS_pm_confidence && !FLAGS_filenames_file.empty();
+  const int patch_size = pm_confidence ? FullScalePatchSize(predictor) : 0;
+  const double zncc_epsilon = StereoLossOptions{}.zncc_epsilon;
+  std::vector<Image> disparities, pps, confidences, depths, pm_confidences;
   double network_seconds = 0.0;
   const auto start = std::chrono::steady_clock::now();
   for (std::size_t first = 0; first < inputs.size(); first += FLAGS_batch_size) {
@@ -168,6 +185,10 @@ int Run(int argc, char** argv) {
         if (FLAGS_pictures) kitti::WriteKittiDepthPng(FLAGS_out + "/" + in.name + "_depth.png", z);
         depths.push_back(std::move(z));
       }
+      if (pm_confidence) {
+        const Image right = ResizeArea(LoadImageFile(in.right, "right image"), w, h);
+        pm_confidences.push_back(PatchMatchingConfidence(images[k], right, p.disparity, patch_size, zncc_epsilon));
+      }
       disparities.push_back(std::move(p.disparity));
       pps.push_back(std::move(p.disparity_pp));
       if (predictor.has_confidence()) confidences.push_back(std::move(p.confidence));
@@ -182,6 +203,10 @@ int Run(int argc, char** argv) {
   if (predictor.has_confidence()) {
     kitti::WriteNpyFloatStack(FLAGS_out + "/confidences.npy", kitti::StackImages(confidences));
     written += ", confidences.npy";
+  }
+  if (pm_confidence) {
+    kitti::WriteNpyFloatStack(FLAGS_out + "/pm_confidences.npy", kitti::StackImages(pm_confidences));
+    written += ", pm_confidences.npy";
   }
   if (depth) {
     kitti::WriteNpyFloatStack(FLAGS_out + "/depths.npy", kitti::StackImages(depths));

@@ -1,0 +1,72 @@
+#!/usr/bin/env bash
+# Study stage 1: the worlds and the training runs of runs.txt, each into $OUT/runs/<name>/.
+# Resumable: a run with a 'done' marker is skipped, a run with a checkpoint continues with
+# --resume, so rerunning after an interruption loses at most SAVE_EVERY steps per run.
+#   bash experiments/study/train_runs.sh experiments/study/full.conf [NAME...]
+# With NAMEs only those runs (study.sh runs two such queues side by side, one training
+# thread each: on 2 cores that is as fast as one run on 2 threads and, unlike OpenMP's
+# barriers, does not collapse when anything else takes a core).
+# Checkpoints stay in $OUT/runs/<name>/checkpoints/ (git-ignored).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+conf=$1; shift
+source "$conf"
+only=("$@")
+bin=build/experiments
+
+make_world() {  # folder jitter; a lock keeps two queues from writing one world
+  mkdir -p "$(dirname "$1")"
+  exec {lock}> "$1.lock"
+  flock "$lock"
+  if [[ ! -f $1/README.md ]]; then
+    echo "== world $1 (right_photometric_jitter $2)"
+    rm -rf "$1"
+    local start=$(date +%s)
+    "$bin/synthesize_kitti" --out "$1" "${WORLD_FLAGS[@]}" --right_photometric_jitter "$2" --threads "$THREADS"
+    echo "== world $1: $(( $(date +%s) - start )) s"
+  fi
+  flock -u "$lock"
+}
+
+train_one() {  # name loss world seed
+  local name=$1 loss=$2 world=$3 seed=$4 out=$OUT/runs/$1
+  if [[ -f $out/done ]]; then echo "== $name: done, skipped"; return; fi
+  local args=(--data_path "$world" --filenames_file "$world/splits/train_files.txt"
+              --val_filenames_file "$world/splits/val_files.txt" --loss "$loss" --net "$NET"
+              --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH"
+              --seed "$seed" --threads "$THREADS" --max_steps "$STEPS" --save_every_steps "$SAVE_EVERY"
+              --val_every_steps "$VAL_EVERY" --log_every_steps "$LOG_EVERY" --out "$out")
+  if [[ -f $out/checkpoints/latest.ckpt ]]; then
+    echo "== $name: resuming"; args+=(--resume)
+  else
+    rm -rf "$out"; mkdir -p "$out"
+  fi
+  local start=$(date +%s)
+  "$bin/train" "${args[@]}"
+  echo "$(( $(date +%s) - start ))" >> "$out/wall_seconds"   # one line per (resumed) piece
+  touch "$out/done"
+}
+
+untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
+  local out=$OUT/runs/untrained
+  if [[ -f $out/done ]]; then return; fi
+  rm -rf "$out"
+  "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
+    --net "$NET" --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH" \
+    --seed 1 --max_steps 0 --threads "$THREADS" --out "$out"
+  touch "$out/done"
+}
+
+make_world "$WORLD_DEFAULT" 1
+untrained
+while read -r name loss world seed; do
+  [[ -z $name || $name == \#* ]] && continue
+  if [[ ${#only[@]} -gt 0 && ! " ${only[*]} " == *" $name "* ]]; then continue; fi
+  case $world in
+    default) dir=$WORLD_DEFAULT ;;
+    strong) make_world "$WORLD_STRONG" "$STRONG_JITTER"; dir=$WORLD_STRONG ;;
+    *) echo "runs.txt: unknown world '$world'" >&2; exit 1 ;;
+  esac
+  train_one "$name" "$loss" "$dir" "$seed"
+done < "$(dirname "$0")/runs.txt"
+echo "== training runs complete: $OUT/runs"
