@@ -56,4 +56,20 @@ cv::Mat ColourDisparityError(const Image& disparity, const Image& gt, const Imag
   return out;
 }
 
+cv::Vec3b RedYellow(float v) {
+  if (!std::isfinite(v)) return {0, 0, 0};
+  const double t = std::clamp(static_cast<double>(v), 0.0, 1.0);
+  return {0, static_cast<uint8_t>(std::lround(255.0 * t)), 255};
+}
+
+cv::Mat ColourRedYellow(const Image& values) {
+  if (values.channels != 1) throw std::invalid_argument("ColourRedYellow: need a 1-channel map");
+  cv::Mat out(values.height, values.width, CV_8UC3);
+  for (int y = 0; y < values.height; ++y) {
+    const float* v = values.row(0, y);
+    for (int x = 0; x < values.width; ++x) out.at<cv::Vec3b>(y, x) = RedYellow(v[x]);
+  }
+  return out;
+}
+
 }  // namespace zdepth

@@ -21,6 +21,13 @@ cv::Mat ColourDisparity(const Image& disparity, double max_disparity);
 // shows both the "all" and the "nonocc" evaluation sets.
 cv::Mat ColourDisparityError(const Image& disparity, const Image& gt, const Image& visible);
 
+// The paper's colour bar for L_PM and confidence ("a colorbar from red to yellow is used to
+// represent 0 to 1", confidence figure): t = v clamped to [0, 1] gives BGR
+// (0, round(255 t), 255), so 0 is pure red and 1 pure yellow; a non-finite v is black.
+cv::Vec3b RedYellow(float v);
+// RedYellow of every pixel of a 1-channel map.
+cv::Mat ColourRedYellow(const Image& values);
+
 }  // namespace zdepth
 
 #endif  // ZDEPTH_SRC_VIZ_COLOUR_MAPS_H_
