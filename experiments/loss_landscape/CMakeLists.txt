@@ -34,6 +34,12 @@ if(ZDEPTH_BUILD_TESTS)
   loss_landscape_cli_fails(UnknownFlag "unknown command line flag 'bogus'" --bogus 1)
   loss_landscape_cli_fails(NotANumber "illegal value 'ten' specified for int32 flag 'x'" --x ten --y 1)
   loss_landscape_cli_fails(StrayArgument "unexpected argument 'extra'" --x 1 --y 1 extra)
+  loss_landscape_cli_fails(KittiWithoutStats "--kitti2015_dir needs --stats" --kitti2015_dir /nonexistent)
+  loss_landscape_cli_fails(KittiAndLeft "--kitti2015_dir replaces --left" --stats --kitti2015_dir /nonexistent
+                           --left /nonexistent.png)
+  loss_landscape_cli_fails(PairsWithoutKitti "--pairs needs --kitti2015_dir" --stats --pairs 3)
+  loss_landscape_cli_fails(KittiMissingFolder "ground truth folder '/nonexistent/training/disp_noc_0': no such directory"
+                           --stats --kitti2015_dir /nonexistent)
   add_test(NAME LossLandscapeCli.CurveModeWritesCsvAndPlot
            COMMAND bash ${cli_test} writes $<TARGET_FILE:loss_landscape> ${cli_out}/curve curve_100_80.png
                    --x 100 --y 80 --scale 0.25)

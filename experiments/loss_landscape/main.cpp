@@ -8,6 +8,10 @@
 //   stats mode:  loss_landscape --stats [--pixels 2000 --seed 1]
 //                -> <out>/stats.json, summary.md, pixels.csv and three representative
 //                   curves (curve_<x>_<y>.csv/png)
+//   pooled stats over KITTI 2015 pairs:
+//                loss_landscape --stats --kitti2015_dir <world>/kitti2015 --pairs 20 --pixels 1000
+//                -> the same files, the statistics pooled over the pairs' pixels
+//                   (src/landscape/pooled_landscape.h), the curves in <out>/<id>/
 //
 // flags -> validate -> load -> evaluate -> report.
 
@@ -17,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <functional>
 #include <limits>
 #include <string>
 #include <vector>
@@ -30,7 +35,9 @@
 #include "src/io/stereo_pair.h"
 #include "src/landscape/disparity_sweep.h"
 #include "src/landscape/landscape_statistics.h"
+#include "src/landscape/kitti2015_pairs.h"
 #include "src/landscape/loss_curves.h"
+#include "src/landscape/pooled_landscape.h"
 
 DEFINE_string(left, "data/middlebury/aloe/aloeL.jpg", "Left view of the rectified stereo pair.");
 DEFINE_string(right, "data/middlebury/aloe/aloeR.jpg", "Right view.");
@@ -57,6 +64,10 @@ DEFINE_int32(edge_window, 11, "Window (odd) of the GT disparity range that defin
 DEFINE_double(edge_range, 3.0, "A pixel is a depth edge if the GT range in its window is >= this, px.");
 DEFINE_bool(representative_curves, true,
             "Stats mode: also write the curves of the three representative pixels.");
+DEFINE_string(kitti2015_dir, "",
+              "Stats mode over KITTI 2015 pairs: the folder holding training/{image_2,image_3,disp_noc_0}; "
+              "replaces --left/--right/--gt (GT scale 256).");
+DEFINE_int32(pairs, 20, "With --kitti2015_dir: number of pairs, evenly spaced over the sorted ids.");
 DEFINE_int32(threads, 0, "OpenMP threads; 0 = the OpenMP default (all cores).");
 
 namespace zdepth {
@@ -72,6 +83,14 @@ void CheckOddWindow(const char* flag, int value) {
 
 // Everything that can be checked before loading the images.
 void ValidateFlags() {
+  if (!FLAGS_kitti2015_dir.empty()) {
+    if (!FLAGS_stats) throw InputError("--kitti2015_dir needs --stats");
+    for (const char* flag : {"left", "right", "gt", "gt_scale"}) {
+      if (FlagGiven(flag)) throw InputError(std::string("--kitti2015_dir replaces --") + flag + "; give one or the other");
+    }
+  } else if (FlagGiven("pairs")) {
+    throw InputError("--pairs needs --kitti2015_dir");
+  }
   const bool curve = FlagGiven("x") || FlagGiven("y");
   if (curve && FLAGS_stats) throw InputError("choose one mode: --x/--y (curve) or --stats, not both");
   if (!curve && !FLAGS_stats) throw InputError("nothing to do: give --x and --y (curve mode) or --stats");
@@ -88,17 +107,40 @@ void ValidateFlags() {
   CheckOddWindow("edge_window", FLAGS_edge_window);
 }
 
-double MaxGt(const Image& gt) {
-  double m = 0.0;
-  for (float v : gt.data)
-    if (std::isfinite(v)) m = std::max(m, static_cast<double>(v));
-  return m;
+SweepRequest SweepFlags() {
+  SweepRequest request;
+  request.d_min = FLAGS_d_min;
+  request.d_max = FLAGS_d_max;
+  request.step = FLAGS_d_step;
+  request.margin = FLAGS_margin;
+  return request;
 }
 
-DisparitySweep SweepFor(const StereoPair& pair) {
-  const double d_max = FLAGS_d_max >= 0.0 ? FLAGS_d_max : MaxGt(pair.gt) + FLAGS_margin;
-  return MakeSweep(FLAGS_d_min, d_max, FLAGS_d_step);
+DrawOptions DrawFlags() {
+  DrawOptions draw;
+  draw.pixels = FLAGS_pixels;
+  draw.seed = static_cast<uint32_t>(FLAGS_seed);
+  draw.border = FLAGS_border;
+  draw.neighbourhood.texture_window = FLAGS_texture_window;
+  draw.neighbourhood.edge_window = FLAGS_edge_window;
+  return draw;
 }
+
+// Prints every tenth of `total` once.
+class Progress {
+ public:
+  void operator()(int done, int total) {
+    const int tenth = 10 * done / total;
+    if (tenth > reported_) {
+      reported_ = tenth;
+      std::printf("  %3d %% (%d / %d pixels)\n", 10 * tenth, done, total);
+      std::fflush(stdout);
+    }
+  }
+
+ private:
+  int reported_ = 0;
+};
 
 std::string CommandLine(int argc, char** argv) {
   std::string s = std::filesystem::path(argv[0]).filename().string();
@@ -115,62 +157,131 @@ void RunCurve(const StereoPair& pair, const LandscapeImages& images, const Dispa
   WriteCurveReport(images, sweep, request, FLAGS_out);
 }
 
-void RunStats(const StereoPair& pair, const LandscapeImages& images, const DisparitySweep& sweep,
-              const std::string& command) {
-  const std::vector<PixelSite> sites =
-      DrawPixels(CandidatePixels(pair.gt, FLAGS_border, sweep), FLAGS_pixels, static_cast<uint32_t>(FLAGS_seed));
-  std::printf("stats: %d pixels, %d disparities each (%.2f..%.2f step %.2f), %d threads\n", FLAGS_pixels,
-              sweep.count, sweep.d_min, sweep.d_last(), sweep.step, omp_get_max_threads());
-  NeighbourhoodOptions neighbourhood;
-  neighbourhood.texture_window = FLAGS_texture_window;
-  neighbourhood.edge_window = FLAGS_edge_window;
-  int reported = 0;
-  const auto progress = [&reported](int done, int total) {
-    const int tenth = 10 * done / total;
-    if (tenth > reported) {
-      reported = tenth;
-      std::printf("  %3d %% (%d / %d pixels)\n", 10 * tenth, done, total);
-      std::fflush(stdout);
-    }
-  };
-  const auto start = std::chrono::steady_clock::now();
-  const std::vector<PixelRecord> records = AnalyseSites(images, pair.gt, sites, sweep, neighbourhood, progress);
-  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  std::printf("stats: curves evaluated in %.1f s\n", seconds);
-
+StatsRun RunFlags(const DisparitySweep& sweep, const std::string& command, double seconds) {
   StatsRun run;
-  run.image = pair.name;
-  run.scale = pair.scale;
   run.pixels = FLAGS_pixels;
   run.seed = static_cast<uint32_t>(FLAGS_seed);
   run.sweep = sweep;
   run.border = FLAGS_border;
-  run.neighbourhood = neighbourhood;
+  run.neighbourhood = DrawFlags().neighbourhood;
   run.edge_range = FLAGS_edge_range;
   run.command = command;
   run.seconds = seconds;
   run.threads = omp_get_max_threads();
+  return run;
+}
 
+// images_of(record) gives the views a representative's curve is drawn from, and
+// folder_of(record) the subfolder of --out ("" for --out itself) its files go to.
+void WriteStatsFiles(const StatsRun& run, const std::vector<PixelRecord>& records,
+                     const std::function<const LandscapeImages&(const PixelRecord&)>& images_of,
+                     const std::function<std::string(const PixelRecord&)>& folder_of) {
   std::vector<Representative> chosen;
   if (FLAGS_representative_curves) chosen = ChooseRepresentatives(records, FLAGS_edge_range);
   std::vector<std::string> curves;
   for (const Representative& rep : chosen) {
     const PixelRecord& r = records[rep.record];
     std::printf("%s:\n", rep.role.c_str());
-    const std::string png = WriteCurveReport(images, sweep, {r.site.x, r.site.y, r.site.gt, rep.role, pair.name},
-                                             FLAGS_out);
-    curves.push_back(std::filesystem::path(png).filename().string());
+    const std::string folder = folder_of(r);
+    const std::string out = folder.empty() ? FLAGS_out : FLAGS_out + "/" + folder;
+    std::filesystem::create_directories(out);
+    const std::string name = run.pair_names.empty() ? run.image : run.pair_names[r.pair];
+    const std::string png = WriteCurveReport(images_of(r), run.sweep, {r.site.x, r.site.y, r.site.gt, rep.role, name},
+                                             out);
+    const std::string file = std::filesystem::path(png).filename().string();
+    curves.push_back(folder.empty() ? file : folder + "/" + file);
   }
   WriteStatsJson(FLAGS_out + "/stats.json", run, records);
-  WritePixelsCsv(FLAGS_out + "/pixels.csv", records);
+  WritePixelsCsv(FLAGS_out + "/pixels.csv", records, run.pair_names);
   WriteSummary(FLAGS_out + "/summary.md", run, records, chosen, curves);
   std::printf("stats: wrote %s/stats.json, summary.md, pixels.csv\n", FLAGS_out.c_str());
+}
+
+void RunStats(const StereoPair& pair, const LandscapeImages& images, const DisparitySweep& sweep,
+              const std::string& command) {
+  std::printf("stats: %d pixels, %d disparities each (%.2f..%.2f step %.2f), %d threads\n", FLAGS_pixels,
+              sweep.count, sweep.d_min, sweep.d_last(), sweep.step, omp_get_max_threads());
+  Progress progress;
+  const auto start = std::chrono::steady_clock::now();
+  const std::vector<PixelRecord> records = AnalysePair(pair, images, sweep, DrawFlags(), 0, std::ref(progress));
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("stats: curves evaluated in %.1f s\n", seconds);
+  StatsRun run = RunFlags(sweep, command, seconds);
+  run.image = pair.name;
+  run.scale = pair.scale;
+  run.gt_scale = FLAGS_gt_scale;
+  WriteStatsFiles(
+      run, records, [&images](const PixelRecord&) -> const LandscapeImages& { return images; },
+      [](const PixelRecord&) { return std::string(); });
+}
+
+// "<parent>/<folder>" of the KITTI folder, e.g. synthetic_kitti/kitti2015.
+std::string FolderLabel(const std::string& dir) {
+  std::filesystem::path p = std::filesystem::path(dir).lexically_normal();
+  if (p.filename().empty()) p = p.parent_path();
+  const std::string parent = p.parent_path().filename().string();
+  return parent.empty() ? p.filename().string() : parent + "/" + p.filename().string();
+}
+
+void RunPooledStats(const std::string& command) {
+  const Kitti2015Selection selection = SelectKitti2015Pairs(FLAGS_kitti2015_dir, FLAGS_pairs, FLAGS_scale);
+  std::printf("stats: %d pairs of the %zu in %s, %d pixels each, %d threads\n", FLAGS_pairs, selection.available,
+              selection.gt_folder.c_str(), FLAGS_pixels, omp_get_max_threads());
+  int current = -1;
+  Progress progress;
+  const auto report = [&](int pair, int done, int total) {
+    if (pair != current) {
+      current = pair;
+      progress = Progress();
+      std::printf("pair %d / %zu: %s\n", pair + 1, selection.pairs.size(), selection.pairs[pair].name.c_str());
+    }
+    progress(done, total);
+  };
+  const auto start = std::chrono::steady_clock::now();
+  const PooledLandscape pooled = AnalysePooled(selection.pairs, SweepFlags(), DrawFlags(), report);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::printf("stats: %zu curves of %d disparities each (%.2f..%.2f step %.2f) evaluated in %.1f s\n",
+              pooled.records.size(), pooled.sweep.count, pooled.sweep.d_min, pooled.sweep.d_last(),
+              pooled.sweep.step, seconds);
+
+  StatsRun run = RunFlags(pooled.sweep, command, seconds);
+  run.image = FolderLabel(FLAGS_kitti2015_dir) + " (" + std::to_string(selection.pairs.size()) + " pairs)";
+  run.scale = FLAGS_scale;
+  run.gt_scale = kKitti2015GtScale;
+  run.pixels = static_cast<int>(pooled.records.size());
+  run.pixels_per_pair = FLAGS_pixels;
+  run.pairs_available = selection.available;
+  run.pair_source = selection.gt_folder;
+  for (const NamedPair& p : selection.pairs) run.pair_names.push_back(p.name);
+  // The views of a representative's pair, loaded when its curve is drawn.
+  int loaded = -1;
+  LandscapeImages images;
+  const auto images_of = [&](const PixelRecord& r) -> const LandscapeImages& {
+    if (r.pair != loaded) {
+      const StereoPair pair = LoadStereoPair(selection.pairs[r.pair].options);
+      images = LandscapeImages::FromPair(pair.left, pair.right);
+      loaded = r.pair;
+    }
+    return images;
+  };
+  WriteStatsFiles(run, pooled.records, images_of, [&](const PixelRecord& r) { return run.pair_names[r.pair]; });
+}
+
+void CreateOutputFolder() {
+  std::error_code ec;
+  std::filesystem::create_directories(FLAGS_out, ec);
+  if (ec) throw InputError("cannot create output folder '" + FLAGS_out + "': " + ec.message());
 }
 
 int Run(int argc, char** argv, const std::string& command) {
   if (argc > 1) throw InputError(std::string("unexpected argument '") + argv[1] + "' (flags start with --)");
   ValidateFlags();
   if (FLAGS_threads > 0) omp_set_num_threads(FLAGS_threads);
+  if (!FLAGS_kitti2015_dir.empty()) {
+    CreateOutputFolder();
+    RunPooledStats(command);
+    return 0;
+  }
   StereoPairOptions options;
   options.left_path = FLAGS_left;
   options.right_path = FLAGS_right;
@@ -179,11 +290,9 @@ int Run(int argc, char** argv, const std::string& command) {
   options.scale = FLAGS_scale;
   const StereoPair pair = LoadStereoPair(options);
   const LandscapeImages images = LandscapeImages::FromPair(pair.left, pair.right);
-  const DisparitySweep sweep = SweepFor(pair);
+  const DisparitySweep sweep = SweepFor(SweepFlags(), MaxKnownGt(pair.gt));
   if (!FLAGS_stats) CheckPixelInside(FLAGS_x, FLAGS_y, images.width(), images.height());
-  std::error_code ec;
-  std::filesystem::create_directories(FLAGS_out, ec);
-  if (ec) throw InputError("cannot create output folder '" + FLAGS_out + "': " + ec.message());
+  CreateOutputFolder();
   if (FLAGS_stats) {
     RunStats(pair, images, sweep, command);
   } else {

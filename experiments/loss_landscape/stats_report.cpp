@@ -127,17 +127,20 @@ void WriteStatsJson(const std::string& path, const StatsRun& run, const std::vec
   Close(out, path);
 }
 
-void WritePixelsCsv(const std::string& path, const std::vector<PixelRecord>& records) {
+void WritePixelsCsv(const std::string& path, const std::vector<PixelRecord>& records,
+                    const std::vector<std::string>& pair_names) {
+  const bool pooled = !pair_names.empty();
   std::ofstream out = OpenForWriting(path);
   out << "x,y,gt,texture,texture_class,gt_range";
   for (int l = 0; l < kNumLosses; ++l) {
     out << "," << Name(l) << "_argmin," << Name(l) << "_minima," << Name(l) << "_basin";
   }
-  out << "\n";
+  out << (pooled ? ",pair\n" : "\n");
   for (const PixelRecord& r : records) {
     out << Format("%d,%d,%.2f,%.5f,%s,%.2f", r.site.x, r.site.y, r.site.gt, r.texture,
                   kClassNames[r.texture_class], r.gt_range);
     for (const CurveShape& s : r.shape) out << Format(",%.2f,%d,%.2f", s.argmin_d, s.local_minima, s.basin_width);
+    if (pooled) out << "," << pair_names.at(r.pair);
     out << "\n";
   }
   Close(out, path);
@@ -157,6 +160,16 @@ void WriteSummary(const std::string& path, const StatsRun& run, const std::vecto
                 "border %d px; %.1f s on %d threads).\n\n",
                 run.command.c_str(), run.pixels, run.seed, run.scale, run.sweep.d_min, run.sweep.d_last(),
                 run.sweep.step, run.sweep.count, run.border, run.seconds, run.threads);
+  const bool pooled = !run.pair_names.empty();
+  if (pooled) {
+    out << Format("Pooled over %zu stereo pairs: the ids at positions floor(i M / n), i = 0..%zu, of the M = %zu "
+                  "ids of `%s` in name order; in each pair %d pixels drawn with seed %u, as a single-pair run "
+                  "would; one sweep for all pairs; texture tertiles within each pair. Pairs:",
+                  run.pair_names.size(), run.pair_names.size() - 1, run.pairs_available, run.pair_source.c_str(),
+                  run.pixels_per_pair, run.seed);
+    for (size_t i = 0; i < run.pair_names.size(); ++i) out << (i ? ", " : " ") << run.pair_names[i];
+    out << ".\n\n";
+  }
   out << "Figures per loss (definitions: README, section \"Loss landscape\"): `<=1px`, `<=2px` = fraction of "
          "pixels whose global minimum over the sweep lies within 1 (2) px of the GT disparity; `minima` = mean "
          "number of strict local minima per curve (plateaus once, sweep ends excluded); `basin` = mean width in "
@@ -176,9 +189,9 @@ void WriteSummary(const std::string& path, const StatsRun& run, const std::vecto
                 "strict minima lying exactly on an integer disparity, where linear interpolation between pixel "
                 "columns puts a kink in every loss.\n",
                 100 * kProminentFraction);
-  out << Format("\n## By texture (rank tertiles of the mean |grad I| in a %dx%d window; %d / %d / %d pixels)\n\n",
-                run.neighbourhood.texture_window, run.neighbourhood.texture_window, tex[0][0].pixels,
-                tex[1][0].pixels, tex[2][0].pixels);
+  out << Format("\n## By texture (rank tertiles of the mean |grad I| in a %dx%d window%s; %d / %d / %d pixels)\n\n",
+                run.neighbourhood.texture_window, run.neighbourhood.texture_window, pooled ? ", within each pair" : "",
+                tex[0][0].pixels, tex[1][0].pixels, tex[2][0].pixels);
   out << "| loss | <=1px low / mid / high | minima low / mid / high | basin px low / mid / high |\n"
          "|---|---:|---:|---:|\n";
   for (int l = 0; l < kNumLosses; ++l) {
@@ -287,8 +300,19 @@ void WriteSummary(const std::string& path, const StatsRun& run, const std::vecto
                 100 * all[best].argmin_within_1px, Relation(Within1(all[ms]), Within1(all[best])).c_str(),
                 all[ms].mean_local_minima, all[best].mean_local_minima, all[ms].basin_width_px,
                 all[best].basin_width_px);
-  out << "\nNot tested here: sub-pixel accuracy (the GT is quantised to 1 px at full size, 0.5 px at scale 0.5), "
-         "and anything about training a network (these are per-pixel curves of the losses, not training runs).\n";
+  // Below half a pixel the GT quantum no longer limits the 1 px figures (KITTI's x256 GT).
+  const double quantum = 1.0 / run.gt_scale;
+  if (quantum >= 0.5) {
+    out << Format("\nNot tested here: sub-pixel accuracy (the GT is quantised to %g px at full size, %g px at scale "
+                  "%g), and anything about training a network (these are per-pixel curves of the losses, not "
+                  "training runs).\n",
+                  quantum, quantum * run.scale, run.scale);
+  } else {
+    out << Format("\nThe GT is quantised to %g px at full size, so it does not limit the 1 px figures. Not tested "
+                  "here: anything about training a network (these are per-pixel curves of the losses, not "
+                  "training runs).\n",
+                  quantum);
+  }
   Close(out, path);
 }
 

@@ -26,11 +26,20 @@ struct StatsRun {
   std::string command;     // how the run was started, for summary.md
   double seconds = 0.0;    // wall time of the curve evaluation
   int threads = 1;
+  double gt_scale = 1.0;   // stored GT value per px at full size: the GT's quantum is 1 / gt_scale
+  // A pooled run over several pairs (src/landscape/pooled_landscape.h); pair_names is
+  // empty for a single pair, and `pixels` is then the pooled total.
+  std::vector<std::string> pair_names;
+  int pixels_per_pair = 0;
+  size_t pairs_available = 0;
+  std::string pair_source;  // the folder the ids were listed from
 };
 
 void WriteStatsJson(const std::string& path, const StatsRun& run, const std::vector<PixelRecord>& records);
 
-void WritePixelsCsv(const std::string& path, const std::vector<PixelRecord>& records);
+// Pooled runs (non-empty pair_names) get a last column `pair` with the record's pair name.
+void WritePixelsCsv(const std::string& path, const std::vector<PixelRecord>& records,
+                    const std::vector<std::string>& pair_names = {});
 
 // curves: the PNG file names of the representatives, in the same order.
 void WriteSummary(const std::string& path, const StatsRun& run, const std::vector<PixelRecord>& records,

@@ -55,6 +55,7 @@ struct PixelRecord {
   double gt_range = 0.0;  // GtRangeInWindow
   TextureClass texture_class = kLowTexture;
   std::array<CurveShape, kNumLosses> shape;
+  int pair = 0;           // index of the stereo pair in a pooled run (pooled_landscape.h)
 };
 
 struct NeighbourhoodOptions {
