@@ -11,6 +11,7 @@
 
 #include "src/common/uniform_values.h"
 #include "src/nn/conv2d.h"
+#include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv2d_reference.h"
 
 namespace zdepth::nn {
@@ -36,7 +37,17 @@ struct Case {
   bool accumulate;
 };
 
-void CheckCase(const Case& c) {
+// The float implementation under test: the production dispatch (AVX-512 kernels where the
+// build has them, else im2col + GEMM) or the GEMM path itself, which is tested everywhere.
+struct FloatConv {
+  void (*forward)(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*);
+  void (*backward)(const Conv2dShape&, const float*, const float*, const float*, float*, float*, bool, float*, float*,
+                   ConvWorkspace*);
+};
+const FloatConv kProduction{&Conv2dForward<float>, &Conv2dBackward<float>};
+const FloatConv kGemm{&Conv2dForwardGemm, &Conv2dBackwardGemm};
+
+void CheckCase(const Case& c, const FloatConv& impl = kProduction) {
   const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
                                           c.act == Activation::kSigmoid ? 0.3 : 1.0);
   SCOPED_TRACE(s.ToString());
@@ -56,11 +67,11 @@ void CheckCase(const Case& c) {
   ConvWorkspace ws;
   const auto inf = ToFloat(in), wf = ToFloat(w), bf = ToFloat(b);
   std::vector<float> out(s.out_count());
-  Conv2dForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
+  impl.forward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
   EXPECT_LT(ScaledError(out, out_ref), 2e-6);
   std::vector<float> g = ToFloat(dout), din = ToFloat(din0), dw(s.weight_count(), 0.5f), db(s.out_channels, 0.25f);
   // The backward pass sees the float forward output, as in training.
-  Conv2dBackward(s, inf.data(), wf.data(), out.data(), g.data(), din.data(), c.accumulate, dw.data(), db.data(), &ws);
+  impl.backward(s, inf.data(), wf.data(), out.data(), g.data(), din.data(), c.accumulate, dw.data(), db.data(), &ws);
   EXPECT_LT(ScaledError(g, g_ref), 2e-6) << "dL/dpre";
   EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "dL/din";
   EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "dL/dW";
@@ -96,6 +107,40 @@ TEST(Conv2dFast, LongReductionsAreSummedInChunks) {
       {2, 40, 9, 66, 5, 3, 2, Activation::kIdentity, true},
   };
   for (const Case& c : cases) CheckCase(c);
+}
+
+TEST(Conv2dGemm, MatchesTheReferenceOnEveryShapeClass) {
+  // Stride 1 and 2, kernels 1 to 7, widths below and above the kernels' 32-column switch,
+  // a reduction of 5400 taps, accumulated and overwritten din.
+  const Case cases[] = {
+      {2, 3, 9, 70, 5, 3, 1, Activation::kElu, false},     {2, 4, 11, 67, 6, 7, 2, Activation::kElu, false},
+      {1, 5, 8, 130, 3, 3, 2, Activation::kSigmoid, true}, {1, 2, 5, 33, 2, 1, 1, Activation::kIdentity, false},
+      {3, 6, 5, 7, 14, 3, 1, Activation::kElu, false},     {2, 5, 9, 13, 3, 5, 2, Activation::kIdentity, true},
+      {4, 3, 2, 2, 7, 3, 2, Activation::kElu, false},      {1, 2, 3, 5, 2, 7, 1, Activation::kIdentity, false},
+      {1, 600, 2, 4, 13, 3, 1, Activation::kIdentity, false}, {2, 40, 9, 66, 5, 3, 2, Activation::kIdentity, true},
+  };
+  for (const Case& c : cases) CheckCase(c, kGemm);
+}
+
+TEST(Conv2dGemm, WithoutAnInputGradientLeavesTheOthersIntact) {
+  // din == nullptr (a first layer): dW and db must still match the reference.
+  const Conv2dShape s = Conv2dShape::Make(2, 3, 8, 20, 4, 3, 2, Activation::kElu);
+  std::mt19937 rng(9);
+  const auto in = RandomValues(s.in_count(), &rng);
+  const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
+  const auto b = RandomValues(s.out_channels, &rng, -0.2, 0.2);
+  const auto dout = RandomValues(s.out_count(), &rng);
+  std::vector<double> out_ref(s.out_count()), g_ref = dout, dw_ref(s.weight_count()), db_ref(s.out_channels);
+  Conv2dForwardReference(s, in.data(), w.data(), b.data(), out_ref.data());
+  Conv2dBackwardReference(s, in.data(), w.data(), out_ref.data(), g_ref.data(), static_cast<double*>(nullptr), false,
+                          dw_ref.data(), db_ref.data());
+  ConvWorkspace ws;
+  const auto inf = ToFloat(in), wf = ToFloat(w), bf = ToFloat(b);
+  std::vector<float> out(s.out_count()), g = ToFloat(dout), dw(s.weight_count()), db(s.out_channels);
+  Conv2dForwardGemm(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
+  Conv2dBackwardGemm(s, inf.data(), wf.data(), out.data(), g.data(), nullptr, false, dw.data(), db.data(), &ws);
+  EXPECT_LT(ScaledError(dw, dw_ref), 2e-6);
+  EXPECT_LT(ScaledError(db, db_ref), 2e-6);
 }
 
 TEST(Conv2dFast, ResultsDoNotDependOnTheThreadCount) {

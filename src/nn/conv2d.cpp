@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "src/nn/backward_fault.h"
+#include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_kernels.h"
 
@@ -51,16 +52,19 @@ void Conv2dBackward<double>(const Conv2dShape& s, const double* in, const double
 
 #if !defined(__AVX512F__)
 
+// Without AVX-512: im2col + Eigen's GEMM (conv2d_gemm.h).
 template <>
 void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
-                          ConvWorkspace*) {
-  Conv2dForwardReference(s, in, weight, bias, out);
+                          ConvWorkspace* ws) {
+  ConvWorkspace local;
+  Conv2dForwardGemm(s, in, weight, bias, out, ws != nullptr ? ws : &local);
 }
 
 template <>
 void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
-                           float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace*) {
-  Conv2dBackwardReference(s, in, weight, out, dout, din, accumulate_din, dweight, dbias);
+                           float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
+  ConvWorkspace local;
+  Conv2dBackwardGemm(s, in, weight, out, dout, din, accumulate_din, dweight, dbias, ws != nullptr ? ws : &local);
 }
 
 #else  // __AVX512F__
