@@ -357,7 +357,7 @@ TEST_F(TrainingEndToEnd, BadInputIsAClearErrorAndANonZeroExit) {
       {{"--filenames_file", missing}, "line 1: image '" + world_.root + "/nowhere/image_03/data/1.png' does not exist"},
       {{"--filenames_file", garbage}, "junk/image_02/data/0.png"},
       {{"--input_width", "300"}, "--input_width 300 --input_height 128: both must be positive multiples of 128"},
-      {{"--net", "huge"}, "--net must be 'paper', 'half' or 'tiny', not 'huge'"},
+      {{"--net", "huge"}, "--net must be 'paper', 'half', 'quarter' or 'tiny', not 'huge'"},
       {{"--lr_schedule", "cosine"}, "--lr_schedule must be 'paper' or 'monodepth', not 'cosine'"},
       {{"--loss", "l2"}, "--loss must be 'zncc', 'l1' or 'ssim_l1', not 'l2'"},
       {{"--loss", "l1", "--w_p", "0.5"}, "--loss l1 is Eq. 2 with w_p = 0"},

@@ -49,12 +49,16 @@ train_one() {  # name loss world seed
 
 untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
   local out=$OUT/runs/untrained
-  if [[ -f $out/done ]]; then return; fi
+  mkdir -p "$OUT/runs"
+  exec {lock}> "$OUT/runs/untrained.lock"
+  flock "$lock"
+  if [[ -f $out/done ]]; then flock -u "$lock"; return; fi
   rm -rf "$out"
   "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
     --net "$NET" --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH" \
     --seed 1 --max_steps 0 --threads "$THREADS" --out "$out"
   touch "$out/done"
+  flock -u "$lock"
 }
 
 make_world "$WORLD_DEFAULT" 1

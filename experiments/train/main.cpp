@@ -38,7 +38,7 @@ DEFINE_double(w_v, 1.0, "w_v of Eq. 2 (view reconstruction, L1); the paper's 1."
 DEFINE_double(w_d, 0.1, "w_d of Eq. 2 (edge-aware disparity smoothness); the paper's 0.1.");
 DEFINE_double(w_c, 1.0, "w_c of Eq. 2 (left-right consistency); the paper's 1.");
 DEFINE_string(patch_sizes, "5,5,7,9", "ZNCC patch size per scale, full to 1/8 (the paper's 5,5,7,9); 4 odd numbers.");
-DEFINE_string(net, "paper", "'paper' (published channel counts), 'half' (all halved, ~1/4 of the MACs) or 'tiny'.");
+DEFINE_string(net, "paper", "'paper' (published channel counts), 'half' (all halved, ~1/4 of the MACs), 'quarter' (~1/16) or 'tiny'.");
 DEFINE_bool(train_confidence, true, "Train ConfidenceNet alongside DepthNet (Eq. 9).");
 DEFINE_uint64(seed, 1, "Seed of the initial weights, the epoch shuffles and the augmentation draws.");
 DEFINE_string(out, "", "Run folder: checkpoints/, log.csv, val.csv, curves.png, samples.png.");
@@ -104,7 +104,7 @@ TrainingOptions OptionsFromFlags() {
         throw InputError(std::string("--loss ssim_l1 replaces w_p L_PM + w_v L_VR by 0.85 L_SSIM + 0.15 L_VR; --") +
                          flag + " does not apply");
   if (!ParseNetworkSize(FLAGS_net, &o.net))
-    throw InputError("--net must be 'paper', 'half' or 'tiny', not '" + FLAGS_net + "'");
+    throw InputError("--net must be 'paper', 'half', 'quarter' or 'tiny', not '" + FLAGS_net + "'");
   o.train_confidence = FLAGS_train_confidence;
   o.seed = FLAGS_seed;
   o.out = FLAGS_out;

@@ -4,7 +4,8 @@
 // Architecture tables of the two networks (paper, Section 3.2, Fig. "network1" and
 // Section 3.6): per encoder block i = 1..7 a kernel size and a channel count, per decoder
 // stage j = 7..1 an upconv channel count. Paper() is the published net; Half() halves every
-// channel count (about 1/4 of the multiply-accumulates, for CPU experiments); Tiny() keeps
+// channel count (about 1/4 of the multiply-accumulates, for CPU experiments); Quarter()
+// quarters them (about 1/16, the study's net on CPUs without AVX-512); Tiny() keeps
 // every layer, skip and head but only a few channels, for finite-difference checks and tests.
 
 #include <array>
@@ -30,6 +31,12 @@ struct DepthNetConfig {
     for (int& n : c.decoder_channels) n /= 2;
     return c;
   }
+  static DepthNetConfig Quarter() {
+    DepthNetConfig c;
+    for (int& n : c.encoder_channels) n /= 4;
+    for (int& n : c.decoder_channels) n /= 4;
+    return c;
+  }
   static DepthNetConfig Tiny() {
     DepthNetConfig c;
     c.encoder_channels = {3, 4, 5, 6, 6, 5, 4};
@@ -53,6 +60,12 @@ struct ConfidenceNetConfig {
     ConfidenceNetConfig c;
     for (int& n : c.encoder_channels) n /= 2;
     for (int& n : c.decoder_channels) n /= 2;
+    return c;
+  }
+  static ConfidenceNetConfig Quarter() {
+    ConfidenceNetConfig c;
+    for (int& n : c.encoder_channels) n /= 4;
+    for (int& n : c.decoder_channels) n /= 4;
     return c;
   }
   static ConfidenceNetConfig Tiny() {

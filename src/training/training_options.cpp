@@ -10,6 +10,7 @@ std::string NetworkSizeName(NetworkSize size) {
   switch (size) {
     case NetworkSize::kPaper: return "paper";
     case NetworkSize::kHalf: return "half";
+    case NetworkSize::kQuarter: return "quarter";
     case NetworkSize::kTiny: return "tiny";
   }
   return "?";
@@ -18,21 +19,24 @@ std::string NetworkSizeName(NetworkSize size) {
 bool ParseNetworkSize(const std::string& name, NetworkSize* size) {
   if (name == "paper") *size = NetworkSize::kPaper;
   else if (name == "half") *size = NetworkSize::kHalf;
+  else if (name == "quarter") *size = NetworkSize::kQuarter;
   else if (name == "tiny") *size = NetworkSize::kTiny;
   else return false;
   return true;
 }
 
 nn::DepthNetConfig DepthConfigFor(NetworkSize size) {
-  return size == NetworkSize::kPaper  ? nn::DepthNetConfig::Paper()
-         : size == NetworkSize::kHalf ? nn::DepthNetConfig::Half()
-                                      : nn::DepthNetConfig::Tiny();
+  return size == NetworkSize::kPaper     ? nn::DepthNetConfig::Paper()
+         : size == NetworkSize::kHalf    ? nn::DepthNetConfig::Half()
+         : size == NetworkSize::kQuarter ? nn::DepthNetConfig::Quarter()
+                                         : nn::DepthNetConfig::Tiny();
 }
 
 nn::ConfidenceNetConfig ConfidenceConfigFor(NetworkSize size) {
-  return size == NetworkSize::kPaper  ? nn::ConfidenceNetConfig::Paper()
-         : size == NetworkSize::kHalf ? nn::ConfidenceNetConfig::Half()
-                                      : nn::ConfidenceNetConfig::Tiny();
+  return size == NetworkSize::kPaper     ? nn::ConfidenceNetConfig::Paper()
+         : size == NetworkSize::kHalf    ? nn::ConfidenceNetConfig::Half()
+         : size == NetworkSize::kQuarter ? nn::ConfidenceNetConfig::Quarter()
+                                         : nn::ConfidenceNetConfig::Tiny();
 }
 
 std::string AppearanceChoiceName(AppearanceChoice choice) {

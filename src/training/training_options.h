@@ -16,8 +16,9 @@
 
 namespace zdepth {
 
-// paper: the published channel counts; half: every channel count halved; tiny: for tests.
-enum class NetworkSize { kPaper, kHalf, kTiny };
+// paper: the published channel counts; half: every channel count halved; quarter: every one
+// quartered; tiny: for tests.
+enum class NetworkSize { kPaper, kHalf, kQuarter, kTiny };
 std::string NetworkSizeName(NetworkSize size);
 bool ParseNetworkSize(const std::string& name, NetworkSize* size);
 nn::DepthNetConfig DepthConfigFor(NetworkSize size);
