@@ -1,0 +1,52 @@
+#!/usr/bin/env bash
+# The study of issue 13, stage by stage, into $OUT of the given .conf:
+#   1. the worlds and the training runs of runs.txt (train_runs.sh), two queues side by side
+#   2. predictions and evaluations of every run and reference point (evaluate_runs.sh)
+#   3. the loss landscape on the world's KITTI 2015 pairs (loss_landscape/kitti2015.sh)
+#   4. the confidence figure and the report (report.md)
+#   bash experiments/study/study.sh experiments/study/quick.conf     # scripts/reproduce.sh
+#   bash experiments/study/study.sh experiments/study/full.conf      # scripts/reproduce.sh --full
+# Resumable: finished runs are skipped, unfinished ones continue from their checkpoint.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+conf=$1
+source "$conf"
+mkdir -p "$OUT/logs"
+start=$(date +%s)
+stage() { echo "== study: $1 (at $(( $(date +%s) - start )) s)"; }
+
+stage "worlds and training runs (logs: $OUT/logs/queue_{a,b}.log)"
+mapfile -t names < <(awk '!/^#/ && NF { print $1 }' experiments/study/runs.txt)
+queue_a=() queue_b=()
+for i in "${!names[@]}"; do
+  if (( i % 2 == 0 )); then queue_a+=("${names[i]}"); else queue_b+=("${names[i]}"); fi
+done
+bash experiments/study/train_runs.sh "$conf" "${queue_a[@]}" > "$OUT/logs/queue_a.log" 2>&1 &
+pid_a=$!
+bash experiments/study/train_runs.sh "$conf" "${queue_b[@]}" > "$OUT/logs/queue_b.log" 2>&1 &
+pid_b=$!
+status=0
+wait "$pid_a" || status=$?
+wait "$pid_b" || status=$?
+if [[ $status -ne 0 ]]; then
+  echo "study: a training queue failed; the end of its log:" >&2
+  tail -n 5 "$OUT/logs/queue_a.log" "$OUT/logs/queue_b.log" >&2
+  exit 1
+fi
+
+stage "predictions and evaluations"
+bash experiments/study/evaluate_runs.sh "$conf"
+
+stage "loss landscape on $LANDSCAPE_PAIRS KITTI 2015 pairs"
+THREADS=2 bash experiments/loss_landscape/kitti2015.sh "$WORLD_DEFAULT" "$OUT/landscape" "$LANDSCAPE_PAIRS" \
+  > "$OUT/logs/landscape.log"
+
+stage "confidence figure and report"
+build/experiments/confidence_figure --data_path "$WORLD_DEFAULT" --filenames_file "$OUT/lists/test_files.txt" \
+  --run_a "$OUT/predictions/zncc_s1/test" --run_b "$OUT/predictions/ssim_l1_s1/test" \
+  --out "$OUT/confidence_figure.png" > /dev/null
+reading=()
+[[ -n ${READING:-} && -f ${READING:-} ]] && reading=(--reading "$READING")
+build/experiments/study_report --study_dir "$OUT" --runs_file experiments/study/runs.txt \
+  --aloe_stats results/loss_landscape/stats.json --conf "$conf" "${reading[@]}"
+stage "done: $OUT/report.md"
