@@ -118,6 +118,8 @@ TEST(Conv2dGemm, MatchesTheReferenceOnEveryShapeClass) {
       {3, 6, 5, 7, 14, 3, 1, Activation::kElu, false},     {2, 5, 9, 13, 3, 5, 2, Activation::kIdentity, true},
       {4, 3, 2, 2, 7, 3, 2, Activation::kElu, false},      {1, 2, 3, 5, 2, 7, 1, Activation::kIdentity, false},
       {1, 600, 2, 4, 13, 3, 1, Activation::kIdentity, false}, {2, 40, 9, 66, 5, 3, 2, Activation::kIdentity, true},
+      // More than one block of every GEMM loop: Co > 96 rows, Ci k^2 > 256, Ho Wo > 1024.
+      {1, 40, 34, 36, 130, 3, 1, Activation::kElu, true},   {2, 64, 16, 34, 100, 3, 2, Activation::kSigmoid, false},
   };
   for (const Case& c : cases) CheckCase(c, kGemm);
 }

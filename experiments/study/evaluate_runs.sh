@@ -1,19 +1,25 @@
 #!/usr/bin/env bash
 # Study stage 2: predictions and evaluations of every run of stage 1 and of the reference
 # points, into $OUT/predictions/<name>/ (the committed .npy files) and $OUT/eval/<name>/.
-#   bash experiments/study/evaluate_runs.sh experiments/study/full.conf
-# Test frames: every TEST_STRIDE-th line of the world's test list (and the KITTI 2015
-# frames of the same drive frames), so the committed predictions stay small. Each
-# evaluation is build/experiments/evaluate_kitti with the protocol named in its folder:
+#   bash experiments/study/evaluate_runs.sh experiments/study/full.conf [NAME...]
+# With NAMEs only those runs (and 'references': the constant and the optimiser) are done.
+# Test frames: every TEST_STRIDE-th line of the world's test list, and OPTIMIZER_PAIRS KITTI
+# 2015 frames of the same drive frames (evenly spaced; the per-image optimiser runs on these
+# too), so that the committed predictions stay small. Each evaluation is
+# build/experiments/evaluate_kitti with the protocol named in its folder:
 #   eigen80, eigen50   velodyne GT (evaluate_kitti.py's eigen split), Garg crop, cap 80 / 50 m
 #   dense              the world's dense GT, cap 80 m, no crop
 #   kitti              KITTI 2015 disp_noc_0, D1-all with --d1_rule monodepth
-#   kitti_sub          the same on the optimiser's OPTIMIZER_PAIRS frames
 #   conf_{net,pm,random}  dense protocol with a confidence: ConfidenceNet, 1 - L_PM, random
+# Committed: predictions/<run>/test/disparities.npy and kitti2015/disparities.npy of every
+# run, test/{confidences,pm_confidences}.npy of the zncc runs (the confidence table's); the
+# other runs' confidence stacks stay local (.gitignore), the evaluations read them all.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-conf=$1
+conf=$1; shift
 source "$conf"
+only=("$@")
+wanted() { [[ ${#only[@]} -eq 0 || " ${only[*]} " == *" $1 "* ]]; }
 bin=build/experiments
 lists=$OUT/lists
 mkdir -p "$lists"
@@ -22,12 +28,13 @@ mkdir -p "$lists"
 awk -v s="$TEST_STRIDE" '(NR - 1) % s == 0' "$WORLD_DEFAULT/splits/test_files.txt" > "$lists/test_files.txt"
 awk 'NR == FNR { want[$1] = 1; next } ($2 in want) { id = $1; sub(/\.png$/, "", id);
      print "training/image_2/" id ".png training/image_3/" id ".png" }' \
-    <(cut -d' ' -f1 "$lists/test_files.txt") "$WORLD_DEFAULT/kitti2015/frames.txt" > "$lists/kitti2015_files.txt"
-n_kitti=$(wc -l < "$lists/kitti2015_files.txt")
+    <(cut -d' ' -f1 "$lists/test_files.txt") "$WORLD_DEFAULT/kitti2015/frames.txt" > "$lists/kitti2015_all.txt"
+n_kitti=$(wc -l < "$lists/kitti2015_all.txt")
 [[ $n_kitti -gt 0 ]] || { echo "evaluate_runs: no KITTI 2015 frame among the test frames" >&2; exit 1; }
 awk -v n="$n_kitti" -v k="$OPTIMIZER_PAIRS" 'BEGIN { for (i = 0; i < k; ++i) pick[int(i * n / k) + 1] = 1 }
-     (FNR in pick)' "$lists/kitti2015_files.txt" > "$lists/kitti2015_optimizer.txt"
-echo "== $(wc -l < "$lists/test_files.txt") test frames, $n_kitti KITTI 2015 frames, $(wc -l < "$lists/kitti2015_optimizer.txt") for the optimiser"
+     (FNR in pick)' "$lists/kitti2015_all.txt" > "$lists/kitti2015_files.txt"
+rm "$lists/kitti2015_all.txt"
+echo "== $(wc -l < "$lists/test_files.txt") test frames, $(wc -l < "$lists/kitti2015_files.txt") KITTI 2015 frames"
 
 world_of() { case $1 in *strong*) echo "$WORLD_STRONG" ;; *) echo "$WORLD_DEFAULT" ;; esac; }
 
@@ -38,13 +45,11 @@ predict_run() {  # name checkpoint world
     --out "$p/test" > /dev/null
   "$bin/predict" --checkpoint "$2" --data_path "$3/kitti2015" --filenames_file "$lists/kitti2015_files.txt" \
     --pictures=false --pm_confidence=false --out "$p/kitti2015" > /dev/null
-  "$bin/predict" --checkpoint "$2" --data_path "$3/kitti2015" --filenames_file "$lists/kitti2015_optimizer.txt" \
-    --pictures=false --pm_confidence=false --out "$p/kitti2015_optimizer" > /dev/null
-  # Only the raw network outputs are kept (the evaluation reads them).
-  rm -f "$p"/*/disparities_pp.npy "$p"/*/depths.npy
+  # The raw network outputs are what the evaluation reads.
+  rm -f "$p"/*/disparities_pp.npy "$p"/*/depths.npy "$p/kitti2015/confidences.npy"
 }
 
-evaluate() {  # name world test_disp kitti_disp kitti_sub_disp
+evaluate() {  # name world test_disp kitti_disp
   local e=$OUT/eval/$1 w=$2
   local common=(--filenames_file "$lists/test_files.txt" --gt_path "$w")
   "$bin/evaluate_kitti" --split eigen "${common[@]}" --garg_crop --max_depth 80 --predicted_disp_path "$3" \
@@ -54,10 +59,6 @@ evaluate() {  # name world test_disp kitti_disp kitti_sub_disp
   "$bin/evaluate_kitti" --split dense "${common[@]}" --max_depth 80 --predicted_disp_path "$3" --out "$e/dense" > /dev/null
   "$bin/evaluate_kitti" --split kitti --gt_path "$w/kitti2015" --filenames_file "$lists/kitti2015_files.txt" \
     --d1_rule monodepth --predicted_disp_path "$4" --out "$e/kitti" > /dev/null
-  if [[ -n ${5:-} ]]; then
-    "$bin/evaluate_kitti" --split kitti --gt_path "$w/kitti2015" --filenames_file "$lists/kitti2015_optimizer.txt" \
-      --d1_rule monodepth --predicted_disp_path "$5" --out "$e/kitti_sub" > /dev/null
-  fi
 }
 
 evaluate_confidence() {  # name world disp kind conf
@@ -68,12 +69,13 @@ evaluate_confidence() {  # name world disp kind conf
 names=(untrained)
 while read -r name _; do [[ -z $name || $name == \#* ]] || names+=("$name"); done < "$(dirname "$0")/runs.txt"
 for name in "${names[@]}"; do
+  wanted "$name" || continue
   run=$OUT/runs/$name
   if [[ ! -f $run/done ]]; then echo "== $name: not trained (no $run/done), skipped"; continue; fi
   w=$(world_of "$name") p=$OUT/predictions/$name
   echo "== $name: predict, evaluate"
   predict_run "$name" "$run/checkpoints/latest.ckpt" "$w"
-  evaluate "$name" "$w" "$p/test/disparities.npy" "$p/kitti2015/disparities.npy" "$p/kitti2015_optimizer/disparities.npy"
+  evaluate "$name" "$w" "$p/test/disparities.npy" "$p/kitti2015/disparities.npy"
   evaluate_confidence "$name" "$w" "$p/test/disparities.npy" net "$p/test/confidences.npy"
   evaluate_confidence "$name" "$w" "$p/test/disparities.npy" pm "$p/test/pm_confidences.npy"
   if [[ ! -f $OUT/predictions/random/confidences.npy ]]; then
@@ -84,18 +86,19 @@ for name in "${names[@]}"; do
   evaluate_confidence "$name" "$w" "$p/test/disparities.npy" random "$OUT/predictions/random/confidences.npy"
 done
 
+wanted references || { echo "== evaluations in $OUT/eval"; exit 0; }
+
 # The constant prediction at the training set's median GT depth (default world).
 p=$OUT/predictions/median_depth
 if [[ -f $OUT/predictions/untrained/test/disparities.npy ]]; then
   echo "== median_depth: the constant reference"
-  mkdir -p "$p/test" "$p/kitti2015" "$p/kitti2015_optimizer"
-  for set in test kitti2015 kitti2015_optimizer; do
+  mkdir -p "$p/test" "$p/kitti2015"
+  for set in test kitti2015; do
     "$bin/study_references" --mode median_depth --data_path "$WORLD_DEFAULT" \
       --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
       --like "$OUT/predictions/untrained/$set/disparities.npy" --out "$p/$set/disparities.npy"
   done
-  evaluate median_depth "$WORLD_DEFAULT" "$p/test/disparities.npy" "$p/kitti2015/disparities.npy" \
-    "$p/kitti2015_optimizer/disparities.npy"
+  evaluate median_depth "$WORLD_DEFAULT" "$p/test/disparities.npy" "$p/kitti2015/disparities.npy"
 fi
 
 # The per-image Ceres optimiser of Eq. 2 on the KITTI 2015 frames (a stereo method: an
@@ -112,13 +115,13 @@ while read -r left right; do
     rm -f "$o.$id.log"
   fi
   pngs+=("$o/$id/disp_ceres.png")
-done < <(mkdir -p "$o"; cat "$lists/kitti2015_optimizer.txt")
-mkdir -p "$OUT/predictions/optimizer"
+done < <(mkdir -p "$o"; cat "$lists/kitti2015_files.txt")
+mkdir -p "$OUT/predictions/optimizer/kitti2015"
 "$bin/study_references" --mode stack --pngs "$(IFS=,; echo "${pngs[*]}")" \
-  --out "$OUT/predictions/optimizer/kitti2015_optimizer_disparities.npy" > /dev/null
-"$bin/evaluate_kitti" --split kitti --gt_path "$WORLD_DEFAULT/kitti2015" --filenames_file "$lists/kitti2015_optimizer.txt" \
-  --d1_rule monodepth --predicted_disp_path "$OUT/predictions/optimizer/kitti2015_optimizer_disparities.npy" \
-  --out "$OUT/eval/optimizer/kitti_sub" > /dev/null
+  --out "$OUT/predictions/optimizer/kitti2015/disparities.npy" > /dev/null
+"$bin/evaluate_kitti" --split kitti --gt_path "$WORLD_DEFAULT/kitti2015" --filenames_file "$lists/kitti2015_files.txt" \
+  --d1_rule monodepth --predicted_disp_path "$OUT/predictions/optimizer/kitti2015/disparities.npy" \
+  --out "$OUT/eval/optimizer/kitti" > /dev/null
 # Keep the optimiser's numbers and disparity, not its pictures.
 find "$o" -name '*.png' ! -name disp_ceres.png -delete
 echo "== evaluations in $OUT/eval"

@@ -218,8 +218,9 @@ void SetupSection(std::ostream& out, const std::vector<StudyRun>& runs, const st
       << "|---|---|---|---:|---:|---:|---:|---:|---|\n";
   for (const StudyRun& r : runs) {
     const RunTiming t = Timing(dir + "/runs/" + r.name);
+    const bool started = fs::exists(dir + "/runs/" + r.name + "/log.csv");
     out << "| " << r.name << " | " << r.loss << " | " << r.world << " | " << r.seed << " | " << t.last_step
-        << (t.done ? "" : " (running)") << " | " << t.last_step * t.batch << " | " << Fixed(t.median_step, 2)
+        << (t.done ? "" : started ? " (unfinished)" : " (not run)") << " | " << t.last_step * t.batch << " | " << Fixed(t.median_step, 2)
         << " | " << Fixed(t.wall_seconds / 60.0, 1) << " | [curves](runs/" << r.name << "/curves.png) |\n";
   }
   out << "\n";
@@ -301,21 +302,21 @@ void ConfidenceSection(std::ostream& out, Study& study, const std::vector<Group>
 }
 
 void StereoSection(std::ostream& out, Study& study, const std::vector<Group>& groups) {
-  const JsonValue* opt = study.Metrics("optimizer", "kitti_sub");
+  const JsonValue* opt = study.Metrics("optimizer", "kitti");
   out << "## Stereo reference: the per-image Ceres optimiser of Eq. 2\n\n";
   if (opt == nullptr) {
     out << "Not run yet.\n\n";
     return;
   }
   out << "`optimize_disparity` (defaults, image scale 0.5) on " << Fixed(opt->NumberAt("images"), 0)
-      << " KITTI 2015 frames of the default world, beside the networks on the same frames (`kitti_sub`). It "
+      << " KITTI 2015 frames of the default world (the `kitti` protocol's frames), beside the networks. It "
          "sees both images at test time, so it is an upper reference, not a competitor.\n\n";
   std::vector<Row> rows = {{"per-image Ceres optimiser (stereo)", {"optimizer"}},
                            {"untrained network", {"untrained"}},
                            {"constant: training-set median depth", {"median_depth"}}};
   for (const Group& g : groups)
     if (g.world == "default") rows.push_back({GroupLabel(g, study), g.runs});
-  Table(out, study, rows, "kitti_sub",
+  Table(out, study, rows, "kitti",
         {{"D1-all %", "d1_all", 2}, {"abs_rel", "abs_rel", 3}, {"rms", "rms", 3}, {"a1", "a1", 3}});
 }
 
