@@ -16,14 +16,11 @@ start=$(date +%s)
 stage() { echo "== study: $1 (at $(( $(date +%s) - start )) s)"; }
 
 stage "worlds and training runs (logs: $OUT/logs/queue_{a,b}.log)"
-mapfile -t names < <(awk '!/^#/ && NF { print $1 }' experiments/study/runs.txt)
-queue_a=() queue_b=()
-for i in "${!names[@]}"; do
-  if (( i % 2 == 0 )); then queue_a+=("${names[i]}"); else queue_b+=("${names[i]}"); fi
-done
-bash experiments/study/train_runs.sh "$conf" "${queue_a[@]}" > "$OUT/logs/queue_a.log" 2>&1 &
+# Two queues over the same list; each takes the next run nobody has claimed.
+bash experiments/study/train_runs.sh "$conf" > "$OUT/logs/queue_a.log" 2>&1 &
 pid_a=$!
-bash experiments/study/train_runs.sh "$conf" "${queue_b[@]}" > "$OUT/logs/queue_b.log" 2>&1 &
+sleep 1  # the first queue makes the world and the untrained run under their locks
+bash experiments/study/train_runs.sh "$conf" > "$OUT/logs/queue_b.log" 2>&1 &
 pid_b=$!
 status=0
 wait "$pid_a" || status=$?

@@ -3,9 +3,10 @@
 # Resumable: a run with a 'done' marker is skipped, a run with a checkpoint continues with
 # --resume, so rerunning after an interruption loses at most SAVE_EVERY steps per run.
 #   bash experiments/study/train_runs.sh experiments/study/full.conf [NAME...]
-# With NAMEs only those runs (study.sh runs two such queues side by side, one training
-# thread each: on 2 cores that is as fast as one run on 2 threads and, unlike OpenMP's
-# barriers, does not collapse when anything else takes a core).
+# With NAMEs only those runs. Several queues may run side by side (study.sh starts two, one
+# training thread each: on 2 cores that is as fast as one run on 2 threads and, unlike
+# OpenMP's barriers, does not collapse when anything else takes a core): each run is
+# claimed with a lock, so a queue skips the run another queue is training and takes the next.
 # Checkpoints stay in $OUT/runs/<name>/checkpoints/ (git-ignored).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -31,10 +32,13 @@ make_world() {  # folder jitter; a lock keeps two queues from writing one world
 train_one() {  # name loss world seed
   local name=$1 loss=$2 world=$3 seed=$4 out=$OUT/runs/$1
   if [[ -f $out/done ]]; then echo "== $name: done, skipped"; return; fi
+  exec {claim}> "$OUT/runs/$name.lock"
+  if ! flock -n "$claim"; then echo "== $name: another queue trains it, skipped"; return; fi
+  if [[ -f $out/done ]]; then flock -u "$claim"; return; fi
   local args=(--data_path "$world" --filenames_file "$world/splits/train_files.txt"
               --val_filenames_file "$world/splits/val_files.txt" --loss "$loss" --net "$NET"
               --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH"
-              --seed "$seed" --threads "$THREADS" --max_steps "$STEPS" --save_every_steps "$SAVE_EVERY"
+              --seed "$seed" --threads "$THREADS" --learning_rate "$LEARNING_RATE" --max_steps "$STEPS" --save_every_steps "$SAVE_EVERY"
               --val_every_steps "$VAL_EVERY" --log_every_steps "$LOG_EVERY" --out "$out")
   if [[ -f $out/checkpoints/latest.ckpt ]]; then
     echo "== $name: resuming"; args+=(--resume)
@@ -45,6 +49,7 @@ train_one() {  # name loss world seed
   "$bin/train" "${args[@]}"
   echo "$(( $(date +%s) - start ))" >> "$out/wall_seconds"   # one line per (resumed) piece
   touch "$out/done"
+  flock -u "$claim"
 }
 
 untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
@@ -56,11 +61,12 @@ untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
   rm -rf "$out"
   "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
     --net "$NET" --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH" \
-    --seed 1 --max_steps 0 --threads "$THREADS" --out "$out"
+    --seed 1 --learning_rate "$LEARNING_RATE" --max_steps 0 --threads "$THREADS" --out "$out"
   touch "$out/done"
   flock -u "$lock"
 }
 
+mkdir -p "$OUT/runs"
 make_world "$WORLD_DEFAULT" 1
 untrained
 while read -r name loss world seed; do
