@@ -8,7 +8,12 @@ foreach(source ${ZDEPTH_TEST_SOURCES})
   add_executable(${name} ${source})
   target_link_libraries(${name} PRIVATE zdepth_costs GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ZDEPTH_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120 PROPERTIES TIMEOUT 1800)
+  # ctest -j runs one test per core, so each test gets one OpenMP thread unless it sets its
+  # own count (the thread-count determinism tests do). With the OpenMP default (all cores)
+  # per test, the two cores were oversubscribed and libgomp's spin-waiting made the learning
+  # tests ~10x slower on a 2-core machine (591 s against 57 s for TrainerLearning.EveryTerm*).
+  gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
+                       PROPERTIES TIMEOUT 1800 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 endforeach()
 
 # Tests that run the programs need them built, and where they are.
