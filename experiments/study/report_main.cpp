@@ -352,6 +352,24 @@ void LandscapeSection(std::ostream& out, const std::string& dir) {
   out << "\n";
 }
 
+// The table of uniform_disparity_loss's summary.md, copied as it is.
+void StartSection(std::ostream& out, const std::string& dir) {
+  out << "## Where training starts: the loss of uniform disparity fields\n\n";
+  std::ifstream summary(dir + "/uniform_disparity_loss/summary.md");
+  if (!summary) {
+    out << "Not run yet.\n\n";
+    return;
+  }
+  out << "`uniform_disparity_loss` ([summary](uniform_disparity_loss/summary.md)): each loss's L_total of the "
+         "field d = c everywhere (both views), averaged over the world's KITTI 2015 pairs at the network's input "
+         "size, against that of the GT field. The untrained net outputs ~0.15 of the width everywhere; a positive "
+         "slope there means the first gradient steps lower the disparity, towards the GT.\n\n";
+  std::string line;
+  while (std::getline(summary, line))
+    if (!line.empty() && line[0] == '|') out << line << "\n";
+  out << "\n![uniform disparity profile](uniform_disparity_loss/profile.png)\n\n";
+}
+
 void FiguresSection(std::ostream& out, const std::string& dir) {
   out << "## Figures\n\n";
   if (fs::exists(dir + "/confidence_figure.png"))
@@ -385,6 +403,7 @@ int Main() {
   ConfidenceSection(out, study, groups);
   StereoSection(out, study, groups);
   LandscapeSection(out, FLAGS_study_dir);
+  StartSection(out, FLAGS_study_dir);
   FiguresSection(out, FLAGS_study_dir);
   const std::string path = FLAGS_study_dir + "/report.md";
   std::ofstream file(path);

@@ -2,7 +2,8 @@
 # The study of issue 13, stage by stage, into $OUT of the given .conf:
 #   1. the worlds and the training runs of runs.txt (train_runs.sh), two queues side by side
 #   2. predictions and evaluations of every run and reference point (evaluate_runs.sh)
-#   3. the loss landscape on the world's KITTI 2015 pairs (loss_landscape/kitti2015.sh)
+#   3. the loss landscape on the world's KITTI 2015 pairs (loss_landscape/kitti2015.sh), and
+#      the training losses of uniform disparity fields there (uniform_disparity_loss)
 #   4. the confidence figure and the report (report.md)
 #   bash experiments/study/study.sh experiments/study/quick.conf     # scripts/reproduce.sh
 #   bash experiments/study/study.sh experiments/study/full.conf      # scripts/reproduce.sh --full
@@ -37,6 +38,11 @@ bash experiments/study/evaluate_runs.sh "$conf"
 stage "loss landscape on $LANDSCAPE_PAIRS KITTI 2015 pairs"
 THREADS=2 bash experiments/loss_landscape/kitti2015.sh "$WORLD_DEFAULT" "$OUT/landscape" "$LANDSCAPE_PAIRS" \
   > "$OUT/logs/landscape.log"
+
+stage "training losses of uniform disparity fields on $LANDSCAPE_PAIRS KITTI 2015 pairs"
+build/experiments/uniform_disparity_loss --kitti2015_dir "$WORLD_DEFAULT/kitti2015" --pairs "$LANDSCAPE_PAIRS" \
+  --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --threads 2 --out "$OUT/uniform_disparity_loss" \
+  > "$OUT/logs/uniform_disparity_loss.log"
 
 stage "confidence figure and report"
 build/experiments/confidence_figure --data_path "$WORLD_DEFAULT" --filenames_file "$OUT/lists/test_files.txt" \
