@@ -24,6 +24,14 @@ find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d ximgproc)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
+# Data-parallel training under mpirun (issue 14): on when an MPI is found (Debian's
+# libopenmpi-dev); without it the same programs build and train as one process.
+find_package(MPI COMPONENTS CXX QUIET)
+option(ZDEPTH_MPI "Data-parallel training with MPI (src/distributed/)" ${MPI_CXX_FOUND})
+if(ZDEPTH_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "ZDEPTH_MPI=ON but no MPI was found: install libopenmpi-dev (scripts/setup.sh)")
+endif()
+message(STATUS "ZDEPTH_MPI: ${ZDEPTH_MPI}")
 
 add_compile_options(-Wall -Wextra)
 if(ZDEPTH_NATIVE)
@@ -48,6 +56,10 @@ target_include_directories(zdepth_core PUBLIC ${PROJECT_SOURCE_DIR})
 target_compile_definitions(zdepth_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
 target_link_libraries(zdepth_core PUBLIC
   Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS} gflags glog::glog OpenMP::OpenMP_CXX)
+if(ZDEPTH_MPI)
+  target_compile_definitions(zdepth_core PUBLIC ZDEPTH_HAVE_MPI=1)
+  target_link_libraries(zdepth_core PUBLIC MPI::MPI_CXX)
+endif()
 
 # The auto-differentiated Ceres cost functors are header-only.
 add_library(zdepth_costs INTERFACE)

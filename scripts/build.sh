@@ -12,8 +12,10 @@ case "${1:-release}" in
     cmake --build build -j "$jobs"
     ;;
   sanitize)
+    # Without MPI: this tree is also the check that the project builds and trains without it
+    # (ZDEPTH_MPI=OFF); OpenMPI's own allocations would otherwise fill LeakSanitizer's report.
     cmake -S . -B build-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DZDEPTH_SANITIZE=ON \
-          -DZDEPTH_BUILD_BENCHMARKS=OFF >/dev/null
+          -DZDEPTH_BUILD_BENCHMARKS=OFF -DZDEPTH_MPI=OFF >/dev/null
     cmake --build build-sanitize -j "$jobs"
     ;;
   *)

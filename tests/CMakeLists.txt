@@ -3,6 +3,9 @@ include(GoogleTest)
 
 # One test executable per tests/*_test.cpp; every TEST becomes a CTest entry.
 file(GLOB ZDEPTH_TEST_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*_test.cpp)
+if(NOT ZDEPTH_MPI)  # the mpirun tests need an MPI build
+  list(FILTER ZDEPTH_TEST_SOURCES EXCLUDE REGEX "distributed_training_test\\.cpp$")
+endif()
 foreach(source ${ZDEPTH_TEST_SOURCES})
   get_filename_component(name ${source} NAME_WE)
   add_executable(${name} ${source})
@@ -19,3 +22,8 @@ endforeach()
 # Tests that run the programs need them built, and where they are.
 add_dependencies(training_end_to_end_test train predict)
 target_compile_definitions(training_end_to_end_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+if(ZDEPTH_MPI)
+  add_dependencies(distributed_training_test train predict)
+  target_compile_definitions(distributed_training_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}"
+                             ZDEPTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()

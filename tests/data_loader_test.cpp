@@ -146,3 +146,44 @@ TEST_F(DataLoaderTest, AListShorterThanOneBatchIsAnError) {
 
 }  // namespace
 }  // namespace zdepth
+
+namespace zdepth {
+namespace {
+
+// Data-parallel shards (issue 14): rank r of N with batch B loads positions [b N B + r B,
+// ... + B) of the epoch order, with the augmentation of those positions, so the ranks'
+// batches put together are the one-process batch of N B.
+TEST_F(DataLoaderTest, RankShardsOfAGlobalBatchAreTheOneProcessBatch) {
+  const StereoDataset d = StereoDataset::Open(world_.root, world_.train_list);
+  const BatchLoaderOptions whole{4, 128, 64, 9, true, true, {}};
+  BatchLoaderOptions shard = whole;
+  shard.batch_size = 2;
+  shard.ranks = 2;
+  for (const LoaderState state : {LoaderState{0, 0}, LoaderState{3, 0}}) {
+    const LoadedBatch all = LoadBatch(d, whole, state);
+    for (int rank = 0; rank < 2; ++rank) {
+      shard.rank = rank;
+      const LoadedBatch part = LoadBatch(d, shard, state);
+      ASSERT_EQ(part.indices.size(), 2u);
+      for (int i = 0; i < 2; ++i) {
+        EXPECT_EQ(part.indices[i], all.indices[2 * rank + i]);
+        EXPECT_EQ(part.left[i].data, all.left[2 * rank + i].data) << "the augmentation follows the position";
+        EXPECT_EQ(part.right[i].data, all.right[2 * rank + i].data);
+      }
+    }
+  }
+  // The two ranks' slices are disjoint.
+  shard.rank = 0;
+  const LoadedBatch r0 = LoadBatch(d, shard, {});
+  shard.rank = 1;
+  const LoadedBatch r1 = LoadBatch(d, shard, {});
+  for (int a : r0.indices)
+    for (int b : r1.indices) EXPECT_NE(a, b);
+  // An epoch has floor(6 / global batch) steps.
+  EXPECT_EQ(BatchesPerEpoch(d, shard.batch_size * shard.ranks), 1);
+  shard.rank = 2;
+  EXPECT_THROW(LoadBatch(d, shard, {}), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace zdepth

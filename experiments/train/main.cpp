@@ -5,6 +5,7 @@
 //
 //   build/experiments/train --data_path D --filenames_file D/splits/train_files.txt --out runs/x
 //   build/experiments/train ... --out runs/x --resume          # continue from runs/x/checkpoints/latest.ckpt
+//   mpirun -np N build/experiments/train ... --batch_size B    # data-parallel, global batch N x B (issue 14)
 //
 // flags -> options -> validate -> RunTraining (src/training/training_run.h) -> report.
 
@@ -15,6 +16,7 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include "src/distributed/communicator.h"
 #include "src/io/integer_list.h"
 #include "src/io/stereo_pair.h"
 #include "src/training/training_run.h"
@@ -24,7 +26,7 @@ DEFINE_string(filenames_file, "", "Training pairs, monodepth's format: '<left> <
 DEFINE_string(val_filenames_file, "", "Validation pairs (same format); empty: no validation, no best.ckpt.");
 DEFINE_int32(input_height, 256, "Network input height (monodepth's 256); a multiple of 128.");
 DEFINE_int32(input_width, 512, "Network input width (monodepth's 512); a multiple of 128.");
-DEFINE_int32(batch_size, 4, "Pairs per step (the paper's 4).");
+DEFINE_int32(batch_size, 4, "Pairs per step and rank (the paper's 4); under mpirun -np N the global batch is N x this.");
 DEFINE_int32(num_epochs, 50, "Epochs (the paper's 50), unless --max_steps >= 0.");
 DEFINE_int64(max_steps, -1, "Steps to train, overriding --num_epochs when >= 0; 0 saves the initial weights "
                             "(the untrained baseline).");
@@ -50,6 +52,9 @@ DEFINE_int32(threads, 2, "OpenMP threads of the training step.");
 DEFINE_int32(prefetch_batches, 2, "Batches decoded ahead on a background thread; 0 loads on the training thread.");
 DEFINE_bool(augment, true, "Godard et al.'s augmentation (flip-swap, gamma, brightness, colour; p = 0.5 each).");
 DEFINE_int32(max_nonfinite_steps, 10, "This many non-finite (skipped) steps in a row stop the run with an error.");
+DEFINE_double(mpi_bucket_mb, 4.0, "Under mpirun: gradient bucket size in MB; each bucket's MPI_Iallreduce starts "
+                                  "as soon as the backward has finished its layers.");
+DEFINE_double(mpi_timeout_s, 600.0, "Under mpirun: a collective waiting longer than this ends the job (a rank died).");
 DEFINE_int32(sample_images, 4, "Images (rows) of samples.png: the first of the validation list, else of the training list.");
 
 namespace zdepth {
@@ -117,6 +122,11 @@ TrainingOptions OptionsFromFlags() {
   o.augment = FLAGS_augment;
   o.max_nonfinite_steps = FLAGS_max_nonfinite_steps;
   o.sample_images = FLAGS_sample_images;
+  o.ranks = zdepth::dist::Communicator::World().size();
+  if (!(FLAGS_mpi_bucket_mb > 0.0) || !(FLAGS_mpi_bucket_mb < 2048.0))
+    throw InputError("--mpi_bucket_mb must be in (0, 2048), got " + std::to_string(FLAGS_mpi_bucket_mb));
+  o.bucket_bytes = static_cast<std::size_t>(FLAGS_mpi_bucket_mb * 1048576.0);
+  o.mpi_timeout_seconds = FLAGS_mpi_timeout_s;
   return o;
 }
 
@@ -139,7 +149,11 @@ int main(int argc, char** argv) {
   try {
     return zdepth::Run(argc);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "train: error: %s\n", e.what());
+    const zdepth::dist::Communicator& comm = zdepth::dist::Communicator::World();
+    if (comm.distributed())
+      std::fprintf(stderr, "train: rank %d of %d: error: %s\n", comm.rank(), comm.size(), e.what());
+    else
+      std::fprintf(stderr, "train: error: %s\n", e.what());
   }
   return 1;
 }

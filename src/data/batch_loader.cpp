@@ -1,6 +1,8 @@
 #include "src/data/batch_loader.h"
 
 #include <chrono>
+#include <stdexcept>
+#include <string>
 #include <utility>
 
 #include "src/io/stereo_pair.h"
@@ -27,8 +29,11 @@ LoadedBatch LoadBatch(const StereoDataset& dataset, const BatchLoaderOptions& o,
   const std::vector<int> order = EpochOrder(dataset.size(), o.seed, state.epoch, o.shuffle);
   LoadedBatch b;
   b.state = state;
+  if (o.ranks < 1 || o.rank < 0 || o.rank >= o.ranks)
+    throw std::invalid_argument("LoadBatch: rank " + std::to_string(o.rank) + " of " + std::to_string(o.ranks));
   for (int k = 0; k < o.batch_size; ++k) {
-    const std::int64_t position = state.batch * o.batch_size + k;
+    const std::int64_t position =
+        state.batch * static_cast<std::int64_t>(o.batch_size) * o.ranks + static_cast<std::int64_t>(o.rank) * o.batch_size + k;
     const int index = order.at(position);
     StereoSample s = dataset.Load(index, o.width, o.height);
     if (o.augment) {
@@ -47,7 +52,7 @@ BatchPrefetcher::BatchPrefetcher(const StereoDataset* dataset, const BatchLoader
                                  int depth)
     : dataset_(dataset),
       options_(options),
-      batches_per_epoch_(BatchesPerEpoch(*dataset, options.batch_size)),
+      batches_per_epoch_(BatchesPerEpoch(*dataset, options.batch_size * options.ranks)),
       depth_(depth),
       next_(start) {
   if (depth_ > 0) worker_ = std::thread([this] { Run(); });

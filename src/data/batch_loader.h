@@ -23,12 +23,17 @@
 namespace zdepth {
 
 struct BatchLoaderOptions {
-  int batch_size = 4;
+  int batch_size = 4;  // per rank
   int width = 512, height = 256;
   std::uint64_t seed = 1;
   bool shuffle = true;
   bool augment = true;
   AugmentationOptions augmentation;
+  // Data-parallel training (issue 14): a step's global batch is the epoch positions
+  // [b G, (b + 1) G), G = batch_size x ranks; rank r loads its slice [b G + r batch_size, ...
+  // + batch_size). The augmentation draw depends on the epoch position only, so the pairs
+  // and draws a step sees do not depend on how many ranks share it.
+  int ranks = 1, rank = 0;
 };
 
 struct LoadedBatch {
@@ -38,7 +43,8 @@ struct LoadedBatch {
   double load_seconds = 0.0;    // decode + resize + augment time of this batch
 };
 
-// floor(dataset size / batch size); throws InputError naming the list if that is 0.
+// floor(dataset size / batch size), batch_size being the global batch (per-rank batch x
+// ranks); throws InputError naming the list if that is 0.
 std::int64_t BatchesPerEpoch(const StereoDataset& dataset, int batch_size);
 
 // Loads batch state.batch of epoch state.epoch. Throws InputError for unreadable images.

@@ -36,6 +36,8 @@ template <typename T>
 void ConvLayer<T>::Backward(const T* in, T* din, bool accumulate_din, ParameterSet<T>* params, ConvWorkspace* ws) {
   Conv2dBackward(shape, in, params->value(weight), out.data(), grad.data(), din, accumulate_din,
                  params->gradient(weight), params->gradient(bias), ws);
+  params->GradientReady(weight);
+  params->GradientReady(bias);
 }
 
 template struct ConvLayer<float>;

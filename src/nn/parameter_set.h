@@ -7,7 +7,9 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <functional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "src/nn/aligned_buffer.h"
@@ -47,7 +49,17 @@ class ParameterSet {
   const T* value(int index) const { return values_.data() + entries_[index].offset; }
   T* gradient(int index) { return gradients_.data() + entries_[index].offset; }
 
+  // A layer's backward reports each of its tensors once their gradients are final, so a
+  // data-parallel trainer can start reducing them while the backward goes on
+  // (src/distributed/gradient_buckets.h). No hook: nothing happens.
+  using GradientReadyHook = std::function<void(int index)>;
+  void set_gradient_ready_hook(GradientReadyHook hook) { gradient_ready_ = std::move(hook); }
+  void GradientReady(int index) const {
+    if (gradient_ready_) gradient_ready_(index);
+  }
+
  private:
+  GradientReadyHook gradient_ready_;
   std::vector<ParameterEntry> entries_;
   std::size_t total_ = 0;
   AlignedBuffer<T> values_;

@@ -1,6 +1,7 @@
 #include "src/trainer/trainer.h"
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <stdexcept>
 
@@ -90,8 +91,65 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
   return report;
 }
 
+namespace {
+// The report's numbers in a fixed order, for the ranks' sum: [0] = skipped, then the terms.
+constexpr int kReportValues = 1 + 7 + 5 * kLossScales;
+void PackReport(const StepReport& r, double* v) {
+  int k = 0;
+  v[k++] = r.skipped ? 1.0 : 0.0;
+  for (double x : {r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc, r.depth.ssim, r.depth.total, r.confidence})
+    v[k++] = r.skipped ? 0.0 : x;
+  for (const ScaleLossTerms& s : r.depth.per_scale)
+    for (double x : {s.pm, s.vr, s.ds, s.dc, s.ssim}) v[k++] = r.skipped ? 0.0 : x;
+}
+void UnpackReport(const double* v, int ranks, StepReport* r) {
+  int k = 1;
+  const double mean = 1.0 / ranks;
+  for (double* x : {&r->depth.pm, &r->depth.vr, &r->depth.ds, &r->depth.dc, &r->depth.ssim, &r->depth.total,
+                    &r->confidence})
+    *x = v[k++] * mean;
+  for (ScaleLossTerms& s : r->depth.per_scale)
+    for (double* x : {&s.pm, &s.vr, &s.ds, &s.dc, &s.ssim}) *x = v[k++] * mean;
+}
+}  // namespace
+
+void Trainer::Distribute(dist::Communicator* comm, std::size_t bucket_bytes) {
+  comm_ = comm;
+  depth_buckets_ = std::make_unique<dist::GradientBuckets>(comm, &depth_.parameters(), bucket_bytes);
+  if (options_.train_confidence)
+    confidence_buckets_ = std::make_unique<dist::GradientBuckets>(comm, &confidence_.parameters(), bucket_bytes);
+  BroadcastState();
+}
+
+void Trainer::BroadcastState() {
+  if (comm_ == nullptr || !comm_->distributed()) return;
+  auto send = [&](nn::ParameterSet<float>& p, nn::Adam<float>& adam) {
+    comm_->Broadcast(p.values(), p.size() * sizeof(float), 0, "weight broadcast");
+    comm_->Broadcast(adam.first_moment(), adam.size() * sizeof(float), 0, "optimiser broadcast");
+    comm_->Broadcast(adam.second_moment(), adam.size() * sizeof(float), 0, "optimiser broadcast");
+    std::int64_t step = adam.step();
+    comm_->Broadcast(&step, sizeof step, 0, "optimiser broadcast");
+    adam.set_step(step);
+  };
+  send(depth_.parameters(), depth_adam_);
+  send(confidence_.parameters(), confidence_adam_);
+}
+
 StepReport Trainer::Step(const StereoBatch& batch) {
   StepReport report = Losses(batch, true);
+  if (comm_ != nullptr && comm_->distributed()) {
+    // One sum of the losses and skip flags: every rank takes the same decision below.
+    const auto start = std::chrono::steady_clock::now();
+    double values[kReportValues];
+    PackReport(report, values);
+    comm_->AllreduceSum(values, kReportValues, "loss allreduce");
+    if (values[0] > 0.0 && !report.skipped) {
+      report.skipped = true;
+      report.skip_reason = "another rank's step";
+    }
+    if (!report.skipped) UnpackReport(values, comm_->size(), &report);
+    report.comm_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  }
   if (report.skipped) return report;
   if (!std::isfinite(report.depth.total) || !std::isfinite(report.confidence)) {
     report.skipped = true;
@@ -99,11 +157,17 @@ StepReport Trainer::Step(const StereoBatch& batch) {
     return report;
   }
   depth_.parameters().ZeroGradients();
+  if (depth_buckets_) depth_buckets_->Begin();
   depth_.Backward();
   if (options_.train_confidence) {
     confidence_.parameters().ZeroGradients();
+    if (confidence_buckets_) confidence_buckets_->Begin();
     confidence_.Backward();
   }
+  // After the sums every rank holds the same mean gradient, so the finiteness test below
+  // gives the same answer everywhere.
+  if (depth_buckets_) report.comm_seconds += depth_buckets_->Finish();
+  if (confidence_buckets_) report.comm_seconds += confidence_buckets_->Finish();
   if (!AllFinite(depth_.parameters().gradients(), depth_.parameter_count()) ||
       (options_.train_confidence &&
        !AllFinite(confidence_.parameters().gradients(), confidence_.parameter_count()))) {

@@ -13,8 +13,11 @@
 // rows in parallel, so a step is deterministic for a seed, whatever the thread count.
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
+#include "src/distributed/communicator.h"
+#include "src/distributed/gradient_buckets.h"
 #include "src/losses/stereo_loss.h"
 #include "src/nn/adam.h"
 #include "src/nn/confidence_net.h"
@@ -48,6 +51,10 @@ struct StepReport {
   // (neither network, neither Adam state); skip_reason says which was not finite.
   bool skipped = false;
   std::string skip_reason;
+  // Data-parallel steps (Trainer::Distribute): the losses are the means over every rank's
+  // items; comm_seconds is the time spent waiting for collectives (the losses' and skip
+  // flags' allreduce and the gradient buckets the backward did not hide).
+  double comm_seconds = 0.0;
 };
 
 class Trainer {
@@ -59,8 +66,18 @@ class Trainer {
   // multiples of 128. Throws std::invalid_argument for bad inputs or options.
   StepReport Step(const StereoBatch& batch);
 
-  // Losses of the current weights on a batch, no update.
+  // Losses of the current weights on a batch, no update. Local: no collective.
   StepReport Evaluate(const StereoBatch& batch);
+
+  // Synchronous data-parallel training over comm's ranks (issue 14): from now on every Step
+  // averages the losses over the ranks (so all ranks skip the same steps), and both
+  // networks' gradients in buckets of bucket_bytes that start while the backward runs
+  // (src/distributed/gradient_buckets.h); every rank then applies the same Adam update.
+  // Also broadcasts rank 0's weights and optimiser states, so the ranks start equal.
+  // comm must outlive the trainer (Communicator::World() does).
+  void Distribute(dist::Communicator* comm, std::size_t bucket_bytes);
+  // Rank 0's weights and both Adam states to every rank (after a resume on rank 0).
+  void BroadcastState();
 
   nn::DepthNet<float>& depth_net() { return depth_; }
   nn::ConfidenceNet<float>& confidence_net() { return confidence_; }
@@ -82,6 +99,8 @@ class Trainer {
   nn::Adam<float> depth_adam_, confidence_adam_;
   nn::Tensor<float> lpm_;  // (N, 1, H, W): per-pixel L_PM of the left view, the confidence target
   StereoLossWorkspace loss_workspace_;
+  dist::Communicator* comm_ = nullptr;
+  std::unique_ptr<dist::GradientBuckets> depth_buckets_, confidence_buckets_;
 };
 
 }  // namespace zdepth

@@ -78,6 +78,10 @@ std::string ValidateTrainingOptions(const TrainingOptions& o) {
     return "--learning_rate must be a finite number > 0, got " + std::to_string(o.learning_rate);
   if (!(o.decay_factor > 0.0) || !(o.decay_factor <= 1.0))
     return "--decay_factor must be in (0, 1], got " + std::to_string(o.decay_factor);
+  if (o.ranks < 1) return "ranks must be >= 1, got " + std::to_string(o.ranks);
+  if (o.bucket_bytes == 0) return "--mpi_bucket_mb must be > 0";
+  if (!(o.mpi_timeout_seconds > 0.0) || !std::isfinite(o.mpi_timeout_seconds))
+    return "--mpi_timeout_s must be a finite number > 0";
   const std::string bad_loss = ValidateStereoLossOptions(o.loss_options);
   if (!bad_loss.empty()) return bad_loss;
   return "";
@@ -111,7 +115,7 @@ std::map<std::string, std::string> RunDefiningOptions(const TrainingOptions& o, 
   return {{"net", NetworkSizeName(o.net)},
           {"input_width", std::to_string(o.input_width)},
           {"input_height", std::to_string(o.input_height)},
-          {"batch_size", std::to_string(o.batch_size)},
+          {"batch_size", std::to_string(o.batch_size * o.ranks)},
           {"num_epochs", std::to_string(o.num_epochs)},
           {"max_steps", std::to_string(o.max_steps)},
           {"learning_rate", number(o.learning_rate)},

@@ -37,7 +37,7 @@ struct TrainingOptions {
   std::string filenames_file;
   std::string val_filenames_file;  // empty: no validation
   int input_height = 256, input_width = 512;
-  int batch_size = 4;
+  int batch_size = 4;  // per rank: the global batch is batch_size x ranks
   int num_epochs = 50;
   std::int64_t max_steps = -1;  // >= 0 overrides num_epochs; 0 saves the initial weights
   // Optimisation.
@@ -62,6 +62,11 @@ struct TrainingOptions {
   bool augment = true;
   int max_nonfinite_steps = 10;  // this many skipped steps in a row stop the run
   int sample_images = 4;         // samples.png rows
+  // Data-parallel training (issue 14; src/distributed/): the job's process count (from the
+  // communicator, not a flag), the gradient bucket size and the collectives' deadline.
+  int ranks = 1;
+  std::size_t bucket_bytes = std::size_t{4} << 20;
+  double mpi_timeout_seconds = 600.0;
 };
 
 // Empty if usable, else a message naming the flag and its bad value.
@@ -71,7 +76,8 @@ std::string ValidateTrainingOptions(const TrainingOptions& options);
 TrainerOptions MakeTrainerOptions(const TrainingOptions& options, std::int64_t total_steps);
 
 // The options that fix what a run computes, as key -> value text (stored in checkpoints);
-// list_pairs is the number of training pairs.
+// list_pairs is the number of training pairs. "batch_size" is the global batch
+// (batch_size x ranks): a run may resume with another rank count that keeps it.
 std::map<std::string, std::string> RunDefiningOptions(const TrainingOptions& options, int list_pairs);
 
 }  // namespace zdepth

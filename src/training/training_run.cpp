@@ -16,6 +16,7 @@
 
 #include "src/data/batch_loader.h"
 #include "src/data/stereo_dataset.h"
+#include "src/distributed/communicator.h"
 #include "src/io/stereo_pair.h"
 #include "src/nn/checkpoint.h"
 #include "src/trainer/stereo_batch.h"
@@ -59,7 +60,7 @@ struct SampleSet {
 class Run {
  public:
   Run(const TrainingOptions& o, const volatile std::sig_atomic_t* stop, std::FILE* progress)
-      : o_(o), stop_(stop), progress_(progress) {}
+      : o_(o), stop_(stop), progress_(progress), comm_(&dist::Communicator::World()), root_(comm_->root()) {}
 
   TrainingRunResult Execute();
 
@@ -69,14 +70,21 @@ class Run {
   void WritePictures();
   void LogStep(const StepReport& r, const LoadedBatch& batch, double images_per_s, double wait);
   void ValidateAndKeepBest();
-  void Say(const std::string& line) {
+  void Say(const std::string& line) {  // rank 0 alone reports
+    if (!root_) return;
     std::fprintf(progress_, "%s\n", line.c_str());
     std::fflush(progress_);
   }
+  // Rank 0's checks of the output folder and checkpoint, and their outcome on every rank:
+  // an error there is an error of the whole job, never a rank left waiting.
+  void OpenCheckpoint();
+  bool StopRequested();
 
   const TrainingOptions& o_;
   const volatile std::sig_atomic_t* stop_;
   std::FILE* progress_;
+  dist::Communicator* comm_;
+  const bool root_;
   std::optional<StereoDataset> train_, val_;
   std::optional<std::vector<DenseGroundTruth>> val_gt_;
   std::int64_t batches_per_epoch_ = 0, total_steps_ = 0;
@@ -87,9 +95,48 @@ class Run {
   SampleSet samples_;
 };
 
+void Run::OpenCheckpoint() {
+  const std::string latest = LatestCheckpointPath(o_.out);
+  std::string error, record_text;
+  if (root_) {
+    try {
+      fs::create_directories(o_.out + "/checkpoints");
+      if (o_.resume) {
+        if (!fs::exists(latest)) throw InputError("--resume: no checkpoint '" + latest + "' to resume from");
+        record_text = nn::ReadCheckpointMetadata(latest);
+        const RunRecord record = DecodeRunRecord(record_text, latest);
+        const auto stored = record.options.find("batch_size");
+        if (stored != record.options.end() && stored->second != defining_.at("batch_size"))
+          throw InputError("--resume: checkpoint '" + latest + "' was made with a global batch of " + stored->second +
+                           " (--batch_size x ranks); this run has " + std::to_string(o_.batch_size) + " x " +
+                           std::to_string(o_.ranks) + " = " + defining_.at("batch_size") +
+                           ". A run resumes with another rank count only if the global batch stays the same");
+        const std::string differs = CompareRunOptions(record.options, defining_, latest);
+        if (!differs.empty()) throw InputError("--resume: " + differs);
+        try {
+          trainer_->Load(latest);
+        } catch (const nn::CheckpointError& e) {
+          throw InputError(std::string("--resume: ") + e.what());
+        }
+      } else if (fs::exists(latest)) {
+        throw InputError("'" + latest + "' exists: pass --resume to continue that run, or choose another --out");
+      }
+    } catch (const std::exception& e) {
+      error = e.what();
+      if (error.empty()) error = "opening the run failed";
+    }
+  }
+  comm_->Broadcast(&error, 0, "start-up broadcast");
+  if (!error.empty()) throw InputError(error);
+  if (o_.resume) {
+    comm_->Broadcast(&record_text, 0, "start-up broadcast");
+    state_ = DecodeRunRecord(record_text, latest).state;
+  }
+}
+
 void Run::Open() {
   train_ = StereoDataset::Open(o_.data_path, o_.filenames_file);
-  batches_per_epoch_ = BatchesPerEpoch(*train_, o_.batch_size);
+  batches_per_epoch_ = BatchesPerEpoch(*train_, o_.batch_size * o_.ranks);
   if (!o_.val_filenames_file.empty()) {
     val_ = StereoDataset::Open(o_.data_path, o_.val_filenames_file);
     val_gt_ = FindDenseGroundTruth(*val_);
@@ -97,23 +144,11 @@ void Run::Open() {
   total_steps_ = o_.max_steps >= 0 ? o_.max_steps : o_.num_epochs * batches_per_epoch_;
   defining_ = RunDefiningOptions(o_, train_->size());
   trainer_ = std::make_unique<Trainer>(MakeTrainerOptions(o_, total_steps_));
+  OpenCheckpoint();
+  // Rank 0's weights and optimiser states (initial or resumed) to every rank.
+  if (comm_->distributed()) trainer_->Distribute(comm_, o_.bucket_bytes);
+  if (!root_) return;
 
-  const std::string latest = LatestCheckpointPath(o_.out);
-  fs::create_directories(o_.out + "/checkpoints");
-  if (o_.resume) {
-    if (!fs::exists(latest)) throw InputError("--resume: no checkpoint '" + latest + "' to resume from");
-    const RunRecord record = DecodeRunRecord(nn::ReadCheckpointMetadata(latest), latest);
-    const std::string differs = CompareRunOptions(record.options, defining_, latest);
-    if (!differs.empty()) throw InputError("--resume: " + differs);
-    try {
-      trainer_->Load(latest);
-    } catch (const nn::CheckpointError& e) {
-      throw InputError(std::string("--resume: ") + e.what());
-    }
-    state_ = record.state;
-  } else if (fs::exists(latest)) {
-    throw InputError("'" + latest + "' exists: pass --resume to continue that run, or choose another --out");
-  }
   log_ = std::make_unique<CsvLog>(o_.out + "/log.csv", kLogColumns, o_.resume, state_.step);
   if (val_) val_log_ = std::make_unique<CsvLog>(o_.out + "/val.csv", kValColumns, o_.resume, state_.step);
 
@@ -122,12 +157,19 @@ void Run::Open() {
     samples_.samples.push_back(source.Load(i, o_.input_width, o_.input_height));
 }
 
+bool Run::StopRequested() {
+  const bool local = stop_ != nullptr && *stop_ != 0;
+  return comm_->distributed() ? comm_->Any(local, "stop-flag allreduce") : local;
+}
+
 void Run::Save(const std::string& path) {
+  if (!root_) return;
   RunRecord record{defining_, state_};
   trainer_->Save(path, EncodeRunRecord(record));
 }
 
 void Run::WritePictures() {
+  if (!root_) return;
   WriteLossCurves(o_.out + "/curves.png", *log_, val_log_.get());
   std::vector<const Image*> lefts, rights;
   for (const StereoSample& s : samples_.samples) {
@@ -152,12 +194,14 @@ void Run::WritePictures() {
 }
 
 void Run::LogStep(const StepReport& r, const LoadedBatch& batch, double images_per_s, double wait) {
+  if (!root_) return;
   const double epoch = static_cast<double>(batch.state.epoch + 1);
   log_->Append({static_cast<double>(state_.step), epoch, r.depth.total, r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
                 r.depth.ssim, r.confidence, r.learning_rate, images_per_s, wait, static_cast<double>(state_.skipped_steps)});
 }
 
 void Run::ValidateAndKeepBest() {
+  if (!root_) return;  // the other ranks wait for rank 0 at the next step's first collective
   const ValidationResult v = Validate(trainer_.get(), *val_, o_.batch_size, o_.input_width, o_.input_height,
                                       val_gt_ ? &*val_gt_ : nullptr);
   val_log_->Append(
@@ -179,6 +223,7 @@ void Run::ValidateAndKeepBest() {
 }
 
 TrainingRunResult Run::Execute() {
+  comm_->set_timeout_seconds(o_.mpi_timeout_seconds);
   Open();
   omp_set_num_threads(o_.threads);
   TrainingRunResult result;
@@ -192,16 +237,26 @@ TrainingRunResult Run::Execute() {
                 AppearanceChoiceName(o_.loss).c_str(), o_.learning_rate, nn::ScheduleKindName(o_.lr_schedule).c_str(),
                 o_.resume ? (", resumed at step " + std::to_string(state_.step)).c_str() : "");
   Say(line);
+  if (comm_->distributed()) {
+    std::snprintf(line, sizeof(line),
+                  "data-parallel: %d ranks x batch %d = global batch %d; gradients averaged in buckets of %.1f MB "
+                  "(MPI_Iallreduce during the backward)",
+                  comm_->size(), o_.batch_size, o_.batch_size * comm_->size(), o_.bucket_bytes / 1048576.0);
+    Say(line);
+  }
 
-  BatchPrefetcher loader(&*train_, {o_.batch_size, o_.input_width, o_.input_height, o_.seed, true, o_.augment, {}},
-                         state_.loader, o_.prefetch_batches);
+  BatchLoaderOptions loader_options{o_.batch_size, o_.input_width, o_.input_height, o_.seed, true, o_.augment, {}};
+  loader_options.ranks = comm_->size();
+  loader_options.rank = comm_->rank();
+  BatchPrefetcher loader(&*train_, loader_options, state_.loader, o_.prefetch_batches);
   StereoBatch batch;
   const std::int64_t first_step = state_.step;
-  double step_seconds = 0.0, wait_seconds = 0.0;
+  double step_seconds = 0.0, wait_seconds = 0.0, comm_seconds = 0.0, window_comm = 0.0;
+  bool stopped = false;
   auto window_start = Clock::now();
   std::int64_t window_steps = 0;
   double window_wait = 0.0;
-  while (state_.step < total_steps_ && !(stop_ != nullptr && *stop_ != 0)) {
+  while (state_.step < total_steps_ && !(stopped = StopRequested())) {
     const auto start = Clock::now();
     const double waited_before = loader.wait_seconds();
     LoadedBatch loaded = loader.Next();
@@ -213,6 +268,8 @@ TrainingRunResult Run::Execute() {
     }
     batch.Set(lefts, rights);
     const StepReport r = trainer_->Step(batch);
+    comm_seconds += r.comm_seconds;
+    window_comm += r.comm_seconds;
     ++state_.step;
     state_.loader = NextLoaderState(loaded.state, batches_per_epoch_);
     const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
@@ -238,23 +295,27 @@ TrainingRunResult Run::Execute() {
     }
     if (state_.step % o_.log_every_steps == 0 || state_.step == first_step + 1 || state_.step == 1) {
       const double window = std::chrono::duration<double>(Clock::now() - window_start).count();
-      const double images_per_s = window_steps * o_.batch_size / std::max(window, 1e-9);
+      const double images_per_s = window_steps * o_.batch_size * comm_->size() / std::max(window, 1e-9);
       const double mean_step = step_seconds / static_cast<double>(state_.step - first_step);
       LogStep(r, loaded, images_per_s, window_wait / window_steps);
       std::snprintf(line, sizeof(line),
                     "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f%s  conf %.5f  lr %.1e  "
-                    "%.2f img/s  ETA %s",
+                    "%.2f img/s%s  ETA %s",
                     static_cast<long long>(loaded.state.epoch + 1),
                     static_cast<long long>((total_steps_ + batches_per_epoch_ - 1) / batches_per_epoch_),
                     static_cast<long long>(state_.step), static_cast<long long>(total_steps_), r.depth.total,
                     r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
                     o_.loss == AppearanceChoice::kSsimL1 ? (" ssim " + std::to_string(r.depth.ssim)).c_str() : "",
                     r.confidence, r.learning_rate, images_per_s,
+                    comm_->distributed()
+                        ? ("  comm " + std::to_string(window_comm / window_steps).substr(0, 5) + " s/step").c_str()
+                        : "",
                     Duration(mean_step * static_cast<double>(total_steps_ - state_.step)).c_str());
       Say(line);
       window_start = Clock::now();
       window_steps = 0;
       window_wait = 0.0;
+      window_comm = 0.0;
     }
     if (val_ && state_.step % o_.val_every_steps == 0) ValidateAndKeepBest();
     if (state_.step % o_.save_every_steps == 0 && state_.step < total_steps_) {
@@ -262,9 +323,9 @@ TrainingRunResult Run::Execute() {
       WritePictures();
     }
   }
-  if (stop_ != nullptr && *stop_ != 0) {
+  if (stopped || (stop_ != nullptr && *stop_ != 0)) {
     result.interrupted = true;
-    result.signal = *stop_;
+    result.signal = stop_ != nullptr && *stop_ != 0 ? *stop_ : SIGTERM;  // another rank's signal
   }
   if (val_ && !result.interrupted && state_.best_step < 0) ValidateAndKeepBest();  // a run shorter than one interval
   Save(LatestCheckpointPath(o_.out));
@@ -273,6 +334,7 @@ TrainingRunResult Run::Execute() {
   result.state = state_;
   result.step_seconds = done > 0 ? step_seconds / done : 0.0;
   result.load_wait_seconds = done > 0 ? wait_seconds / done : 0.0;
+  result.comm_seconds = done > 0 ? comm_seconds / done : 0.0;
   std::snprintf(line, sizeof(line), "%s at step %lld/%lld; %lld skipped; wrote %s%s",
                 result.interrupted ? (std::string("stopped by signal ") + std::to_string(result.signal)).c_str()
                                    : "done",
@@ -283,8 +345,12 @@ TrainingRunResult Run::Execute() {
                                       : "");
   Say(line);
   if (done > 0) {
-    std::snprintf(line, sizeof(line), "mean step %.3f s, of which %.3f s waiting for data", result.step_seconds,
-                  result.load_wait_seconds);
+    std::snprintf(line, sizeof(line), "mean step %.3f s, of which %.3f s waiting for data%s", result.step_seconds,
+                  result.load_wait_seconds,
+                  comm_->distributed()
+                      ? (" and " + std::to_string(result.comm_seconds).substr(0, 5) + " s waiting for communication (" +
+                         std::to_string(comm_->size()) + " ranks)").c_str()
+                      : "");
     Say(line);
   }
   return result;

@@ -32,6 +32,7 @@ struct TrainingRunResult {
   int signal = 0;
   double step_seconds = 0.0;       // mean wall time of a training step (this process)
   double load_wait_seconds = 0.0;  // mean time a step waited for its batch
+  double comm_seconds = 0.0;       // mean time a step waited for collectives (data-parallel runs)
 };
 
 std::string LatestCheckpointPath(const std::string& out);
