@@ -128,6 +128,8 @@ class DistributedTraining : public ::testing::Test {
     setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
     setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
     setenv("OMP_NUM_THREADS", "1", 1);
+    // Containers often forbid the cross-memory attach of OpenMPI's shared-memory transport.
+    setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 1);
     root_ = (fs::temp_directory_path() / ("zdepth_mpi_" + std::to_string(getpid()))).string();
     world::WorldOptions w;
     w.out = root_ + "/world";
@@ -251,6 +253,7 @@ TEST_F(DistributedTraining, AKilledRankEndsTheJobAndTwoRanksResumeBitIdentically
   const int code = WaitFor(job, 120);
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - killed_at).count();
   const std::string log = ReadFile(out + ".log");
+  std::printf("rank 1 killed at step >= 4: the job exited with %d after %.1f s\n", code, seconds);
   EXPECT_NE(code, 0) << log;
   EXPECT_NE(code, -1) << "the job hung after a rank died: " << log;
   EXPECT_LT(seconds, 90.0);

@@ -14,7 +14,7 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 [[ -f $world/splits/train_files.txt ]] || { echo "measure.sh: no world at '$world' (make one with synthesize_kitti)" >&2; exit 1; }
 command -v mpirun > /dev/null || { echo "measure.sh: mpirun not found (scripts/setup.sh installs openmpi-bin)" >&2; exit 1; }
-export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
 mkdir -p "$out"
 common=(--data_path "$world" --filenames_file "$world/splits/train_files.txt" --net "$net" --input_width 256
         --input_height 128 --max_steps "$steps" --log_every_steps 5 --save_every_steps 100000 --seed 1)
