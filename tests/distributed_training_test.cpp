@@ -27,6 +27,7 @@
 #include <vector>
 
 #include "src/kitti/npy.h"
+#include "tests/child_process.h"
 #include "src/nn/checkpoint.h"
 #include "src/trainer/trainer.h"
 #include "src/training/run_state.h"
@@ -43,68 +44,21 @@ const std::string kPredict = std::string(ZDEPTH_BINARY_DIR) + "/experiments/pred
 const std::string kMpirun = ZDEPTH_MPIEXEC;
 constexpr int kSteps = 10;
 
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
+using testing::CheckpointStep;
+using testing::Outcome;
+using testing::ReadFile;
+using testing::RunProgram;
+using testing::Spawn;
+using testing::WaitFor;
 
-pid_t Spawn(const std::string& program, const std::vector<std::string>& args, const std::string& log) {
-  std::fflush(stdout);
-  const pid_t pid = fork();
-  if (pid == 0) {
-    setpgid(0, 0);  // its own group: a hung job can be killed whole
-    std::FILE* f = std::freopen(log.c_str(), "w", stdout);
-    if (f == nullptr || dup2(fileno(stdout), 2) < 0) _exit(127);
-    std::vector<char*> argv{const_cast<char*>(program.c_str())};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(program.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-// Exit code, or -1 if the process group did not end within timeout (then killed).
-int WaitFor(pid_t pid, double timeout_seconds) {
-  const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_seconds);
-  int status = 0;
-  while (waitpid(pid, &status, WNOHANG) == 0) {
-    if (std::chrono::steady_clock::now() > deadline) {
-      kill(-pid, SIGKILL);
-      waitpid(pid, &status, 0);
-      return -1;
-    }
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-struct Outcome {
-  int code = -1;
-  std::string output;
-};
-
+// mpirun's arguments for n ranks of one OpenMP thread each.
 std::vector<std::string> MpiArgs(int ranks, const std::vector<std::string>& program_and_args) {
   std::vector<std::string> a = {"-np", std::to_string(ranks), "--oversubscribe", "-x", "OMP_NUM_THREADS=1"};
   a.insert(a.end(), program_and_args.begin(), program_and_args.end());
   return a;
 }
 
-Outcome RunProgram(const std::string& program, const std::vector<std::string>& args, const std::string& log,
-            double timeout = 300) {
-  Outcome o;
-  o.code = WaitFor(Spawn(program, args, log), timeout);
-  o.output = ReadFile(log);
-  return o;
-}
-
-std::int64_t CheckpointStep(const std::string& path) {
-  try {
-    return DecodeRunRecord(nn::ReadCheckpointMetadata(path), path).state.step;
-  } catch (const std::exception&) {
-    return -1;
-  }
-}
+constexpr double kJobTimeout = 300;  // s: a test's job that takes longer has hung
 
 // The processes whose command line holds `needle` and whose environment has
 // OMPI_COMM_WORLD_RANK=<rank>.
@@ -157,10 +111,10 @@ class DistributedTraining : public ::testing::Test {
   }
   static Outcome Single(const std::string& out, int batch, std::vector<std::string> extra = {}) {
     std::vector<std::string> a = TrainArgs(out, batch, extra);
-    return RunProgram(a[0], std::vector<std::string>(a.begin() + 1, a.end()), out + ".log");
+    return RunProgram(a[0], std::vector<std::string>(a.begin() + 1, a.end()), out + ".log", kJobTimeout);
   }
   static Outcome Ranks(int n, const std::string& out, int batch, std::vector<std::string> extra = {}) {
-    return RunProgram(kMpirun, MpiArgs(n, TrainArgs(out, batch, extra)), out + ".log");
+    return RunProgram(kMpirun, MpiArgs(n, TrainArgs(out, batch, extra)), out + ".log", kJobTimeout);
   }
   // Both networks' weights of a run's latest checkpoint, in one vector.
   static std::vector<float> Weights(const std::string& out) {
@@ -221,7 +175,7 @@ TEST_F(DistributedTraining, TwoRanksOfBatchTwoEqualOneProcessOfBatchFour) {
                           {"--checkpoint", root_ + "/" + run + "/checkpoints/latest.ckpt", "--data_path", data_,
                            "--filenames_file", data_ + "/splits/val_files.txt", "--out", root_ + "/" + run + "_pred",
                            "--threads", "1"},
-                          root_ + "/" + run + "_pred.log");
+                          root_ + "/" + run + "_pred.log", kJobTimeout);
     ASSERT_EQ(p.code, 0) << p.output;
   }
   const auto da = kitti::ReadNpyFloatStack(root_ + "/one_x4_pred/disparities.npy");

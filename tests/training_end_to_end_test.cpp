@@ -28,6 +28,7 @@
 #include "src/image/cv_convert.h"
 #include "src/inference/disparity_post_process.h"
 #include "src/kitti/npy.h"
+#include "tests/child_process.h"
 #include "src/nn/checkpoint.h"
 #include "src/trainer/trainer.h"
 #include "src/training/run_state.h"
@@ -48,52 +49,12 @@ const std::string kTrain = std::string(ZDEPTH_BINARY_DIR) + "/experiments/train"
 const std::string kPredict = std::string(ZDEPTH_BINARY_DIR) + "/experiments/predict";
 constexpr int kSteps = 12, kSaveEvery = 4;
 
-struct Outcome {
-  int code = -1;
-  std::string output;
-};
-
-std::string ReadFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
-
-// Starts program with args, stdout and stderr to log.
-pid_t Spawn(const std::string& program, const std::vector<std::string>& args, const std::string& log) {
-  std::fflush(stdout);  // or the child's freopen writes the parent's buffered output again
-  const pid_t pid = fork();
-  if (pid == 0) {
-    std::FILE* f = std::freopen(log.c_str(), "w", stdout);
-    if (f == nullptr || dup2(fileno(stdout), 2) < 0) _exit(127);
-    std::vector<char*> argv{const_cast<char*>(program.c_str())};
-    for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-    argv.push_back(nullptr);
-    execv(program.c_str(), argv.data());
-    _exit(127);
-  }
-  return pid;
-}
-
-int WaitFor(pid_t pid) {
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
-
-Outcome RunProgram(const std::string& program, const std::vector<std::string>& args, const std::string& log) {
-  Outcome o;
-  o.code = WaitFor(Spawn(program, args, log));
-  o.output = ReadFile(log);
-  return o;
-}
-
-std::int64_t CheckpointStep(const std::string& path) {
-  try {
-    return DecodeRunRecord(nn::ReadCheckpointMetadata(path), path).state.step;
-  } catch (const std::exception&) {
-    return -1;  // absent (or being renamed into place)
-  }
-}
+using testing::CheckpointStep;
+using testing::Outcome;
+using testing::ReadFile;
+using testing::RunProgram;
+using testing::Spawn;
+using testing::WaitFor;
 
 // The log without its timing columns (images_per_s, load_wait_s).
 std::string LossColumns(const std::string& csv) {
