@@ -71,7 +71,9 @@ while read -r name _; do [[ -z $name || $name == \#* ]] || names+=("$name"); don
 for name in "${names[@]}"; do
   wanted "$name" || continue
   run=$OUT/runs/$name
-  if [[ ! -f $run/done ]]; then echo "== $name: not trained (no $run/done), skipped"; continue; fi
+  if [[ ! -f $run/done || ! -f $run/checkpoints/latest.ckpt ]]; then
+    echo "== $name: not trained (no $run/done or no checkpoint), skipped"; continue
+  fi
   w=$(world_of "$name") p=$OUT/predictions/$name
   echo "== $name: predict, evaluate"
   predict_run "$name" "$run/checkpoints/latest.ckpt" "$w"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Study stage 1: the worlds and the training runs of runs.txt, each into $OUT/runs/<name>/.
-# Resumable: a run with a 'done' marker is skipped, a run with a checkpoint continues with
+# Resumable: a run with a 'done' marker and a checkpoint is skipped, a run with a checkpoint continues with
 # --resume, so rerunning after an interruption loses at most SAVE_EVERY steps per run.
 #   bash experiments/study/train_runs.sh experiments/study/full.conf [NAME...]
 # With NAMEs only those runs. Several queues may run side by side (study.sh starts two, one
@@ -29,12 +29,16 @@ make_world() {  # folder jitter; a lock keeps two queues from writing one world
   flock -u "$lock"
 }
 
+# A run is trained when its done marker and its checkpoint are both there: a fresh clone has
+# the committed markers and logs of the study but no checkpoints, and trains again.
+trained() { [[ -f $1/done && -f $1/checkpoints/latest.ckpt ]]; }
+
 train_one() {  # name loss world seed
   local name=$1 loss=$2 world=$3 seed=$4 out=$OUT/runs/$1
-  if [[ -f $out/done ]]; then echo "== $name: done, skipped"; return; fi
+  if trained "$out"; then echo "== $name: done, skipped"; return; fi
   exec {claim}> "$OUT/runs/$name.lock"
   if ! flock -n "$claim"; then echo "== $name: another queue trains it, skipped"; return; fi
-  if [[ -f $out/done ]]; then flock -u "$claim"; return; fi
+  if trained "$out"; then flock -u "$claim"; return; fi
   local args=(--data_path "$world" --filenames_file "$world/splits/train_files.txt"
               --val_filenames_file "$world/splits/val_files.txt" --loss "$loss" --net "$NET"
               --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH"
@@ -57,7 +61,7 @@ untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
   mkdir -p "$OUT/runs"
   exec {lock}> "$OUT/runs/untrained.lock"
   flock "$lock"
-  if [[ -f $out/done ]]; then flock -u "$lock"; return; fi
+  if trained "$out"; then flock -u "$lock"; return; fi
   rm -rf "$out"
   "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
     --net "$NET" --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH" \
