@@ -28,6 +28,7 @@
 
 #include "src/kitti/npy.h"
 #include "tests/child_process.h"
+#include "tests/tiny_training_world.h"
 #include "src/nn/checkpoint.h"
 #include "src/trainer/trainer.h"
 #include "src/training/run_state.h"
@@ -85,16 +86,7 @@ class DistributedTraining : public ::testing::Test {
     // Containers often forbid the cross-memory attach of OpenMPI's shared-memory transport.
     setenv("OMPI_MCA_btl_vader_single_copy_mechanism", "none", 1);
     root_ = (fs::temp_directory_path() / ("zdepth_mpi_" + std::to_string(getpid()))).string();
-    world::WorldOptions w;
-    w.out = root_ + "/world";
-    w.drives = 3;
-    w.frames = 4;
-    w.width = 320;
-    w.height = 160;
-    w.format = "png";
-    w.test_drives = 1;
-    w.val_every = 4;
-    w.stereo_frames = 0;
+    const world::WorldOptions w = testing::TinyTrainingWorld(root_ + "/world");
     world::GenerateWorld(w, [](int, int) {});
     data_ = w.out;
   }

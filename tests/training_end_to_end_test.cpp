@@ -29,6 +29,7 @@
 #include "src/inference/disparity_post_process.h"
 #include "src/kitti/npy.h"
 #include "tests/child_process.h"
+#include "tests/tiny_training_world.h"
 #include "src/nn/checkpoint.h"
 #include "src/trainer/trainer.h"
 #include "src/training/run_state.h"
@@ -76,16 +77,7 @@ class TrainingEndToEnd : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     root_ = (fs::temp_directory_path() / ("zdepth_e2e_" + std::to_string(getpid()))).string();
-    world::WorldOptions w;
-    w.out = root_ + "/world";
-    w.drives = 3;
-    w.frames = 4;
-    w.width = 320;
-    w.height = 160;
-    w.format = "png";
-    w.test_drives = 1;
-    w.val_every = 4;
-    w.stereo_frames = 0;
+    const world::WorldOptions w = testing::TinyTrainingWorld(root_ + "/world");
     world::GenerateWorld(w, [](int, int) {});
     world_.root = w.out;
     world_.train_list = w.out + "/splits/train_files.txt";
