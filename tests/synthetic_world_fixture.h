@@ -1,9 +1,9 @@
 #ifndef ZDEPTH_TESTS_SYNTHETIC_WORLD_FIXTURE_H_
 #define ZDEPTH_TESTS_SYNTHETIC_WORLD_FIXTURE_H_
 
-// A tiny synthetic KITTI world generated on the fly into a temporary folder, for the
-// synthetic_world_*_test files: 2 drives (1 train, 1 test) x 3 frames at a reduced size
-// unless a test changes the options.
+// Tiny synthetic KITTI worlds generated on the fly into a temporary folder: one for the
+// synthetic_world_*_test files (2 drives (1 train, 1 test) x 3 frames at a reduced size
+// unless a test changes the options), one for the training end-to-end tests.
 
 #include <string>
 
@@ -22,6 +22,23 @@ inline world::WorldOptions TinyWorldOptions(const std::string& out) {
   o.height = 96;
   o.val_every = 2;
   return o;
+}
+
+// The training end-to-end tests' world: 3 drives x 4 frames at 320x160, PNG, one test drive
+// and a validation frame every 4 (6 training and 2 validation pairs with dense GT), no KITTI
+// 2015 frames.
+inline world::WorldOptions TinyTrainingWorld(const std::string& out) {
+  world::WorldOptions w;
+  w.out = out;
+  w.drives = 3;
+  w.frames = 4;
+  w.width = 320;
+  w.height = 160;
+  w.format = "png";
+  w.test_drives = 1;
+  w.val_every = 4;
+  w.stereo_frames = 0;
+  return w;
 }
 
 }  // namespace zdepth::testing

@@ -29,7 +29,7 @@
 #include "src/inference/disparity_post_process.h"
 #include "src/kitti/npy.h"
 #include "tests/child_process.h"
-#include "tests/tiny_training_world.h"
+#include "tests/synthetic_world_fixture.h"
 #include "src/nn/checkpoint.h"
 #include "src/trainer/trainer.h"
 #include "src/training/run_state.h"
