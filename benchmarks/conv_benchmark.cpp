@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "src/nn/conv2d.h"
+#include "src/nn/conv2d_gemm.h"
 
 namespace zdepth::nn {
 namespace {
@@ -83,10 +84,40 @@ void BM_Backward(benchmark::State& state) {
 
 void Layers(benchmark::internal::Benchmark* b) {
   for (int i = 0; i < static_cast<int>(sizeof(kLayers) / sizeof(kLayers[0])); ++i) b->Args({i, 1});
-  b->Unit(benchmark::kMillisecond);
+  b->Unit(benchmark::kMillisecond)->UseRealTime();
+}
+
+// The same passes on the im2col + GEMM path (conv2d_gemm.h), the peer of the production
+// kernels on every machine.
+void BM_ForwardGemm(benchmark::State& state) {
+  Fixture f(kLayers[state.range(0)], static_cast<int>(state.range(1)));
+  for (auto _ : state) Conv2dForwardGemm(f.s, f.in.data(), f.w.data(), f.b.data(), f.out.data(), &f.ws);
+  state.SetLabel(kLayers[state.range(0)].name);
+  Report(state, f.s, 1.0);
+}
+
+void BM_BackwardWeightsGemm(benchmark::State& state) {
+  Fixture f(kLayers[state.range(0)], static_cast<int>(state.range(1)));
+  for (auto _ : state)
+    Conv2dBackwardGemm(f.s, f.in.data(), f.w.data(), f.out.data(), f.g.data(), nullptr, false, f.dw.data(),
+                       f.db.data(), &f.ws);
+  state.SetLabel(kLayers[state.range(0)].name);
+  Report(state, f.s, 1.0);
+}
+
+void BM_BackwardGemm(benchmark::State& state) {
+  Fixture f(kLayers[state.range(0)], static_cast<int>(state.range(1)));
+  for (auto _ : state)
+    Conv2dBackwardGemm(f.s, f.in.data(), f.w.data(), f.out.data(), f.g.data(), f.din.data(), false, f.dw.data(),
+                       f.db.data(), &f.ws);
+  state.SetLabel(kLayers[state.range(0)].name);
+  Report(state, f.s, 2.0);
 }
 
 BENCHMARK(BM_Forward)->Apply(Layers);
+BENCHMARK(BM_ForwardGemm)->Apply(Layers);
+BENCHMARK(BM_BackwardWeightsGemm)->Apply(Layers);
+BENCHMARK(BM_BackwardGemm)->Apply(Layers);
 BENCHMARK(BM_BackwardWeights)->Apply(Layers);
 BENCHMARK(BM_Backward)->Apply(Layers);
 

@@ -168,6 +168,86 @@ TEST(Conv2dFast, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(dw1, dw2);
 }
 
+TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
+  // On AVX2 the layers of 32..128 output columns with >= 16 output channels run dW and din
+  // (and the forward up to 64 columns) as im2col + GEMM, the others on the row kernels;
+  // shapes on both sides of each bound, stride 1 and 2 (on AVX-512 all are row kernels).
+  const Case cases[] = {
+      {2, 5, 6, 32, 16, 3, 1, Activation::kElu, false},     {1, 6, 5, 31, 16, 3, 1, Activation::kElu, true},
+      {1, 4, 4, 64, 20, 5, 1, Activation::kIdentity, true}, {2, 3, 5, 65, 16, 3, 1, Activation::kElu, false},
+      {1, 6, 4, 128, 17, 3, 1, Activation::kSigmoid, false}, {1, 5, 3, 129, 18, 3, 1, Activation::kElu, true},
+      {1, 7, 6, 128, 15, 3, 1, Activation::kElu, false},    {2, 4, 8, 128, 24, 5, 2, Activation::kElu, true},
+      {1, 3, 7, 257, 16, 7, 2, Activation::kIdentity, false},
+  };
+  for (const Case& c : cases) CheckCase(c);
+}
+
+// dL/dW and dL/din of the float production kernels against central differences of the float
+// forward itself, for L = sum(r * out) with identity activation: L is linear in W and in the
+// input, so the differences are exact up to float rounding and a 0.1 % error stands out.
+// Returns the largest |analytic - difference| / max |analytic| over the probed entries.
+double FiniteDifferenceError(const Conv2dShape& s, double analytic_factor) {
+  std::mt19937 rng(77 + s.out_width());
+  const auto in = ToFloat(RandomValues(s.in_count(), &rng));
+  auto w = ToFloat(RandomValues(s.weight_count(), &rng, -0.3, 0.3));
+  const auto b = ToFloat(RandomValues(s.out_channels, &rng, -0.2, 0.2));
+  const auto r = ToFloat(RandomValues(s.out_count(), &rng));
+  ConvWorkspace ws;
+  std::vector<float> out(s.out_count());
+  auto loss = [&](const std::vector<float>& input, const std::vector<float>& weight) {
+    Conv2dForward(s, input.data(), weight.data(), b.data(), out.data(), &ws);
+    double sum = 0.0;
+    for (std::size_t i = 0; i < out.size(); ++i) sum += static_cast<double>(r[i]) * out[i];
+    return sum;
+  };
+  loss(in, w);
+  std::vector<float> g = r, din(s.in_count()), dw(s.weight_count(), 0.0f), db(s.out_channels, 0.0f);
+  Conv2dBackward(s, in.data(), w.data(), out.data(), g.data(), din.data(), false, dw.data(), db.data(), &ws);
+  const float h = 0.25f;  // exact in float; L is linear, so any step gives the derivative
+  double err = 0.0, scale = 1e-30;
+  std::uniform_int_distribution<std::size_t> pick_w(0, s.weight_count() - 1), pick_in(0, s.in_count() - 1);
+  for (int probe = 0; probe < 12; ++probe) {
+    const std::size_t j = pick_w(rng);
+    auto wp = w, wm = w;
+    wp[j] += h;
+    wm[j] -= h;
+    const double fd = (loss(in, wp) - loss(in, wm)) / (2.0 * h);
+    err = std::max(err, std::abs(analytic_factor * dw[j] - fd));
+    scale = std::max(scale, std::abs(fd));
+    const std::size_t i = pick_in(rng);
+    auto ip = in, im = in;
+    ip[i] += h;
+    im[i] -= h;
+    const double fdi = (loss(ip, w) - loss(im, w)) / (2.0 * h);
+    err = std::max(err, std::abs(analytic_factor * din[i] - fdi));
+    scale = std::max(scale, std::abs(fdi));
+  }
+  return err / scale;
+}
+
+const Conv2dShape kDifferenceShapes[] = {
+    Conv2dShape::Make(2, 6, 5, 64, 16, 3, 1),   // AVX2: GEMM forward, dW and din
+    Conv2dShape::Make(1, 5, 6, 96, 20, 3, 2),   // AVX2: row forward, GEMM dW and din, stride 2
+    Conv2dShape::Make(2, 4, 4, 144, 16, 5, 1),  // row kernels for every pass
+    Conv2dShape::Make(1, 3, 6, 150, 8, 7, 2),   // row kernels, stride 2 phases
+    Conv2dShape::Make(3, 12, 3, 6, 20, 3, 1),   // im2col row kernels (coarse layer)
+};
+
+TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {
+  for (const Conv2dShape& s : kDifferenceShapes) {
+    SCOPED_TRACE(s.ToString());
+    EXPECT_LT(FiniteDifferenceError(s, 1.0), 1e-5);  // measured 2e-7 to 7e-7
+  }
+}
+
+TEST(Conv2dFast, FiniteDifferencesRejectAGradientOffByATenthOfAPercent) {
+  // Negative control: the same check must catch analytic gradients scaled by 1.001.
+  for (const Conv2dShape& s : kDifferenceShapes) {
+    SCOPED_TRACE(s.ToString());
+    EXPECT_GT(FiniteDifferenceError(s, 1.001), 5e-4);  // measured 1e-3
+  }
+}
+
 TEST(Conv2dShape, RejectsBadShapesWithAMessage) {
   Conv2dShape s = Conv2dShape::Make(1, 3, 8, 8, 4, 3, 3);
   try {

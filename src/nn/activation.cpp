@@ -26,56 +26,58 @@ void SigmoidBackward(const T* y, const T* dy, T* dx, std::size_t n, T scale) {
   ApplyBackwardFault(BackwardFault::kSigmoid, dx, n);
 }
 
-#if defined(__AVX512F__)
-// Float versions: 16 lanes at a time, the tail through a mask.
+#if defined(ZDEPTH_SIMD_KERNELS)
+// Float versions: a vector at a time (simd.h), the tail through a mask.
 namespace {
-inline __mmask16 TailMask(std::size_t remaining) {
-  return remaining >= 16 ? __mmask16(0xFFFF) : static_cast<__mmask16>((1u << remaining) - 1u);
+using simd::kLanes;
+using simd::Vec;
+inline simd::Mask TailMask(std::size_t remaining) {
+  return remaining >= static_cast<std::size_t>(kLanes) ? simd::kFullMask
+                                                       : simd::LaneRange(0, static_cast<int>(remaining));
 }
 }  // namespace
 
 template <>
 void EluForward<float>(const float* x, float* y, std::size_t n) {
-  const __m512 zero = _mm512_setzero_ps();
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 m = TailMask(n - i);
-    const __m512 v = _mm512_maskz_loadu_ps(m, x + i);
-    const __m512 neg = Expm1(_mm512_min_ps(v, zero));
-    _mm512_mask_storeu_ps(y + i, m, _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, zero, _CMP_GT_OQ), neg, v));
+  const Vec zero = simd::Zero();
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const simd::Mask m = TailMask(n - i);
+    const Vec v = simd::LoadMasked(m, x + i);
+    simd::StoreMasked(y + i, m, simd::SelectPositive(v, v, Expm1(simd::Min(v, zero))));
   }
 }
 template <>
 void EluBackward<float>(const float* y, const float* dy, float* dx, std::size_t n) {
-  const __m512 zero = _mm512_setzero_ps(), one = _mm512_set1_ps(1.0f);
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 m = TailMask(n - i);
-    const __m512 v = _mm512_maskz_loadu_ps(m, y + i), g = _mm512_maskz_loadu_ps(m, dy + i);
-    const __m512 slope = _mm512_mask_blend_ps(_mm512_cmp_ps_mask(v, zero, _CMP_GT_OQ), _mm512_add_ps(v, one), one);
-    _mm512_mask_storeu_ps(dx + i, m, _mm512_mul_ps(g, slope));
+  const Vec one = simd::Set1(1.0f);
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const simd::Mask m = TailMask(n - i);
+    const Vec v = simd::LoadMasked(m, y + i), g = simd::LoadMasked(m, dy + i);
+    const Vec slope = simd::SelectPositive(v, one, simd::Add(v, one));
+    simd::StoreMasked(dx + i, m, simd::Mul(g, slope));
   }
 }
 template <>
 void SigmoidForward<float>(const float* x, float* y, std::size_t n, float scale) {
-  const __m512 two = _mm512_set1_ps(2.0f), s = _mm512_set1_ps(scale);
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 m = TailMask(n - i);
-    const __m512 v = _mm512_maskz_loadu_ps(m, x + i);
+  const Vec two = simd::Set1(2.0f), s = simd::Set1(scale);
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const simd::Mask m = TailMask(n - i);
+    const Vec v = simd::LoadMasked(m, x + i);
     // 1 + e^-x = 2 + expm1(-x)
-    const __m512 denom = _mm512_add_ps(two, Expm1(_mm512_sub_ps(_mm512_setzero_ps(), v)));
-    _mm512_mask_storeu_ps(y + i, m, _mm512_div_ps(s, denom));
+    const Vec denom = simd::Add(two, Expm1(simd::Sub(simd::Zero(), v)));
+    simd::StoreMasked(y + i, m, simd::Div(s, denom));
   }
 }
 template <>
 void SigmoidBackward<float>(const float* y, const float* dy, float* dx, std::size_t n, float scale) {
-  const __m512 one = _mm512_set1_ps(1.0f), inv = _mm512_set1_ps(1.0f / scale);
-  for (std::size_t i = 0; i < n; i += 16) {
-    const __mmask16 m = TailMask(n - i);
-    const __m512 v = _mm512_maskz_loadu_ps(m, y + i), g = _mm512_maskz_loadu_ps(m, dy + i);
-    const __m512 slope = _mm512_mul_ps(v, _mm512_fnmadd_ps(v, inv, one));
-    _mm512_mask_storeu_ps(dx + i, m, _mm512_mul_ps(g, slope));
+  const Vec one = simd::Set1(1.0f), inv = simd::Set1(1.0f / scale);
+  for (std::size_t i = 0; i < n; i += kLanes) {
+    const simd::Mask m = TailMask(n - i);
+    const Vec v = simd::LoadMasked(m, y + i), g = simd::LoadMasked(m, dy + i);
+    const Vec slope = simd::Mul(v, simd::Fnma(v, inv, one));
+    simd::StoreMasked(dx + i, m, simd::Mul(g, slope));
   }
 }
-#endif  // __AVX512F__
+#endif  // ZDEPTH_SIMD_KERNELS
 
 template <typename T>
 void ScaleForward(const T* x, T* y, std::size_t n, T scale) {

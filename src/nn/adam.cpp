@@ -38,21 +38,23 @@ double Adam<T>::Step(ParameterSet<T>* params) {
   T* v = v_.data();
   const std::int64_t n = static_cast<std::int64_t>(m_.size());
   std::int64_t vectorized = 0;
-#if defined(__AVX512F__)
+#if defined(ZDEPTH_SIMD_KERNELS)
   // GCC does not vectorise std::sqrt (errno), and Adam streams 4 arrays of ~38 M floats.
   if constexpr (std::is_same_v<T, float>) {
-    vectorized = n / 16 * 16;
-    const __m512 vb1 = _mm512_set1_ps(tb1), vb2 = _mm512_set1_ps(tb2), va = _mm512_set1_ps(alpha);
-    const __m512 vc1 = _mm512_set1_ps(one - tb1), vc2 = _mm512_set1_ps(one - tb2), veps = _mm512_set1_ps(eps);
+    using simd::Vec;
+    constexpr int L = simd::kLanes;
+    vectorized = n / L * L;
+    const Vec vb1 = simd::Set1(tb1), vb2 = simd::Set1(tb2), va = simd::Set1(alpha);
+    const Vec vc1 = simd::Set1(one - tb1), vc2 = simd::Set1(one - tb2), veps = simd::Set1(eps);
 #pragma omp parallel for schedule(static) if (n > 65536)
-    for (std::int64_t i = 0; i < vectorized; i += 16) {
-      const __m512 gi = _mm512_loadu_ps(g + i);
-      const __m512 mi = _mm512_fmadd_ps(vb1, _mm512_loadu_ps(m + i), _mm512_mul_ps(vc1, gi));
-      const __m512 vi = _mm512_fmadd_ps(vb2, _mm512_loadu_ps(v + i), _mm512_mul_ps(vc2, _mm512_mul_ps(gi, gi)));
-      _mm512_storeu_ps(m + i, mi);
-      _mm512_storeu_ps(v + i, vi);
-      const __m512 step = _mm512_div_ps(_mm512_mul_ps(va, mi), _mm512_add_ps(_mm512_sqrt_ps(vi), veps));
-      _mm512_storeu_ps(theta + i, _mm512_sub_ps(_mm512_loadu_ps(theta + i), step));
+    for (std::int64_t i = 0; i < vectorized; i += L) {
+      const Vec gi = simd::Load(g + i);
+      const Vec mi = simd::Fma(vb1, simd::Load(m + i), simd::Mul(vc1, gi));
+      const Vec vi = simd::Fma(vb2, simd::Load(v + i), simd::Mul(vc2, simd::Mul(gi, gi)));
+      simd::Store(m + i, mi);
+      simd::Store(v + i, vi);
+      const Vec step = simd::Div(simd::Mul(va, mi), simd::Add(simd::Sqrt(vi), veps));
+      simd::Store(theta + i, simd::Sub(simd::Load(theta + i), step));
     }
   }
 #endif

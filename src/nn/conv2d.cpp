@@ -11,6 +11,7 @@
 #include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_kernels.h"
+#include "src/nn/simd.h"
 
 namespace zdepth::nn {
 
@@ -50,9 +51,9 @@ void Conv2dBackward<double>(const Conv2dShape& s, const double* in, const double
   ApplyBackwardFault(BackwardFault::kConv, dbias, static_cast<std::size_t>(s.out_channels));
 }
 
-#if !defined(__AVX512F__)
+#if !defined(ZDEPTH_SIMD_KERNELS)
 
-// Without AVX-512: im2col + Eigen's GEMM (conv2d_gemm.h).
+// Without AVX2 + FMA: im2col + the portable GEMM (conv2d_gemm.h).
 template <>
 void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                           ConvWorkspace* ws) {
@@ -67,7 +68,7 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
   Conv2dBackwardGemm(s, in, weight, out, dout, din, accumulate_din, dweight, dbias, ws != nullptr ? ws : &local);
 }
 
-#else  // __AVX512F__
+#else  // ZDEPTH_SIMD_KERNELS
 
 namespace {
 
@@ -78,6 +79,23 @@ using kernels::TapGrid;
 // Wide layers read the tensor rows in place; below two 16-lane vectors per row the rows are
 // gathered into an im2col matrix with all images' pixels side by side.
 bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
+
+// Passes that AVX2 runs faster as im2col + GEMM (conv2d_gemm.h) than on the row kernels,
+// measured per pass in the network (512 x 256, batch 4, Zen 1; README, "Speed"): the
+// mid-sized layers of 32 to 128 columns with >= 16 output channels, whose rows are too short
+// for the row kernels' 16-register tiles and border masks, for dW and dL/din, and for the
+// forward up to 64 columns. AVX-512's 32 registers keep the row kernels ahead everywhere.
+bool MidSizedLayer(const Conv2dShape& s) {
+#if defined(__AVX512F__)
+  (void)s;
+  return false;
+#else
+  return s.out_width() >= 32 && s.out_width() <= 128 && s.out_channels >= 16;
+#endif
+}
+bool GemmForward(const Conv2dShape& s) { return MidSizedLayer(s) && s.out_width() <= 64; }
+bool GemmWeights(const Conv2dShape& s) { return MidSizedLayer(s); }
+bool GemmInput(const Conv2dShape& s) { return MidSizedLayer(s); }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
 int EvenColumns(int width) { return (width + 1) / 2; }
@@ -328,6 +346,10 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
   const int Ho = s.out_height(), Wo = s.out_width();
   const float scale = static_cast<float>(s.activation_scale);
+  if (GemmForward(s)) {
+    Conv2dForwardGemm(s, in, weight, bias, out, ws);
+    return;
+  }
   if (UseDirectRows(s)) {
     const kernels::TileShape tile = kernels::ChooseTile(Co, Wo);
     const TapGrid taps = ForwardTaps(s);
@@ -462,21 +484,26 @@ void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float*
 
 void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
                   bool accumulate_din, float* dweight, ConvWorkspace* ws) {
+  const bool gemm_dw = GemmWeights(s), gemm_din = din != nullptr && GemmInput(s);
   const bool direct_dw = UseDirectWeightRows(s), direct_din = UseDirectRows(s);
   const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
   const float* g_rows = nullptr;
-  if (!direct_dw || (din != nullptr && !direct_din)) {
+  if ((!gemm_dw && !direct_dw) || (din != nullptr && !gemm_din && !direct_din)) {
     ws->gradient.Resize(static_cast<std::size_t>(s.out_channels) * s.batch * out_plane);
     BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
     g_rows = ws->gradient.data();
   }
-  if (direct_dw) {
+  if (gemm_dw) {
+    Conv2dWeightGradientGemm(s, in, g, dweight, nullptr, ws);
+  } else if (direct_dw) {
     WeightGradientDirect(s, in, g, dweight, ws);
   } else {
     WeightGradientIm2col(s, in, g_rows, dweight, ws);
   }
   if (din == nullptr) return;
-  if (!direct_din) {
+  if (gemm_din) {
+    Conv2dInputGradientGemm(s, weight, g, din, accumulate_din, ws);
+  } else if (!direct_din) {
     InputGradientIm2col(s, weight, g_rows, din, accumulate_din, ws);
   } else if (s.stride == 1) {
     InputGradientStride1(s, weight, g, din, accumulate_din, ws);
@@ -503,6 +530,6 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
   BackwardFast(s, in, weight, dout, din, accumulate_din, dweight, ws);
 }
 
-#endif  // __AVX512F__
+#endif  // ZDEPTH_SIMD_KERNELS
 
 }  // namespace zdepth::nn

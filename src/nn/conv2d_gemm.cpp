@@ -92,33 +92,48 @@ void Conv2dForwardGemm(const Conv2dShape& s, const float* in, const float* weigh
   ActivationForward(s.activation, out, out, s.out_count(), static_cast<float>(s.activation_scale));
 }
 
-void Conv2dBackwardGemm(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
-                        float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
-  s.Validate();
+void Conv2dWeightGradientGemm(const Conv2dShape& s, const float* in, const float* g, float* dweight, float* dbias,
+                              ConvWorkspace* ws) {
   const int co = s.out_channels, kk = s.in_channels * s.kernel * s.kernel;
   const int pixels = s.out_height() * s.out_width();
   const std::size_t in_image = static_cast<std::size_t>(s.in_channels) * s.in_height * s.in_width;
-  ActivationBackward(s.activation, out, dout, dout, s.out_count(), static_cast<float>(s.activation_scale));
-  if (din != nullptr && !accumulate_din) std::memset(din, 0, sizeof(float) * s.in_count());
   ws->columns.Resize(static_cast<std::size_t>(kk) * pixels);
-  if (din != nullptr) ws->gradient.Resize(static_cast<std::size_t>(kk) * pixels);
   for (int n = 0; n < s.batch; ++n) {
-    const float* g = dout + static_cast<std::size_t>(n) * co * pixels;
+    const float* gn = g + static_cast<std::size_t>(n) * co * pixels;
     Im2col(s, in + n * in_image, ws->columns.data());
     // dW (Co, Ci k^2) += g (Co, P) C^T (P, Ci k^2)
-    SgemmNT(co, kk, pixels, g, pixels, ws->columns.data(), pixels, dweight, kk);
+    SgemmNT(co, kk, pixels, gn, pixels, ws->columns.data(), pixels, dweight, kk);
+    if (dbias == nullptr) continue;
     for (int r = 0; r < co; ++r) {
       double sum = 0.0;
-      const float* row = g + static_cast<std::size_t>(r) * pixels;
+      const float* row = gn + static_cast<std::size_t>(r) * pixels;
       for (int q = 0; q < pixels; ++q) sum += row[q];
       dbias[r] += static_cast<float>(sum);
     }
-    if (din != nullptr) {
-      // dC (Ci k^2, P) = W^T (Ci k^2, Co) g (Co, P)
-      Sgemm(kk, pixels, co, {weight, kk, true}, {g, pixels, false}, ws->gradient.data(), pixels, false);
-      Col2imAdd(s, ws->gradient.data(), din + n * in_image);
-    }
   }
+}
+
+void Conv2dInputGradientGemm(const Conv2dShape& s, const float* weight, const float* g, float* din,
+                             bool accumulate_din, ConvWorkspace* ws) {
+  const int co = s.out_channels, kk = s.in_channels * s.kernel * s.kernel;
+  const int pixels = s.out_height() * s.out_width();
+  const std::size_t in_image = static_cast<std::size_t>(s.in_channels) * s.in_height * s.in_width;
+  if (!accumulate_din) std::memset(din, 0, sizeof(float) * s.in_count());
+  ws->gradient.Resize(static_cast<std::size_t>(kk) * pixels);
+  for (int n = 0; n < s.batch; ++n) {
+    // dC (Ci k^2, P) = W^T (Ci k^2, Co) g (Co, P)
+    Sgemm(kk, pixels, co, {weight, kk, true}, {g + static_cast<std::size_t>(n) * co * pixels, pixels, false},
+          ws->gradient.data(), pixels, false);
+    Col2imAdd(s, ws->gradient.data(), din + n * in_image);
+  }
+}
+
+void Conv2dBackwardGemm(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
+                        float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
+  s.Validate();
+  ActivationBackward(s.activation, out, dout, dout, s.out_count(), static_cast<float>(s.activation_scale));
+  Conv2dWeightGradientGemm(s, in, dout, dweight, dbias, ws);
+  if (din != nullptr) Conv2dInputGradientGemm(s, weight, dout, din, accumulate_din, ws);
 }
 
 }  // namespace zdepth::nn

@@ -1,8 +1,9 @@
 #ifndef ZDEPTH_SRC_NN_CONV2D_GEMM_H_
 #define ZDEPTH_SRC_NN_CONV2D_GEMM_H_
 
-// The float convolution of conv2d.h as im2col + Eigen's GEMM: the fast path on CPUs without
-// AVX-512 (the register-tiled kernels of conv_kernels.h need it; the formula's loops of
+// The float convolution of conv2d.h as im2col + our GEMM (sgemm.h): the only fast path on
+// CPUs without AVX2 + FMA, and on AVX2 the one for the mid-sized layers' passes, where it
+// beats the row kernels of conv_kernels.h (conv2d.cpp, MidSizedLayer; the formula's loops of
 // conv2d_reference.h are ~100x slower, too slow to train on). Per image n, with the columns
 // C_n (Ci k k, Ho Wo), C_n(i k^2 + ky k + kx, y Wo + x) = in(n, i, s y + ky - p, s x + kx - p)
 // (0 outside the image) and W as the (Co, Ci k^2) matrix of its (Co, Ci, k, k) layout
@@ -20,6 +21,14 @@ void Conv2dForwardGemm(const Conv2dShape& s, const float* in, const float* weigh
 
 void Conv2dBackwardGemm(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
                         float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws);
+
+// The two halves of the backward on g = dL/dpre (the activation's derivative applied):
+// dW += g C^T and, if dbias is not null, db += g 1 (summed in double per image);
+// din (+)= col2im(W^T g).
+void Conv2dWeightGradientGemm(const Conv2dShape& s, const float* in, const float* g, float* dweight, float* dbias,
+                              ConvWorkspace* ws);
+void Conv2dInputGradientGemm(const Conv2dShape& s, const float* weight, const float* g, float* din,
+                             bool accumulate_din, ConvWorkspace* ws);
 
 }  // namespace zdepth::nn
 

@@ -1,8 +1,9 @@
 #include "src/nn/conv_kernels.h"
 
-#if defined(__AVX512F__)
-
 #include "src/nn/simd.h"
+
+#if defined(ZDEPTH_SIMD_KERNELS)
+
 #include <omp.h>
 
 #include <algorithm>
@@ -12,53 +13,49 @@
 namespace zdepth::nn::kernels {
 namespace {
 
+using simd::kLanes;
+using simd::Mask;
+using simd::Vec;
+
 // Reduction chunk (taps of all channels in one pass) and packed-A block per thread pass:
 // sized so that a chunk of source rows stays in L1 and the A block in L2 (48 KB / 1 MB).
 constexpr int kChunkTaps = 256;
 constexpr std::size_t kABlockBytes = 256 * 1024;
 constexpr std::size_t kGradientBlockFloats = 64 * 1024;
 
-// Lanes l with lo <= l < hi.
-inline __mmask16 LaneRange(int lo, int hi) {
-  lo = std::max(lo, 0);
-  hi = std::min(hi, 16);
-  if (hi <= lo) return 0;
-  return static_cast<__mmask16>(((1u << hi) - 1u) & ~((1u << lo) - 1u));
-}
-
 // One tap of a register tile: load 16 NV source floats at sp (masked at tile borders) and
 // add A(i, j) times them to acc[i][.] for the MR rows. Named registers, not an array: GCC 12
 // spills an array of loaded vectors. Inlined into the two loops below, which copy the
 // accumulators into locals so that GCC keeps them in registers.
 template <int MR, int NV, bool kMasked>
-__attribute__((always_inline)) inline void TapUpdate(const float* sp, const __mmask16* mk, const float* const* rows,
-                                                     std::ptrdiff_t j, __m512 (&acc)[MR][NV]) {
-  __m512 b0, b1, b2, b3;
+__attribute__((always_inline)) inline void TapUpdate(const float* sp, const Mask* mk, const float* const* rows,
+                                                     std::ptrdiff_t j, Vec (&acc)[MR][NV]) {
+  Vec b0, b1, b2, b3;
   if constexpr (kMasked) {
-    b0 = _mm512_maskz_loadu_ps(mk[0], sp);
+    b0 = simd::LoadMasked(mk[0], sp);
     b1 = b2 = b3 = b0;
-    if constexpr (NV > 1) b1 = _mm512_maskz_loadu_ps(mk[1], sp + 16);
-    if constexpr (NV > 2) b2 = _mm512_maskz_loadu_ps(mk[2], sp + 32);
-    if constexpr (NV > 3) b3 = _mm512_maskz_loadu_ps(mk[3], sp + 48);
+    if constexpr (NV > 1) b1 = simd::LoadMasked(mk[1], sp + kLanes);
+    if constexpr (NV > 2) b2 = simd::LoadMasked(mk[2], sp + 2 * kLanes);
+    if constexpr (NV > 3) b3 = simd::LoadMasked(mk[3], sp + 3 * kLanes);
   } else {
-    b0 = _mm512_loadu_ps(sp);
+    b0 = simd::Load(sp);
     b1 = b2 = b3 = b0;
-    if constexpr (NV > 1) b1 = _mm512_loadu_ps(sp + 16);
-    if constexpr (NV > 2) b2 = _mm512_loadu_ps(sp + 32);
-    if constexpr (NV > 3) b3 = _mm512_loadu_ps(sp + 48);
+    if constexpr (NV > 1) b1 = simd::Load(sp + kLanes);
+    if constexpr (NV > 2) b2 = simd::Load(sp + 2 * kLanes);
+    if constexpr (NV > 3) b3 = simd::Load(sp + 3 * kLanes);
   }
 #pragma GCC unroll 16
   for (int i = 0; i < MR; ++i) {
-    const __m512 ai = _mm512_set1_ps(rows[i][j]);
-    acc[i][0] = _mm512_fmadd_ps(ai, b0, acc[i][0]);
-    if constexpr (NV > 1) acc[i][1] = _mm512_fmadd_ps(ai, b1, acc[i][1]);
-    if constexpr (NV > 2) acc[i][2] = _mm512_fmadd_ps(ai, b2, acc[i][2]);
-    if constexpr (NV > 3) acc[i][3] = _mm512_fmadd_ps(ai, b3, acc[i][3]);
+    const Vec ai = simd::Set1(rows[i][j]);
+    acc[i][0] = simd::Fma(ai, b0, acc[i][0]);
+    if constexpr (NV > 1) acc[i][1] = simd::Fma(ai, b1, acc[i][1]);
+    if constexpr (NV > 2) acc[i][2] = simd::Fma(ai, b2, acc[i][2]);
+    if constexpr (NV > 3) acc[i][3] = simd::Fma(ai, b3, acc[i][3]);
   }
 }
 
 template <int MR, int NV>
-__attribute__((always_inline)) inline void LoadTile(const __m512* acc_io, __m512 (&acc)[MR][NV]) {
+__attribute__((always_inline)) inline void LoadTile(const Vec* acc_io, Vec (&acc)[MR][NV]) {
 #pragma GCC unroll 16
   for (int i = 0; i < MR; ++i)
 #pragma GCC unroll 4
@@ -66,7 +63,7 @@ __attribute__((always_inline)) inline void LoadTile(const __m512* acc_io, __m512
 }
 
 template <int MR, int NV>
-__attribute__((always_inline)) inline void StoreTile(const __m512 (&acc)[MR][NV], __m512* acc_io) {
+__attribute__((always_inline)) inline void StoreTile(const Vec (&acc)[MR][NV], Vec* acc_io) {
 #pragma GCC unroll 16
   for (int i = 0; i < MR; ++i)
 #pragma GCC unroll 4
@@ -80,8 +77,8 @@ __attribute__((always_inline)) inline void StoreTile(const __m512 (&acc)[MR][NV]
 template <int MR, int NV, bool kMasked>
 inline void TileKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, int taps, int ty0, int ty1,
                        int tx_count, const float* s0, std::ptrdiff_t channel_stride, const std::ptrdiff_t* row_off,
-                       const std::ptrdiff_t* col_off, const __mmask16* masks, __m512* acc_io) {
-  __m512 acc[MR][NV];
+                       const std::ptrdiff_t* col_off, const Mask* masks, Vec* acc_io) {
+  Vec acc[MR][NV];
   LoadTile<MR, NV>(acc_io, acc);
   const float* rows[MR];
   for (int i = 0; i < MR; ++i) rows[i] = a_rows[i];
@@ -102,8 +99,8 @@ inline void TileKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, 
 // 24 FMAs of a channel.
 template <int MR, int NV, bool kMasked>
 inline void SingleTapKernel(const float* const* a_rows, std::ptrdiff_t step, int cc, const float* s0,
-                            std::ptrdiff_t channel_stride, const __mmask16* masks, __m512* acc_io) {
-  __m512 acc[MR][NV];
+                            std::ptrdiff_t channel_stride, const Mask* masks, Vec* acc_io) {
+  Vec acc[MR][NV];
   LoadTile<MR, NV>(acc_io, acc);
   const float* rows[MR];
   for (int i = 0; i < MR; ++i) rows[i] = a_rows[i];
@@ -116,7 +113,7 @@ inline void SingleTapKernel(const float* const* a_rows, std::ptrdiff_t step, int
 template <int MR, int NV>
 void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& a, const float* bias, Activation act,
                      float act_scale, bool accumulate, const RowTarget& out) {
-  constexpr int NR = 16 * NV;
+  constexpr int NR = kLanes * NV;
   const int M = out.channels, C = src.channels, T = taps.taps(), TX = taps.tx;
   const int mblocks = (M + MR - 1) / MR;
   const int tiles = (out.cols + NR - 1) / NR;
@@ -141,7 +138,7 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
     // always summed by one thread in one order (deterministic for any thread count).
     const std::int64_t begin = items * id / nt, end = items * (id + 1) / nt;
     std::ptrdiff_t row_off[kMaxTapSide] = {}, col_off[kMaxTapSide] = {};
-    __mmask16 masks[kMaxTapSide * NV];
+    Mask masks[kMaxTapSide * NV];
     for (int tx = 0; tx < TX; ++tx) col_off[tx] = taps.dx[tx] + taps.plane_offset[tx];
     for (int chunk = 0; chunk < nchunks; ++chunk) {
       const int c0 = chunk * chunk_c, cc = std::min(chunk_c, C - c0);
@@ -164,25 +161,25 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
         }
         for (int tx = 0; tx < TX; ++tx)
           for (int v = 0; v < NV; ++v) {
-            const int x = x0 + 16 * v, sx = x + taps.dx[tx];
-            masks[tx * NV + v] = LaneRange(-sx, taps.cols[tx] - sx) & LaneRange(0, out.cols - x);
+            const int x = x0 + kLanes * v, sx = x + taps.dx[tx];
+            masks[tx * NV + v] = simd::LaneRange(-sx, taps.cols[tx] - sx) & simd::LaneRange(0, out.cols - x);
           }
         bool full = true;
-        for (int q = 0; q < TX * NV; ++q) full = full && masks[q] == 0xFFFF;
-        __mmask16 store_mask[NV];
-        for (int v = 0; v < NV; ++v) store_mask[v] = LaneRange(0, out.cols - x0 - 16 * v);
+        for (int q = 0; q < TX * NV; ++q) full = full && masks[q] == simd::kFullMask;
+        Mask store_mask[NV];
+        for (int v = 0; v < NV; ++v) store_mask[v] = simd::LaneRange(0, out.cols - x0 - kLanes * v);
         const int len = std::min(NR, out.cols - x0);
         const float* s0 = src.data + n * src.image_stride + c0 * src.channel_stride + x0;
         const int mb1 = std::min(mblocks, (group + 1) * group_blocks);
         for (int mb = group * group_blocks; mb < mb1; ++mb) {
-          alignas(64) __m512 acc[MR * NV];
+          alignas(64) Vec acc[MR * NV];
           const int rows_here = std::min(MR, M - mb * MR);
           for (int i = 0; i < MR; ++i) {
             float* orow = out_image + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
             for (int v = 0; v < NV; ++v)
               acc[i * NV + v] = (i < rows_here && (!first || accumulate))
-                                    ? _mm512_maskz_loadu_ps(store_mask[v], orow + 16 * v)
-                                    : _mm512_setzero_ps();
+                                    ? simd::LoadMasked(store_mask[v], orow + kLanes * v)
+                                    : simd::Zero();
           }
           const float* a_rows[MR];
           std::ptrdiff_t step = MR;
@@ -211,9 +208,9 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
           }
           for (int i = 0; i < rows_here; ++i) {
             float* orow = out_image + (mb * MR + i) * out.channel_stride + y * out.row_stride + x0;
-            const __m512 b = (last && bias != nullptr) ? _mm512_set1_ps(bias[mb * MR + i]) : _mm512_setzero_ps();
+            const Vec b = (last && bias != nullptr) ? simd::Set1(bias[mb * MR + i]) : simd::Zero();
             for (int v = 0; v < NV; ++v)
-              _mm512_mask_storeu_ps(orow + 16 * v, store_mask[v], _mm512_add_ps(acc[i * NV + v], b));
+              simd::StoreMasked(orow + kLanes * v, store_mask[v], simd::Add(acc[i * NV + v], b));
             if (last && act != Activation::kIdentity) ActivationForward<float>(act, orow, orow, len, act_scale);
           }
         }
@@ -222,103 +219,108 @@ void RowConvolutionT(const RowSource& src, const TapGrid& taps, const AOperand& 
   }
 }
 
-// Per-layer lane masks of RowWeightGradient: g rows and each tap column, per 16-column chunk.
+// Per-layer lane masks of RowWeightGradient: g rows and each tap column, per vector chunk.
 struct RowMasks {
   int chunks = 0, q0 = 0, q1 = 0;  // [q0, q1): chunks without any partial lane
-  __mmask16 g[kMaxRowColumns / 16];
-  __mmask16 tap[kMaxTapSide][kMaxRowColumns / 16];
+  Mask g[kMaxRowColumns / kLanes];
+  Mask tap[kMaxTapSide][kMaxRowColumns / kLanes];
 };
 
-// One 4 x 6 item: 4 gradient planes (null past the last channel) and 6 (channel, tap) sources.
+// The weight gradient's register tile: kMW gradient planes x kNT (channel, tap) sources, as
+// many accumulators as the register file holds beside the kMW loaded g vectors and one source
+// (32 registers: 4 x 6; AVX2's 16: 2 x 6).
+#if defined(__AVX512F__)
+constexpr int kMW = 4, kNT = 6;
+#else
+constexpr int kMW = 2, kNT = 6;
+#endif
+
+// One kMW x kNT item: gradient planes (null past the last channel) and (channel, tap) sources.
 struct DotTaps {
-  const float* g[4];
-  const float* base[6];
-  int tx[6], dy[6];
-  bool valid[6];
+  const float* g[kMW];
+  const float* base[kNT];
+  int tx[kNT], dy[kNT];
+  bool valid[kNT];
 };
 
 // Rows read for taps outside the image (and for channels past the last): all zeros, with
 // slack for the tap offsets on either side.
 alignas(64) const float kZeroRow[kMaxRowColumns + 2 * 64] = {};
 
-// A loaded vector pinned to a register: without it GCC folds the load into each of the four
-// FMAs that use it, quadrupling the loads of the dot-product loop.
-inline __m512 InRegister(__m512 v) {
-  asm("" : "+v"(v));
-  return v;
+using simd::InRegister;
+
+// acc[i kNT + j] += g_i(x..) src_j(x..) for one vector chunk; the g vectors are named
+// registers (an array of them is spilled by GCC 12).
+template <bool kMasked>
+__attribute__((always_inline)) inline void DotChunk(int x, Mask gm, const Mask* const* mk, int q,
+                                                    const float* const* gr, const float* const* sr,
+                                                    Vec (&acc)[kMW * kNT]) {
+  auto load = [&](Mask m, const float* p) { return kMasked ? simd::LoadMasked(m, p) : simd::Load(p); };
+  const Vec v0 = load(gm, gr[0] + x);
+  Vec v1 = v0, v2 = v0, v3 = v0;
+  if constexpr (kMW > 1) v1 = load(gm, gr[1] + x);
+  if constexpr (kMW > 2) v2 = load(gm, gr[2] + x);
+  if constexpr (kMW > 3) v3 = load(gm, gr[3] + x);
+#pragma GCC unroll 6
+  for (int j = 0; j < kNT; ++j) {
+    const Vec s = InRegister(load(kMasked ? mk[j][q] : simd::kFullMask, sr[j] + x));
+    acc[j] = simd::Fma(v0, s, acc[j]);
+    if constexpr (kMW > 1) acc[kNT + j] = simd::Fma(v1, s, acc[kNT + j]);
+    if constexpr (kMW > 2) acc[2 * kNT + j] = simd::Fma(v2, s, acc[2 * kNT + j]);
+    if constexpr (kMW > 3) acc[3 * kNT + j] = simd::Fma(v3, s, acc[3 * kNT + j]);
+  }
 }
 
-// acc[i * 6 + j] += sum_x g_i(y, x) src_j(y, x) over one row; locals keep the 24 accumulators
-// in registers (GCC 12 spills them when they live in the caller's array).
+// acc[i kNT + j] += sum_x g_i(y, x) src_j(y, x) over one row; locals keep the accumulators in
+// registers (GCC 12 spills them when they live in the caller's array).
 inline void DotRow(const RowSource& src, int ystep, int y, int cols, const RowMasks& masks, const DotTaps& tp,
-                   __m512* acc_io) {
-  const float* gr[4];
-  for (int i = 0; i < 4; ++i) gr[i] = tp.g[i] != nullptr ? tp.g[i] + static_cast<std::size_t>(y) * cols : kZeroRow + 64;
-  const float* sr[6];
-  const __mmask16* mk[6];
-  for (int j = 0; j < 6; ++j) {
+                   Vec* acc_io) {
+  const float* gr[kMW];
+  for (int i = 0; i < kMW; ++i)
+    gr[i] = tp.g[i] != nullptr ? tp.g[i] + static_cast<std::size_t>(y) * cols : kZeroRow + 64;
+  const float* sr[kNT];
+  const Mask* mk[kNT];
+  for (int j = 0; j < kNT; ++j) {
     const int r = ystep * y + tp.dy[j];
     const bool ok = tp.valid[j] && r >= 0 && r < src.rows;
     sr[j] = ok ? tp.base[j] + static_cast<std::ptrdiff_t>(r) * src.row_stride : kZeroRow + 64;
     mk[j] = masks.tap[tp.tx[j]];
   }
-  __m512 acc[24];
+  Vec acc[kMW * kNT];
 #pragma GCC unroll 24
-  for (int a = 0; a < 24; ++a) acc[a] = acc_io[a];
-  auto masked = [&](int q) {
-    const int x = 16 * q;
-    const __mmask16 gm = masks.g[q];
-    const __m512 v0 = _mm512_maskz_loadu_ps(gm, gr[0] + x), v1 = _mm512_maskz_loadu_ps(gm, gr[1] + x);
-    const __m512 v2 = _mm512_maskz_loadu_ps(gm, gr[2] + x), v3 = _mm512_maskz_loadu_ps(gm, gr[3] + x);
-#pragma GCC unroll 6
-    for (int j = 0; j < 6; ++j) {
-      const __m512 s = InRegister(_mm512_maskz_loadu_ps(mk[j][q], sr[j] + x));
-      acc[j] = _mm512_fmadd_ps(v0, s, acc[j]);
-      acc[6 + j] = _mm512_fmadd_ps(v1, s, acc[6 + j]);
-      acc[12 + j] = _mm512_fmadd_ps(v2, s, acc[12 + j]);
-      acc[18 + j] = _mm512_fmadd_ps(v3, s, acc[18 + j]);
-    }
-  };
-  for (int q = 0; q < masks.q0; ++q) masked(q);
-  {
-    const float *g0 = gr[0], *g1 = gr[1], *g2 = gr[2], *g3 = gr[3];
-    const float *s0 = sr[0], *s1 = sr[1], *s2 = sr[2], *s3 = sr[3], *s4 = sr[4], *s5 = sr[5];
-    for (int x = 16 * masks.q0; x < 16 * masks.q1; x += 16) {
-      const __m512 v0 = _mm512_loadu_ps(g0 + x), v1 = _mm512_loadu_ps(g1 + x);
-      const __m512 v2 = _mm512_loadu_ps(g2 + x), v3 = _mm512_loadu_ps(g3 + x);
-      const float* sj[6] = {s0, s1, s2, s3, s4, s5};
-#pragma GCC unroll 6
-      for (int j = 0; j < 6; ++j) {
-        const __m512 s = InRegister(_mm512_loadu_ps(sj[j] + x));
-        acc[j] = _mm512_fmadd_ps(v0, s, acc[j]);
-        acc[6 + j] = _mm512_fmadd_ps(v1, s, acc[6 + j]);
-        acc[12 + j] = _mm512_fmadd_ps(v2, s, acc[12 + j]);
-        acc[18 + j] = _mm512_fmadd_ps(v3, s, acc[18 + j]);
-      }
-    }
-  }
-  for (int q = std::max(masks.q1, masks.q0); q < masks.chunks; ++q) masked(q);
+  for (int a = 0; a < kMW * kNT; ++a) acc[a] = acc_io[a];
+  for (int q = 0; q < masks.q0; ++q) DotChunk<true>(kLanes * q, masks.g[q], mk, q, gr, sr, acc);
+  for (int x = kLanes * masks.q0; x < kLanes * masks.q1; x += kLanes)
+    DotChunk<false>(x, simd::kFullMask, mk, 0, gr, sr, acc);
+  for (int q = std::max(masks.q1, masks.q0); q < masks.chunks; ++q)
+    DotChunk<true>(kLanes * q, masks.g[q], mk, q, gr, sr, acc);
 #pragma GCC unroll 24
-  for (int a = 0; a < 24; ++a) acc_io[a] = acc[a];
+  for (int a = 0; a < kMW * kNT; ++a) acc_io[a] = acc[a];
 }
 
 }  // namespace
 
 TileShape ChooseTile(int out_channels, int cols) {
-  // Cost = computed (padded) outputs / relative speed of the tile; 6x4 and 12x2 keep 24
-  // accumulators busy, smaller tiles are latency-bound (speeds measured on Zen 5).
+  // Cost = computed (padded) outputs / relative speed of the tile. The full tiles keep as
+  // many accumulators busy as the registers allow (24 of AVX-512's 32, 12 of AVX2's 16);
+  // smaller ones are latency-bound (speeds measured on Zen 5 and Zen 1).
   struct Candidate {
     int mr, nv;
     double speed;
   };
+#if defined(__AVX512F__)
   static constexpr Candidate kWide[] = {{6, 4, 1.0}, {4, 4, 0.9}, {2, 4, 0.5}, {1, 4, 0.28}};
   static constexpr Candidate kNarrow[] = {{12, 2, 1.0}, {6, 2, 0.75}, {4, 2, 0.55}, {2, 2, 0.3}, {1, 2, 0.16}};
-  const bool wide = cols >= 64;
+#else
+  static constexpr Candidate kWide[] = {{4, 3, 1.0}, {6, 2, 1.0}, {2, 3, 0.55}, {1, 3, 0.3}};
+  static constexpr Candidate kNarrow[] = {{12, 1, 1.0}, {6, 1, 0.6}, {4, 1, 0.45}, {2, 1, 0.25}, {1, 1, 0.13}};
+#endif
+  const bool wide = cols >= 4 * kLanes;
   TileShape best;
   double best_cost = 1e300;
   auto consider = [&](const Candidate& k) {
     const double padded_m = static_cast<double>((out_channels + k.mr - 1) / k.mr) * k.mr;
-    const double padded_x = static_cast<double>((cols + 16 * k.nv - 1) / (16 * k.nv)) * 16 * k.nv;
+    const double padded_x = static_cast<double>((cols + kLanes * k.nv - 1) / (kLanes * k.nv)) * kLanes * k.nv;
     const double cost = padded_m * padded_x / k.speed;
     if (cost < best_cost) {
       best_cost = cost;
@@ -341,6 +343,7 @@ void RowConvolution(const RowSource& src, const TapGrid& taps, const AOperand& a
     RowConvolutionT<MR, NV>(src, taps, a, bias, act, act_scale, accumulate, out);             \
     return;                                                                                  \
   }
+#if defined(__AVX512F__)
   ZDEPTH_TILE(6, 4)
   ZDEPTH_TILE(4, 4)
   ZDEPTH_TILE(2, 4)
@@ -350,33 +353,44 @@ void RowConvolution(const RowSource& src, const TapGrid& taps, const AOperand& a
   ZDEPTH_TILE(4, 2)
   ZDEPTH_TILE(2, 2)
   ZDEPTH_TILE(1, 2)
+#else
+  ZDEPTH_TILE(4, 3)
+  ZDEPTH_TILE(6, 2)
+  ZDEPTH_TILE(2, 3)
+  ZDEPTH_TILE(1, 3)
+  ZDEPTH_TILE(12, 1)
+  ZDEPTH_TILE(6, 1)
+  ZDEPTH_TILE(4, 1)
+  ZDEPTH_TILE(2, 1)
+  ZDEPTH_TILE(1, 1)
+#endif
 #undef ZDEPTH_TILE
   assert(false && "tile shape without a kernel");
 }
 
 void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g, int m, int rows, int cols,
                        float* dweight) {
-  constexpr int MW = 4, NT = 6;
+  constexpr int MW = kMW, NT = kNT;
   const int T = taps.taps(), TX = taps.tx, K = src.channels * T;
   const int mgroups = (m + MW - 1) / MW, kgroups = (K + NT - 1) / NT;
   const int items = mgroups * kgroups;
-  const int nchunks = (cols + 15) / 16;
-  assert(nchunks <= kMaxRowColumns / 16);
+  const int nchunks = (cols + kLanes - 1) / kLanes;
+  assert(nchunks <= kMaxRowColumns / kLanes);
   RowMasks masks;
   masks.chunks = nchunks;
   for (int q = 0; q < nchunks; ++q) {
-    masks.g[q] = LaneRange(0, cols - 16 * q);
+    masks.g[q] = simd::LaneRange(0, cols - kLanes * q);
     for (int tx = 0; tx < TX; ++tx) {
-      const int sx = 16 * q + taps.dx[tx];
-      masks.tap[tx][q] = LaneRange(-sx, taps.cols[tx] - sx) & masks.g[q];
+      const int sx = kLanes * q + taps.dx[tx];
+      masks.tap[tx][q] = simd::LaneRange(-sx, taps.cols[tx] - sx) & masks.g[q];
     }
   }
   // Chunks where every lane of every tap is inside the row run without masks.
   masks.q0 = nchunks;
   masks.q1 = 0;
   for (int q = 0; q < nchunks; ++q) {
-    bool full = masks.g[q] == 0xFFFF;
-    for (int tx = 0; tx < TX; ++tx) full = full && masks.tap[tx][q] == 0xFFFF;
+    bool full = masks.g[q] == simd::kFullMask;
+    for (int tx = 0; tx < TX; ++tx) full = full && masks.tap[tx][q] == simd::kFullMask;
     if (full) {
       masks.q0 = std::min(masks.q0, q);
       masks.q1 = q + 1;
@@ -418,15 +432,15 @@ void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g
             tp.tx[j] = tx;
             tp.dy[j] = taps.dy[ty];
           }
-          __m512 acc[MW * NT];
-          for (int a = 0; a < MW * NT; ++a) acc[a] = _mm512_setzero_ps();
+          Vec acc[MW * NT];
+          for (int a = 0; a < MW * NT; ++a) acc[a] = simd::Zero();
           for (int y = y0; y < y1; ++y) DotRow(image, taps.ystep, y, cols, masks, tp, acc);
           for (int i = 0; i < MW; ++i) {
             const int mi = mg * MW + i;
             if (mi >= m) break;
             for (int j = 0; j < NT; ++j)
               if (tp.valid[j])
-                dweight[static_cast<std::size_t>(mi) * K + kg * NT + j] += _mm512_reduce_add_ps(acc[i * NT + j]);
+                dweight[static_cast<std::size_t>(mi) * K + kg * NT + j] += simd::ReduceAdd(acc[i * NT + j]);
           }
         }
       }
@@ -436,4 +450,4 @@ void RowWeightGradient(const RowSource& src, const TapGrid& taps, const float* g
 
 }  // namespace zdepth::nn::kernels
 
-#endif  // __AVX512F__
+#endif  // ZDEPTH_SIMD_KERNELS

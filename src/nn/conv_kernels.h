@@ -1,7 +1,7 @@
 #ifndef ZDEPTH_SRC_NN_CONV_KERNELS_H_
 #define ZDEPTH_SRC_NN_CONV_KERNELS_H_
 
-// The float engine behind conv2d.h: two register-tiled AVX-512 kernels that every pass of
+// The float engine behind conv2d.h: two register-tiled vector kernels that every pass of
 // every convolution is expressed with (forward, dL/din, dL/dW; stride 1 and 2; wide layers
 // read the tensor rows directly, coarse ones an im2col matrix seen as a 1 x 1 "convolution").
 //
@@ -10,16 +10,19 @@
 //                       + sum_{c, ty, tx} A(m, c, ty, tx) src(c, ystep y + dy[ty], x + dx[tx]) )
 //   where src(c, r, j) is 0 outside rows [0, rows) and columns [0, cols[tx]). A is either the
 //   row-major (m, c, ty, tx) weight tensor itself (forward) or packed in blocks of MR output
-//   channels, [m / MR][c][ty][tx][MR] (transposed layouts); a register tile holds MR x 16 NV
-//   outputs of one row, and the reduction runs over (c, ty, tx) in cache-sized chunks.
+//   channels, [m / MR][c][ty][tx][MR] (transposed layouts); a register tile holds MR x L NV
+//   outputs of one row (L = simd::kLanes), and the reduction runs over (c, ty, tx) in
+//   cache-sized chunks.
 // RowWeightGradient: dW(m, c, ty, tx) += sum_{n, y, x} g(n, m, y, x) src(n, c, ystep y + dy[ty], x + dx[tx])
-//   (the same source geometry), as 16-lane dot products over the row, 4 x 6 at a time.
+//   (the same source geometry), as L-lane dot products over the row, 4 x 6 (AVX-512) or
+//   2 x 6 (AVX2) at a time.
 // Both take all images of a batch in one parallel region, each thread owning a fixed share
 // of the outputs for the whole call: no barrier inside, and results do not depend on the
 // thread count.
 //
-// Only built with AVX-512 (the project's -march=native on the target machines); without it,
-// conv2d.h falls back to the reference loops.
+// Written once over simd.h and built for AVX-512 (16 lanes, 32 registers) or AVX2 + FMA
+// (8 lanes, 16 registers: smaller tiles); without either, conv2d.h runs im2col + the
+// portable GEMM (conv2d_gemm.h).
 
 #include <cstddef>
 
@@ -66,7 +69,7 @@ struct RowTarget {
   std::ptrdiff_t image_stride = 0;
 };
 
-// MR output channels x 16 NV columns per register tile.
+// MR output channels x simd::kLanes NV columns per register tile.
 struct TileShape {
   int mr = 6;
   int nv = 4;
