@@ -13,6 +13,7 @@
 #include "src/nn/conv2d.h"
 #include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv2d_reference.h"
+#include "src/nn/conv_blocked.h"
 
 namespace zdepth::nn {
 namespace {
@@ -178,14 +179,63 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
       {1, 6, 4, 128, 17, 3, 1, Activation::kSigmoid, false}, {1, 5, 3, 129, 18, 3, 1, Activation::kElu, true},
       {1, 7, 6, 128, 15, 3, 1, Activation::kElu, false},    {2, 4, 8, 128, 24, 5, 2, Activation::kElu, true},
       {1, 3, 7, 257, 16, 7, 2, Activation::kIdentity, false},
+      // The channel-blocked layout: forward from 32 columns, dL/din from 64, >= 32 input and
+      // >= 16 output channels (channel counts off the 8-blocks, widths off the 12-column step).
+      {1, 33, 4, 32, 20, 3, 1, Activation::kElu, false},    {2, 40, 3, 64, 16, 3, 1, Activation::kElu, true},
+      {1, 32, 5, 70, 17, 5, 1, Activation::kIdentity, false}, {1, 36, 4, 31, 24, 3, 1, Activation::kElu, true},
+      {1, 32, 9, 40, 33, 5, 1, Activation::kSigmoid, true},
   };
   for (const Case& c : cases) CheckCase(c);
+}
+
+TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
+  // The blocked passes called directly: channels not multiples of 8 (padded blocks), widths
+  // not multiples of the 12-column step, every tile group (4, 2, 1 output blocks), k 1 to 7,
+  // dL/din overwritten and accumulated.
+#if defined(__AVX2__) && defined(__FMA__)
+  ASSERT_TRUE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 5, 5, 3, 3, 1)));
+#else
+  ASSERT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 5, 5, 3, 3, 1)));
+  return;
+#endif
+  EXPECT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 6, 6, 3, 3, 2)));  // stride 2
+  const Case cases[] = {
+      {2, 3, 5, 7, 5, 3, 1, Activation::kElu, false},      {1, 9, 6, 13, 56, 3, 1, Activation::kIdentity, true},
+      {1, 17, 4, 25, 48, 1, 1, Activation::kSigmoid, false}, {2, 8, 7, 12, 8, 5, 1, Activation::kElu, true},
+      {1, 5, 9, 11, 24, 7, 1, Activation::kIdentity, false},
+  };
+  for (const Case& c : cases) {
+    const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
+                                            c.act == Activation::kSigmoid ? 0.3 : 1.0);
+    SCOPED_TRACE(s.ToString());
+    std::mt19937 rng(99 + c.w);
+    const auto in = RandomValues(s.in_count(), &rng);
+    const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
+    const auto b = RandomValues(s.out_channels, &rng, -0.2, 0.2);
+    const auto g = RandomValues(s.out_count(), &rng);
+    const auto din0 = RandomValues(s.in_count(), &rng);
+    std::vector<double> out_ref(s.out_count()), din_ref = din0, dw(s.weight_count()), db(s.out_channels);
+    Conv2dForwardReference(s, in.data(), w.data(), b.data(), out_ref.data());
+    // dL/din of the reference for g = dL/dpre: identity activation, the same g.
+    Conv2dShape linear = s;
+    linear.activation = Activation::kIdentity;
+    std::vector<double> g_ref = g;
+    Conv2dBackwardReference(linear, in.data(), w.data(), out_ref.data(), g_ref.data(), din_ref.data(), c.accumulate,
+                            dw.data(), db.data());
+    ConvWorkspace ws;
+    const auto inf = ToFloat(in), wf = ToFloat(w), bf = ToFloat(b), gf = ToFloat(g);
+    std::vector<float> out(s.out_count()), din = ToFloat(din0);
+    BlockedConvForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
+    EXPECT_LT(ScaledError(out, out_ref), 2e-6);
+    BlockedConvInputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
+    EXPECT_LT(ScaledError(din, din_ref), 2e-6);
+  }
 }
 
 // dL/dW and dL/din of the float production kernels against central differences of the float
 // forward itself, for L = sum(r * out) with identity activation: L is linear in W and in the
 // input, so the differences are exact up to float rounding and a 0.1 % error stands out.
-// Returns the largest |analytic - difference| / max |analytic| over the probed entries.
+// Returns the largest |analytic - difference| / max |difference| over the probed entries.
 double FiniteDifferenceError(const Conv2dShape& s, double analytic_factor) {
   std::mt19937 rng(77 + s.out_width());
   const auto in = ToFloat(RandomValues(s.in_count(), &rng));
@@ -231,6 +281,7 @@ const Conv2dShape kDifferenceShapes[] = {
     Conv2dShape::Make(2, 4, 4, 144, 16, 5, 1),  // row kernels for every pass
     Conv2dShape::Make(1, 3, 6, 150, 8, 7, 2),   // row kernels, stride 2 phases
     Conv2dShape::Make(3, 12, 3, 6, 20, 3, 1),   // im2col row kernels (coarse layer)
+    Conv2dShape::Make(1, 32, 4, 64, 16, 3, 1),  // AVX2: blocked forward and din, GEMM dW
 };
 
 TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {

@@ -9,6 +9,7 @@
 
 #include "src/nn/backward_fault.h"
 #include "src/nn/conv2d_gemm.h"
+#include "src/nn/conv_blocked.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_kernels.h"
 #include "src/nn/simd.h"
@@ -96,6 +97,21 @@ bool MidSizedLayer(const Conv2dShape& s) {
 bool GemmForward(const Conv2dShape& s) { return MidSizedLayer(s) && s.out_width() <= 64; }
 bool GemmWeights(const Conv2dShape& s) { return MidSizedLayer(s); }
 bool GemmInput(const Conv2dShape& s) { return MidSizedLayer(s); }
+// Stride-1 passes that AVX2 runs fastest in the channel-blocked layout (conv_blocked.h),
+// measured per pass and layer (README, "Speed"): >= 32 input and >= 16 output channels (the
+// 8-channel blocks are then full or nearly so), rows of >= 32 columns for the forward and
+// >= 64 for dL/din; the 16-column, 512-channel layers stream more weights than L2 holds and
+// stay on the row kernels.
+bool BlockedBase(const Conv2dShape& s) {
+#if defined(__AVX512F__)
+  (void)s;
+  return false;
+#else
+  return BlockedConvAvailable(s) && s.in_channels >= 32 && s.out_channels >= 16;
+#endif
+}
+bool BlockedForward(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 32; }
+bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 64; }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
 int EvenColumns(int width) { return (width + 1) / 2; }
@@ -346,6 +362,10 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
   const int Ho = s.out_height(), Wo = s.out_width();
   const float scale = static_cast<float>(s.activation_scale);
+  if (BlockedForward(s)) {
+    BlockedConvForward(s, in, weight, bias, out, ws);
+    return;
+  }
   if (GemmForward(s)) {
     Conv2dForwardGemm(s, in, weight, bias, out, ws);
     return;
@@ -484,7 +504,7 @@ void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float*
 
 void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
                   bool accumulate_din, float* dweight, ConvWorkspace* ws) {
-  const bool gemm_dw = GemmWeights(s), gemm_din = din != nullptr && GemmInput(s);
+  const bool gemm_dw = GemmWeights(s), gemm_din = din != nullptr && !BlockedInput(s) && GemmInput(s);
   const bool direct_dw = UseDirectWeightRows(s), direct_din = UseDirectRows(s);
   const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
   const float* g_rows = nullptr;
@@ -501,7 +521,9 @@ void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, co
     WeightGradientIm2col(s, in, g_rows, dweight, ws);
   }
   if (din == nullptr) return;
-  if (gemm_din) {
+  if (BlockedInput(s)) {
+    BlockedConvInputGradient(s, weight, g, din, accumulate_din, ws);
+  } else if (gemm_din) {
     Conv2dInputGradientGemm(s, weight, g, din, accumulate_din, ws);
   } else if (!direct_din) {
     InputGradientIm2col(s, weight, g_rows, din, accumulate_din, ws);
