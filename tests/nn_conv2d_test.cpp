@@ -183,26 +183,32 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
       // >= 16 output channels (channel counts off the 8-blocks, widths off the 12-column step).
       {1, 33, 4, 32, 20, 3, 1, Activation::kElu, false},    {2, 40, 3, 64, 16, 3, 1, Activation::kElu, true},
       {1, 32, 5, 70, 17, 5, 1, Activation::kIdentity, false}, {1, 36, 4, 31, 24, 3, 1, Activation::kElu, true},
-      {1, 32, 9, 40, 33, 5, 1, Activation::kSigmoid, true},
+      {1, 32, 9, 40, 33, 5, 1, Activation::kSigmoid, true},  {2, 32, 9, 70, 24, 5, 2, Activation::kElu, false},
+      {1, 40, 6, 63, 16, 3, 2, Activation::kIdentity, true},
   };
   for (const Case& c : cases) CheckCase(c);
 }
 
 TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
-  // The blocked passes called directly: channels not multiples of 8 (padded blocks), widths
-  // not multiples of the 12-column step, every tile group (4, 2, 1 output blocks), k 1 to 7,
-  // dL/din overwritten and accumulated.
+  // The blocked passes called directly: channels not multiples of 8 (padded blocks), row
+  // tails narrower than a tile, every tile group (4, 2, 1 output blocks), k 1 to 7, reductions
+  // in several chunks, dL/din overwritten and accumulated.
 #if defined(__AVX2__) && defined(__FMA__)
   ASSERT_TRUE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 5, 5, 3, 3, 1)));
 #else
   ASSERT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 5, 5, 3, 3, 1)));
   return;
 #endif
-  EXPECT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 6, 6, 3, 3, 2)));  // stride 2
+  EXPECT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 6, 6, 3, 4, 1)));  // even kernel
   const Case cases[] = {
       {2, 3, 5, 7, 5, 3, 1, Activation::kElu, false},      {1, 9, 6, 13, 56, 3, 1, Activation::kIdentity, true},
       {1, 17, 4, 25, 48, 1, 1, Activation::kSigmoid, false}, {2, 8, 7, 12, 8, 5, 1, Activation::kElu, true},
       {1, 5, 9, 11, 24, 7, 1, Activation::kIdentity, false},
+      // 7x7 over > 3 input blocks: the reduction in chunks of input blocks (forward, then din).
+      {1, 40, 5, 20, 24, 7, 1, Activation::kElu, true},    {1, 20, 6, 14, 44, 7, 1, Activation::kIdentity, false},
+      // Stride 2 forward, odd and even sizes.
+      {2, 9, 7, 27, 40, 3, 2, Activation::kElu, false},    {1, 6, 8, 30, 16, 5, 2, Activation::kIdentity, false},
+      {1, 3, 9, 17, 8, 7, 2, Activation::kSigmoid, false},
   };
   for (const Case& c : cases) {
     const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
@@ -227,6 +233,14 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
     std::vector<float> out(s.out_count()), din = ToFloat(din0);
     BlockedConvForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
     EXPECT_LT(ScaledError(out, out_ref), 2e-6);
+    // dW (accumulated into 0.5) against the reference's, for g = dL/dpre.
+    std::vector<double> dw_ref(s.weight_count(), 0.5), db2(s.out_channels), g2 = g, din2(s.in_count());
+    Conv2dBackwardReference(linear, in.data(), w.data(), out_ref.data(), g2.data(), din2.data(), false, dw_ref.data(),
+                            db2.data());
+    std::vector<float> dwf(s.weight_count(), 0.5f);
+    BlockedConvWeightGradient(s, inf.data(), gf.data(), dwf.data(), &ws);
+    EXPECT_LT(ScaledError(dwf, dw_ref), 2e-6) << "dL/dW";
+    if (s.stride == 2) continue;  // the blocked dL/din is stride 1 only
     BlockedConvInputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
     EXPECT_LT(ScaledError(din, din_ref), 2e-6);
   }
@@ -282,6 +296,7 @@ const Conv2dShape kDifferenceShapes[] = {
     Conv2dShape::Make(1, 3, 6, 150, 8, 7, 2),   // row kernels, stride 2 phases
     Conv2dShape::Make(3, 12, 3, 6, 20, 3, 1),   // im2col row kernels (coarse layer)
     Conv2dShape::Make(1, 32, 4, 64, 16, 3, 1),  // AVX2: blocked forward and din, GEMM dW
+    Conv2dShape::Make(1, 32, 5, 66, 16, 3, 2),  // AVX2: blocked stride-2 forward
 };
 
 TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {

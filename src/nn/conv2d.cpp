@@ -81,11 +81,16 @@ using kernels::TapGrid;
 // gathered into an im2col matrix with all images' pixels side by side.
 bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
 
-// Passes that AVX2 runs faster as im2col + GEMM (conv2d_gemm.h) than on the row kernels,
-// measured per pass in the network (512 x 256, batch 4, Zen 1; README, "Speed"): the
-// mid-sized layers of 32 to 128 columns with >= 16 output channels, whose rows are too short
-// for the row kernels' 16-register tiles and border masks, for dW and dL/din, and for the
-// forward up to 64 columns. AVX-512's 32 registers keep the row kernels ahead everywhere.
+// The AVX2 routing, measured per pass and layer in the network (512 x 256, batch 4, Zen 1;
+// README, "Speed"; AVX-512's 32 registers keep its row kernels ahead everywhere):
+// - the channel-blocked layout (conv_blocked.h) for the forward (stride 1 or 2) and the
+//   stride-1 dL/din of layers with >= 32 input and >= 16 output channels (the 8-channel
+//   blocks full or nearly so) and rows of >= 16 columns;
+// - im2col + GEMM (conv2d_gemm.h) for dW of the mid-sized layers (32 to 128 output columns,
+//   >= 16 output channels), whose rows are too short for the row kernels' 16-register tiles
+//   and border masks, and for their other passes where the blocked layout does not apply;
+// - the row kernels (conv_kernels.h) for the rest: the first layer, the heads, the coarsest
+//   scales, the wide layers' dW.
 bool MidSizedLayer(const Conv2dShape& s) {
 #if defined(__AVX512F__)
   (void)s;
@@ -97,11 +102,6 @@ bool MidSizedLayer(const Conv2dShape& s) {
 bool GemmForward(const Conv2dShape& s) { return MidSizedLayer(s) && s.out_width() <= 64; }
 bool GemmWeights(const Conv2dShape& s) { return MidSizedLayer(s); }
 bool GemmInput(const Conv2dShape& s) { return MidSizedLayer(s); }
-// Stride-1 passes that AVX2 runs fastest in the channel-blocked layout (conv_blocked.h),
-// measured per pass and layer (README, "Speed"): >= 32 input and >= 16 output channels (the
-// 8-channel blocks are then full or nearly so), rows of >= 32 columns for the forward and
-// >= 64 for dL/din; the 16-column, 512-channel layers stream more weights than L2 holds and
-// stay on the row kernels.
 bool BlockedBase(const Conv2dShape& s) {
 #if defined(__AVX512F__)
   (void)s;
@@ -110,8 +110,9 @@ bool BlockedBase(const Conv2dShape& s) {
   return BlockedConvAvailable(s) && s.in_channels >= 32 && s.out_channels >= 16;
 #endif
 }
-bool BlockedForward(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 32; }
-bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 64; }
+bool BlockedForward(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
+bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.stride == 1 && s.out_width() >= 16; }
+bool BlockedWeights(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
 int EvenColumns(int width) { return (width + 1) / 2; }
@@ -504,16 +505,19 @@ void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float*
 
 void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
                   bool accumulate_din, float* dweight, ConvWorkspace* ws) {
-  const bool gemm_dw = GemmWeights(s), gemm_din = din != nullptr && !BlockedInput(s) && GemmInput(s);
+  const bool blocked_dw = BlockedWeights(s), blocked_din = din != nullptr && BlockedInput(s);
+  const bool gemm_dw = !blocked_dw && GemmWeights(s), gemm_din = din != nullptr && !blocked_din && GemmInput(s);
   const bool direct_dw = UseDirectWeightRows(s), direct_din = UseDirectRows(s);
   const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
   const float* g_rows = nullptr;
-  if ((!gemm_dw && !direct_dw) || (din != nullptr && !gemm_din && !direct_din)) {
+  if ((!blocked_dw && !gemm_dw && !direct_dw) || (din != nullptr && !blocked_din && !gemm_din && !direct_din)) {
     ws->gradient.Resize(static_cast<std::size_t>(s.out_channels) * s.batch * out_plane);
     BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
     g_rows = ws->gradient.data();
   }
-  if (gemm_dw) {
+  if (blocked_dw) {
+    BlockedConvWeightGradient(s, in, g, dweight, ws);
+  } else if (gemm_dw) {
     Conv2dWeightGradientGemm(s, in, g, dweight, nullptr, ws);
   } else if (direct_dw) {
     WeightGradientDirect(s, in, g, dweight, ws);
@@ -521,7 +525,7 @@ void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, co
     WeightGradientIm2col(s, in, g_rows, dweight, ws);
   }
   if (din == nullptr) return;
-  if (BlockedInput(s)) {
+  if (blocked_din) {
     BlockedConvInputGradient(s, weight, g, din, accumulate_din, ws);
   } else if (gemm_din) {
     Conv2dInputGradientGemm(s, weight, g, din, accumulate_din, ws);

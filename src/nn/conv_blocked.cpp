@@ -17,29 +17,34 @@ namespace zdepth::nn {
 
 namespace {
 
-constexpr int kB = 8;       // channels per block = AVX2 lanes
-constexpr int kWidthStep = 12;  // output rows are padded to a multiple of every tile's UR
+constexpr int kB = 8;  // channels per block = AVX2 lanes
+constexpr std::size_t kWeightChunkBytes = 192 * 1024;  // of Zen 1's 512 KB L2 per core
 
 int Blocks(int channels) { return (channels + kB - 1) / kB; }
 
-// The blocked problem: in_b (N, ib, Hp, Wp, 8) -> out_b (N, ob, Ho, Wt, 8), k x k taps.
+// The blocked problem: in_b (N, ib, Hp, Wp, 8) -> out_b (N, ob, Ho, Wt, 8), k x k taps at
+// stride st: out pixel (y, x) reads in_b rows st y + ky, columns st x + kx.
 struct Blocked {
-  int n, ib, ob, ho, wt, k, hp, wp;
+  int n, ib, ob, ho, wt, k, hp, wp, st;
   std::size_t in_image() const { return static_cast<std::size_t>(ib) * hp * wp * kB; }
   std::size_t out_image() const { return static_cast<std::size_t>(ob) * ho * wt * kB; }
   std::size_t weight_block() const { return static_cast<std::size_t>(ib) * k * k * kB * kB; }  // one ob
 };
 
-Blocked MakeBlocked(int batch, int in_channels, int out_channels, int height, int width, int k) {
+// Input (height, width) with "same" padding p = (k-1)/2 around: Hp = H + 2p rows hold every
+// row a stride-1 or stride-2 output reads.
+Blocked MakeBlocked(int batch, int in_channels, int out_channels, int height, int width, int k, int stride) {
   Blocked b;
   b.n = batch;
   b.ib = Blocks(in_channels);
   b.ob = Blocks(out_channels);
-  b.ho = height;
-  b.wt = (width + kWidthStep - 1) / kWidthStep * kWidthStep;
   b.k = k;
-  b.hp = height + k - 1;
-  b.wp = b.wt + k - 1;
+  b.st = stride;
+  const int p = (k - 1) / 2;
+  b.ho = (height + 2 * p - k) / stride + 1;
+  b.wt = (width + 2 * p - k) / stride + 1;
+  b.hp = height + 2 * p;
+  b.wp = width + 2 * p;
   return b;
 }
 
@@ -107,37 +112,43 @@ void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value,
 }
 
 // One tile: UR pixels (x0 ..) of row y, NB output blocks (ob0 ..), the whole reduction.
-template <int NB, int UR>
-inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int ob0, int y, int x0, float* out_image) {
+template <int NB, int UR, int ST>
+inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int ob0, int y, int x0, int ib0, int ib1,
+                 float* out_image) {
+  constexpr int P = ST * kB;  // floats between the tile's consecutive input pixels
   __m256 acc[NB][UR];
 #pragma GCC unroll 4
-  for (int ii = 0; ii < NB; ++ii)
+  for (int ii = 0; ii < NB; ++ii) {
+    const float* o = out_image + ((static_cast<std::size_t>(ob0 + ii) * b.ho + y) * b.wt + x0) * kB;
 #pragma GCC unroll 12
-    for (int jj = 0; jj < UR; ++jj) acc[ii][jj] = _mm256_setzero_ps();
+    for (int jj = 0; jj < UR; ++jj) acc[ii][jj] = ib0 == 0 ? _mm256_setzero_ps() : _mm256_load_ps(o + jj * kB);
+  }
   const std::size_t wblock = b.weight_block();
   const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
   const int k = b.k;
-  for (int ib = 0; ib < b.ib; ++ib) {
+  for (int ib = ib0; ib < ib1; ++ib) {
     const float* ip_c = in_image + ib * plane;
     const float* wp_c = w_b + static_cast<std::size_t>(ob0) * wblock + static_cast<std::size_t>(ib) * k * k * kB * NB * kB;
     for (int ky = 0; ky < k; ++ky) {
-      const float* ip_row = ip_c + (static_cast<std::size_t>(y + ky) * b.wp + x0) * kB;
+      const float* ip_row = ip_c + (static_cast<std::size_t>(ST * y + ky) * b.wp + ST * x0) * kB;
       const float* wp_row = wp_c + static_cast<std::size_t>(ky) * k * kB * NB * kB;
       for (int kx = 0; kx < k; ++kx) {
         const float* ip = ip_row + kx * kB;
         const float* wp = wp_row + kx * kB * NB * kB;
 #pragma GCC unroll 2
         for (int i = 0; i < kB; ++i) {
-          if constexpr (UR == 3) {
-            // 3 broadcast pixels + 1 weight vector at a time + 12 accumulators = 16 registers.
-            const __m256 v0 = _mm256_broadcast_ss(ip + i), v1 = _mm256_broadcast_ss(ip + kB + i);
-            const __m256 v2 = _mm256_broadcast_ss(ip + 2 * kB + i);
+          if constexpr (NB == 4) {
+            // UR <= 3 broadcast pixels + 1 weight vector at a time + 4 UR accumulators <= 16 registers.
+            const __m256 v0 = _mm256_broadcast_ss(ip + i);
+            __m256 v1 = v0, v2 = v0;
+            if constexpr (UR > 1) v1 = _mm256_broadcast_ss(ip + P + i);
+            if constexpr (UR > 2) v2 = _mm256_broadcast_ss(ip + 2 * P + i);
 #pragma GCC unroll 4
             for (int ii = 0; ii < NB; ++ii) {
               const __m256 w = _mm256_load_ps(wp + (i * NB + ii) * kB);
               acc[ii][0] = _mm256_fmadd_ps(v0, w, acc[ii][0]);
-              acc[ii][1] = _mm256_fmadd_ps(v1, w, acc[ii][1]);
-              acc[ii][2] = _mm256_fmadd_ps(v2, w, acc[ii][2]);
+              if constexpr (UR > 1) acc[ii][1] = _mm256_fmadd_ps(v1, w, acc[ii][1]);
+              if constexpr (UR > 2) acc[ii][2] = _mm256_fmadd_ps(v2, w, acc[ii][2]);
             }
           } else {
             // NB weight vectors + 1 broadcast pixel at a time + 12 accumulators.
@@ -146,7 +157,7 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
             for (int ii = 0; ii < NB; ++ii) w[ii] = _mm256_load_ps(wp + (i * NB + ii) * kB);
 #pragma GCC unroll 12
             for (int jj = 0; jj < UR; ++jj) {
-              const __m256 v = _mm256_broadcast_ss(ip + jj * kB + i);
+              const __m256 v = _mm256_broadcast_ss(ip + jj * P + i);
 #pragma GCC unroll 4
               for (int ii = 0; ii < NB; ++ii) acc[ii][jj] = _mm256_fmadd_ps(v, w[ii], acc[ii][jj]);
             }
@@ -163,13 +174,35 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
   }
 }
 
-// All tiles of a group of NB output blocks on rows [y0, y1) of image n.
-template <int NB, int UR>
-void Rows(const Blocked& b, const float* in_b, const float* w_b, int n, int ob0, int y0, int y1, float* out_b) {
+// A row's tail of r < UR pixels: the same tile with r columns.
+template <int NB, int UR, int ST>
+void TailTile(int r, const Blocked& b, const float* in_image, const float* w_b, int ob0, int y, int x0, int ib0,
+              int ib1, float* out_image) {
+  if constexpr (UR > 1) {
+    if (r == UR - 1) return Tile<NB, UR - 1, ST>(b, in_image, w_b, ob0, y, x0, ib0, ib1, out_image);
+    return TailTile<NB, UR - 1, ST>(r, b, in_image, w_b, ob0, y, x0, ib0, ib1, out_image);
+  }
+}
+
+// All tiles of a group of NB output blocks on row y of image n.
+template <int NB, int UR, int ST>
+void Row(const Blocked& b, const float* in_b, const float* w_b, int n, int ob0, int y, int ib0, int ib1, float* out_b) {
   const float* in_image = in_b + n * b.in_image();
   float* out_image = out_b + n * b.out_image();
-  for (int y = y0; y < y1; ++y)
-    for (int x0 = 0; x0 < b.wt; x0 += UR) Tile<NB, UR>(b, in_image, w_b, ob0, y, x0, out_image);
+  int x0 = 0;
+  for (; x0 + UR <= b.wt; x0 += UR) Tile<NB, UR, ST>(b, in_image, w_b, ob0, y, x0, ib0, ib1, out_image);
+  if (x0 < b.wt) TailTile<NB, UR, ST>(b.wt - x0, b, in_image, w_b, ob0, y, x0, ib0, ib1, out_image);
+}
+
+template <int ST>
+void RowOfGroup(int nb, const Blocked& b, const float* in_b, const float* w_b, int n, int ob0, int y, int ib0, int ib1,
+                float* out_b) {
+  if (nb == 4)
+    Row<4, 3, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
+  else if (nb == 2)
+    Row<2, 6, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
+  else
+    Row<1, 12, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
 }
 
 // out_b = conv(in_b, w_b): output blocks in groups of 4 (then 2, 1), items (n, group, row)
@@ -185,21 +218,27 @@ void BlockedCore(const Blocked& b, const float* in_b, const float* w_b, float* o
   for (; ob < b.ob; ++ob) groups.push_back({ob, 1});
   const int count = static_cast<int>(groups.size());
   const std::int64_t items = static_cast<std::int64_t>(b.n) * count * b.ho;
+  // Input blocks in chunks whose weights (4 output blocks' worth) stay in L2 while every item
+  // passes over them; later chunks add to the tile's partial sums in out_b.
+  const int chunk = std::max<int>(1, static_cast<int>(kWeightChunkBytes / (4 * b.k * b.k * kB * kB * sizeof(float))));
 #pragma omp parallel
   {
     const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+    // A fixed share of the items for every chunk: each output is summed by one thread, in
+    // chunk order, with no barrier.
     const std::int64_t begin = items * id / nt, end = items * (id + 1) / nt;
-    for (std::int64_t item = begin; item < end; ++item) {
-      const int y = static_cast<int>(item % b.ho);
-      const int g = static_cast<int>((item / b.ho) % count);
-      const int n = static_cast<int>(item / (static_cast<std::int64_t>(b.ho) * count));
-      const Group& gr = groups[g];
-      if (gr.nb == 4)
-        Rows<4, 3>(b, in_b, w_b, n, gr.ob0, y, y + 1, out_b);
-      else if (gr.nb == 2)
-        Rows<2, 6>(b, in_b, w_b, n, gr.ob0, y, y + 1, out_b);
-      else
-        Rows<1, 12>(b, in_b, w_b, n, gr.ob0, y, y + 1, out_b);
+    for (int ib0 = 0; ib0 < b.ib; ib0 += chunk) {
+      const int ib1 = std::min(b.ib, ib0 + chunk);
+      for (std::int64_t item = begin; item < end; ++item) {
+        const int y = static_cast<int>(item % b.ho);
+        const int g = static_cast<int>((item / b.ho) % count);
+        const int n = static_cast<int>(item / (static_cast<std::int64_t>(b.ho) * count));
+        const Group& gr = groups[g];
+        if (b.st == 1)
+          RowOfGroup<1>(gr.nb, b, in_b, w_b, n, gr.ob0, y, ib0, ib1, out_b);
+        else
+          RowOfGroup<2>(gr.nb, b, in_b, w_b, n, gr.ob0, y, ib0, ib1, out_b);
+      }
     }
   }
 }
@@ -223,14 +262,76 @@ void FromBlocked(const float* out_b, const Blocked& b, int channels, int height,
   }
 }
 
+
+
+// dW tile: NOB output blocks x NI input channels (of one input block, from i0) of one tap,
+// over one output row: acc[j][q] (8 output channels) += in_b(s y + ky, s x + kx)[i0 + q] g_b(y, x)
+// of block ob0 + j, for every x. 12 accumulators + NOB loaded g vectors + 1 broadcast.
+template <int NOB, int NI, int ST>
+inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, float* dw_tap) {
+  constexpr int P = ST * kB;
+  __m256 acc[NOB][NI];
+#pragma GCC unroll 3
+  for (int j = 0; j < NOB; ++j)
+#pragma GCC unroll 8
+    for (int q = 0; q < NI; ++q) acc[j][q] = _mm256_load_ps(dw_tap + (q * NOB + j) * kB);
+  const float* g0 = g_rows[0];
+  const float* g1 = NOB > 1 ? g_rows[1] : g_rows[0];
+  const float* g2 = NOB > 2 ? g_rows[2] : g_rows[0];
+  for (int x = 0; x < wo; ++x, in_px += P) {
+    const __m256 v0 = _mm256_load_ps(g0 + x * kB);
+    __m256 v1 = v0, v2 = v0;
+    if constexpr (NOB > 1) v1 = _mm256_load_ps(g1 + x * kB);
+    if constexpr (NOB > 2) v2 = _mm256_load_ps(g2 + x * kB);
+#pragma GCC unroll 8
+    for (int q = 0; q < NI; ++q) {
+      const __m256 a = _mm256_broadcast_ss(in_px + q);
+      acc[0][q] = _mm256_fmadd_ps(a, v0, acc[0][q]);
+      if constexpr (NOB > 1) acc[1][q] = _mm256_fmadd_ps(a, v1, acc[1][q]);
+      if constexpr (NOB > 2) acc[2][q] = _mm256_fmadd_ps(a, v2, acc[2][q]);
+    }
+  }
+#pragma GCC unroll 3
+  for (int j = 0; j < NOB; ++j)
+#pragma GCC unroll 8
+    for (int q = 0; q < NI; ++q) _mm256_store_ps(dw_tap + (q * NOB + j) * kB, acc[j][q]);
+}
+
+// dW_b for one (group of NOB output blocks from ob0, input block ib) item, all images and rows:
+// dw_b[(ob - ob0)][ky][kx][i][o] (the item's own scratch, NOB x k x k x 64 floats).
+template <int NOB, int ST>
+void WeightItem(const Blocked& b, const Blocked& gb, const float* in_b, const float* g_b, int ob0, int ib, float* dw) {
+  constexpr int NI = NOB == 1 ? 8 : 4;  // NOB x NI <= 12 accumulators
+  const int k = b.k;
+  const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
+  const std::size_t gplane = static_cast<std::size_t>(gb.hp) * gb.wp * kB;
+  for (int n = 0; n < b.n; ++n) {
+    const float* in_c = in_b + n * b.in_image() + ib * plane;
+    const float* g_image = g_b + n * gb.in_image();
+    for (int y = 0; y < b.ho; ++y) {
+      const float* g_rows[3];
+      for (int j = 0; j < NOB; ++j) g_rows[j] = g_image + (ob0 + j) * gplane + static_cast<std::size_t>(y) * gb.wp * kB;
+      for (int ky = 0; ky < k; ++ky) {
+        const float* in_row = in_c + static_cast<std::size_t>(ST * y + ky) * b.wp * kB;
+        for (int kx = 0; kx < k; ++kx)
+          for (int i0 = 0; i0 < kB; i0 += NI) {
+            // dw layout [ky][kx][i][j][o]: a tile's NOB x NI vectors at one pointer.
+            float* dw_tap = dw + ((static_cast<std::size_t>(ky) * k + kx) * kB + i0) * NOB * kB;
+            WeightRow<NOB, NI, ST>(b.wt, in_row + kx * kB + i0, g_rows, dw_tap);
+          }
+      }
+    }
+  }
+}
+
 }  // namespace
 
-bool BlockedConvAvailable(const Conv2dShape& s) { return s.stride == 1 && s.kernel % 2 == 1; }
+bool BlockedConvAvailable(const Conv2dShape& s) { return s.kernel % 2 == 1; }
 
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                         ConvWorkspace* ws) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
-  const Blocked b = MakeBlocked(s.batch, Ci, Co, H, W, k);
+  const Blocked b = MakeBlocked(s.batch, Ci, Co, H, W, k, s.stride);
   ws->columns.Resize(b.in_image() * b.n);
   ws->packed.Resize(b.weight_block() * b.ob);
   ws->staging.Resize(b.out_image() * b.n);
@@ -239,8 +340,8 @@ void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weig
               [&](int o, int i, int ky, int kx) { return weight[((static_cast<std::size_t>(o) * Ci + i) * k + ky) * k + kx]; },
               ws->packed.data());
   BlockedCore(b, ws->columns.data(), ws->packed.data(), ws->staging.data());
-  FromBlocked(ws->staging.data(), b, Co, H, W, bias, false, out);
-  const std::size_t plane = static_cast<std::size_t>(H) * W, n = s.out_count();
+  FromBlocked(ws->staging.data(), b, Co, b.ho, b.wt, bias, false, out);
+  const std::size_t plane = static_cast<std::size_t>(b.ho) * b.wt, n = s.out_count();
   const std::int64_t chunks = static_cast<std::int64_t>((n + plane - 1) / plane);
   if (s.activation != Activation::kIdentity) {
 #pragma omp parallel for schedule(static)
@@ -253,8 +354,8 @@ void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weig
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
                               ConvWorkspace* ws) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
-  // din = conv(g, W~): Co -> Ci channels, the taps mirrored.
-  const Blocked b = MakeBlocked(s.batch, Co, Ci, H, W, k);
+  // din = conv(g, W~): Co -> Ci channels, the taps mirrored (stride 1 only).
+  const Blocked b = MakeBlocked(s.batch, Co, Ci, H, W, k, 1);
   ws->columns.Resize(b.in_image() * b.n);
   ws->packed.Resize(b.weight_block() * b.ob);
   ws->staging.Resize(b.out_image() * b.n);
@@ -268,11 +369,77 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
   FromBlocked(ws->staging.data(), b, Ci, H, W, nullptr, accumulate, din);
 }
 
+
+void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
+                               ConvWorkspace* ws) {
+  const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
+  const Blocked b = MakeBlocked(s.batch, Ci, Co, H, W, k, s.stride);
+  const Blocked gb = MakeBlocked(s.batch, Co, Co, b.ho, b.wt, 1, 1);  // g blocked, no padding
+  ws->columns.Resize(b.in_image() * b.n);
+  ws->staging.Resize(gb.in_image() * gb.n);
+  ToBlocked(in, Ci, H, W, b, ws->columns.data());
+  ToBlocked(g, Co, b.ho, b.wt, gb, ws->staging.data());
+  struct Item {
+    int ob0, nob, ib;
+  };
+  std::vector<Item> items;
+  for (int ib = 0; ib < b.ib; ++ib) {
+    int ob = 0;
+    for (; ob + 3 <= b.ob; ob += 3) items.push_back({ob, 3, ib});
+    for (; ob + 2 <= b.ob; ob += 2) items.push_back({ob, 2, ib});
+    for (; ob < b.ob; ++ob) items.push_back({ob, 1, ib});
+  }
+  const std::size_t tap_floats = static_cast<std::size_t>(k) * k * kB * kB;  // per (ob, ib)
+  ws->packed.Resize(tap_floats * b.ob * b.ib);
+  float* dw_b = ws->packed.data();
+  const float* in_b = ws->columns.data();
+  const float* g_b = ws->staging.data();
+  const std::int64_t count = static_cast<std::int64_t>(items.size());
+#pragma omp parallel
+  {
+    // Fixed contiguous shares of the items, each owning its dW entries: no reduction needed.
+    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
+    for (std::int64_t t = count * id / nt; t < count * (id + 1) / nt; ++t) {
+      const Item& it = items[t];
+      float* dw = dw_b + (static_cast<std::size_t>(it.ib) * b.ob + it.ob0) * tap_floats;
+      std::memset(dw, 0, sizeof(float) * tap_floats * it.nob);
+      const bool s1 = b.st == 1;
+      if (it.nob == 3) {
+        s1 ? WeightItem<3, 1>(b, gb, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<3, 2>(b, gb, in_b, g_b, it.ob0, it.ib, dw);
+      } else if (it.nob == 2) {
+        s1 ? WeightItem<2, 1>(b, gb, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<2, 2>(b, gb, in_b, g_b, it.ob0, it.ib, dw);
+      } else {
+        s1 ? WeightItem<1, 1>(b, gb, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<1, 2>(b, gb, in_b, g_b, it.ob0, it.ib, dw);
+      }
+    }
+  }
+  // dweight (Co, Ci, k, k) += dw_b: item (ob0, nob, ib) holds [ky][kx][i][j][o] for ob0 + j.
+#pragma omp parallel for schedule(static)
+  for (std::int64_t t = 0; t < count; ++t) {
+    const Item& it = items[t];
+    const float* dw = dw_b + (static_cast<std::size_t>(it.ib) * b.ob + it.ob0) * tap_floats;
+    for (int ky = 0; ky < k; ++ky)
+      for (int kx = 0; kx < k; ++kx)
+        for (int i = 0; i < kB; ++i) {
+          const int ic = it.ib * kB + i;
+          if (ic >= Ci) break;
+          for (int j = 0; j < it.nob; ++j)
+            for (int o = 0; o < kB; ++o) {
+              const int oc = (it.ob0 + j) * kB + o;
+              if (oc >= Co) break;
+              dweight[((static_cast<std::size_t>(oc) * Ci + ic) * k + ky) * k + kx] +=
+                  dw[(((static_cast<std::size_t>(ky) * k + kx) * kB + i) * it.nob + j) * kB + o];
+            }
+        }
+  }
+}
+
 #else  // no AVX2
 
 bool BlockedConvAvailable(const Conv2dShape&) { return false; }
 void BlockedConvForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*) {}
 void BlockedConvInputGradient(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
+void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, float*, ConvWorkspace*) {}
 
 #endif
 

@@ -1,16 +1,16 @@
 #ifndef ZDEPTH_SRC_NN_CONV_BLOCKED_H_
 #define ZDEPTH_SRC_NN_CONV_BLOCKED_H_
 
-// Stride-1 convolution on AVX2 in a channel-blocked layout, the one oneDNN's AVX2 kernels
+// Convolution on AVX2 in a channel-blocked layout, the one oneDNN's AVX2 kernels
 // use: channels in blocks of 8 innermost, so a vector holds 8 output channels of one pixel
 // and every load is a whole, aligned block (no lane masks, no unaligned row loads). Per layer
 // the NCHW input is copied into (N, ceil(Ci/8), H + 2p, Wt + 2p, 8) with the zero padding
 // written out (the kernel then has no borders) and the weights into
 // (ceil(Co/8), ceil(Ci/8), k, k, 8 ci, 8 co); the output is copied back to NCHW with bias and
 // activation (or added to dL/din). A register tile holds UR pixels x NB blocks of 8 output
-// channels, 12 accumulators (3 x 4, 6 x 2 or 12 x 1):
-//   out_b(n, ob, y, x)[o] = sum_{ib, ky, kx, i} in_b(n, ib, y + ky, x + kx)[i] w_b(ob, ib, ky, kx, i)[o]
-// Forward:     out = act(conv(in, W) + b)
+// channels, 12 accumulators (3 x 4, 6 x 2 or 12 x 1; a row's last pixels in a narrower tile):
+//   out_b(n, ob, y, x)[o] = sum_{ib, ky, kx, i} in_b(n, ib, s y + ky, s x + kx)[i] w_b(ob, ib, ky, kx, i)[o]
+// Forward:     out = act(conv(in, W) + b), stride 1 or 2
 // dL/din:      din (+)= conv(g, W~) with W~(i, o, ky, kx) = W(o, i, k-1-ky, k-1-kx) (stride 1,
 //              odd k: the same "same" padding)
 // Each output is summed by one thread in one order: results do not depend on the thread count.
@@ -19,15 +19,22 @@
 
 namespace zdepth::nn {
 
-// Built (AVX2 + FMA) and meant for this shape: stride 1, odd kernel.
+// Built (AVX2 + FMA) and meant for this shape: odd kernel (the forward takes stride 1 or 2,
+// dL/din stride 1).
 bool BlockedConvAvailable(const Conv2dShape& s);
 
 // Same contracts as the passes of Conv2dForward / Conv2dBackward (conv2d.h).
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                         ConvWorkspace* ws);
-// g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
+// Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
                               ConvWorkspace* ws);
+
+// dweight (Co, Ci, k, k) += sum over images and output pixels of g(o, y, x) in(i, s y + ky - p,
+// s x + kx - p), stride 1 or 2; tiles of 3 output blocks x 4 input channels of one tap along
+// an output row (12 accumulators), each (output blocks, input block) item owned by one thread.
+void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
+                               ConvWorkspace* ws);
 
 }  // namespace zdepth::nn
 
