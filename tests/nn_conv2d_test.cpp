@@ -302,7 +302,7 @@ const Conv2dShape kDifferenceShapes[] = {
 TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {
   for (const Conv2dShape& s : kDifferenceShapes) {
     SCOPED_TRACE(s.ToString());
-    EXPECT_LT(FiniteDifferenceError(s, 1.0), 1e-5);  // measured 2e-7 to 7e-7
+    EXPECT_LT(FiniteDifferenceError(s, 1.0), 1e-5);  // measured 1.7e-7 to 1.7e-6
   }
 }
 
