@@ -243,6 +243,11 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
     if (s.stride == 2) continue;  // the blocked dL/din is stride 1 only
     BlockedConvInputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
     EXPECT_LT(ScaledError(din, din_ref), 2e-6);
+    // Both at once, g copied once.
+    std::vector<float> din_both = ToFloat(din0), dw_both(s.weight_count(), 0.5f);
+    BlockedConvBackward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw_both.data(), &ws);
+    EXPECT_LT(ScaledError(din_both, din_ref), 2e-6) << "BlockedConvBackward dL/din";
+    EXPECT_LT(ScaledError(dw_both, dw_ref), 2e-6) << "BlockedConvBackward dL/dW";
   }
 }
 

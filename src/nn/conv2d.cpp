@@ -515,6 +515,10 @@ void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, co
     BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
     g_rows = ws->gradient.data();
   }
+  if (blocked_dw && blocked_din) {
+    BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
+    return;
+  }
   if (blocked_dw) {
     BlockedConvWeightGradient(s, in, g, dweight, ws);
   } else if (gemm_dw) {

@@ -300,7 +300,8 @@ inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, fl
 // dW_b for one (group of NOB output blocks from ob0, input block ib) item, all images and rows:
 // dw_b[(ob - ob0)][ky][kx][i][o] (the item's own scratch, NOB x k x k x 64 floats).
 template <int NOB, int ST>
-void WeightItem(const Blocked& b, const Blocked& gb, const float* in_b, const float* g_b, int ob0, int ib, float* dw) {
+void WeightItem(const Blocked& b, const Blocked& gb, int gpad, const float* in_b, const float* g_b, int ob0, int ib,
+                float* dw) {
   constexpr int NI = NOB == 1 ? 8 : 4;  // NOB x NI <= 12 accumulators
   const int k = b.k;
   const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
@@ -310,7 +311,8 @@ void WeightItem(const Blocked& b, const Blocked& gb, const float* in_b, const fl
     const float* g_image = g_b + n * gb.in_image();
     for (int y = 0; y < b.ho; ++y) {
       const float* g_rows[3];
-      for (int j = 0; j < NOB; ++j) g_rows[j] = g_image + (ob0 + j) * gplane + static_cast<std::size_t>(y) * gb.wp * kB;
+      for (int j = 0; j < NOB; ++j)
+        g_rows[j] = g_image + (ob0 + j) * gplane + (static_cast<std::size_t>(y + gpad) * gb.wp + gpad) * kB;
       for (int ky = 0; ky < k; ++ky) {
         const float* in_row = in_c + static_cast<std::size_t>(ST * y + ky) * b.wp * kB;
         for (int kx = 0; kx < k; ++kx)
@@ -351,34 +353,13 @@ void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weig
   }
 }
 
-void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                              ConvWorkspace* ws) {
-  const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
-  // din = conv(g, W~): Co -> Ci channels, the taps mirrored (stride 1 only).
-  const Blocked b = MakeBlocked(s.batch, Co, Ci, H, W, k, 1);
-  ws->columns.Resize(b.in_image() * b.n);
-  ws->packed.Resize(b.weight_block() * b.ob);
-  ws->staging.Resize(b.out_image() * b.n);
-  ToBlocked(g, Co, H, W, b, ws->columns.data());
-  PackWeights(Ci, Co, b,
-              [&](int i, int o, int ky, int kx) {
-                return weight[((static_cast<std::size_t>(o) * Ci + i) * k + (k - 1 - ky)) * k + (k - 1 - kx)];
-              },
-              ws->packed.data());
-  BlockedCore(b, ws->columns.data(), ws->packed.data(), ws->staging.data());
-  FromBlocked(ws->staging.data(), b, Ci, H, W, nullptr, accumulate, din);
-}
+namespace {
 
-
-void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
-                               ConvWorkspace* ws) {
-  const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
-  const Blocked b = MakeBlocked(s.batch, Ci, Co, H, W, k, s.stride);
-  const Blocked gb = MakeBlocked(s.batch, Co, Co, b.ho, b.wt, 1, 1);  // g blocked, no padding
-  ws->columns.Resize(b.in_image() * b.n);
-  ws->staging.Resize(gb.in_image() * gb.n);
-  ToBlocked(in, Ci, H, W, b, ws->columns.data());
-  ToBlocked(g, Co, b.ho, b.wt, gb, ws->staging.data());
+// dweight += the blocked dW of in_b (blocked as b) and g_b (blocked as gb, its rows and
+// columns offset by gpad); scratch holds the per-item partial blocks.
+void WeightGradientCore(const Conv2dShape& s, const Blocked& b, const float* in_b, const Blocked& gb, int gpad,
+                        const float* g_b, float* dweight, AlignedBuffer<float>* scratch) {
+  const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels;
   struct Item {
     int ob0, nob, ib;
   };
@@ -390,10 +371,8 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
     for (; ob < b.ob; ++ob) items.push_back({ob, 1, ib});
   }
   const std::size_t tap_floats = static_cast<std::size_t>(k) * k * kB * kB;  // per (ob, ib)
-  ws->packed.Resize(tap_floats * b.ob * b.ib);
-  float* dw_b = ws->packed.data();
-  const float* in_b = ws->columns.data();
-  const float* g_b = ws->staging.data();
+  scratch->Resize(tap_floats * b.ob * b.ib);
+  float* dw_b = scratch->data();
   const std::int64_t count = static_cast<std::int64_t>(items.size());
 #pragma omp parallel
   {
@@ -405,11 +384,11 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
       std::memset(dw, 0, sizeof(float) * tap_floats * it.nob);
       const bool s1 = b.st == 1;
       if (it.nob == 3) {
-        s1 ? WeightItem<3, 1>(b, gb, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<3, 2>(b, gb, in_b, g_b, it.ob0, it.ib, dw);
+        s1 ? WeightItem<3, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<3, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw);
       } else if (it.nob == 2) {
-        s1 ? WeightItem<2, 1>(b, gb, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<2, 2>(b, gb, in_b, g_b, it.ob0, it.ib, dw);
+        s1 ? WeightItem<2, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<2, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw);
       } else {
-        s1 ? WeightItem<1, 1>(b, gb, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<1, 2>(b, gb, in_b, g_b, it.ob0, it.ib, dw);
+        s1 ? WeightItem<1, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<1, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw);
       }
     }
   }
@@ -434,12 +413,65 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
   }
 }
 
+// din (+)= conv(g_b, W~) for a g_b blocked as gb (Co input blocks, padded by p).
+void InputGradientCore(const Conv2dShape& s, const Blocked& gb, const float* g_b, const float* weight, float* din,
+                       bool accumulate, ConvWorkspace* ws) {
+  const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels;
+  ws->packed.Resize(gb.weight_block() * gb.ob);
+  ws->gradient.Resize(gb.out_image() * gb.n);
+  PackWeights(Ci, Co, gb,
+              [&](int i, int o, int ky, int kx) {
+                return weight[((static_cast<std::size_t>(o) * Ci + i) * k + (k - 1 - ky)) * k + (k - 1 - kx)];
+              },
+              ws->packed.data());
+  BlockedCore(gb, g_b, ws->packed.data(), ws->gradient.data());
+  FromBlocked(ws->gradient.data(), gb, Ci, s.in_height, s.in_width, nullptr, accumulate, din);
+}
+
+}  // namespace
+
+void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
+                               ConvWorkspace* ws) {
+  const Blocked b = MakeBlocked(s.batch, s.in_channels, s.out_channels, s.in_height, s.in_width, s.kernel, s.stride);
+  const Blocked gb = MakeBlocked(s.batch, s.out_channels, s.out_channels, b.ho, b.wt, 1, 1);  // g, no padding
+  ws->columns.Resize(b.in_image() * b.n);
+  ws->staging.Resize(gb.in_image() * gb.n);
+  ToBlocked(in, s.in_channels, s.in_height, s.in_width, b, ws->columns.data());
+  ToBlocked(g, s.out_channels, b.ho, b.wt, gb, ws->staging.data());
+  WeightGradientCore(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, &ws->packed);
+}
+
+void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
+                              ConvWorkspace* ws) {
+  // din = conv(g, W~): Co -> Ci channels, the taps mirrored (stride 1 only).
+  const Blocked gb = MakeBlocked(s.batch, s.out_channels, s.in_channels, s.in_height, s.in_width, s.kernel, 1);
+  ws->staging.Resize(gb.in_image() * gb.n);
+  ToBlocked(g, s.out_channels, s.in_height, s.in_width, gb, ws->staging.data());
+  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws);
+}
+
+void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
+                         bool accumulate, float* dweight, ConvWorkspace* ws) {
+  const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
+  // g blocked once, padded for dL/din's taps; dW reads it at the offset p.
+  const Blocked gb = MakeBlocked(s.batch, Co, Ci, H, W, k, 1);
+  const Blocked b = MakeBlocked(s.batch, Ci, Co, H, W, k, 1);
+  ws->columns.Resize(b.in_image() * b.n);
+  ws->staging.Resize(gb.in_image() * gb.n);
+  ToBlocked(in, Ci, H, W, b, ws->columns.data());
+  ToBlocked(g, Co, H, W, gb, ws->staging.data());
+  WeightGradientCore(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, &ws->packed);
+  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws);
+}
+
 #else  // no AVX2
 
 bool BlockedConvAvailable(const Conv2dShape&) { return false; }
 void BlockedConvForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*) {}
 void BlockedConvInputGradient(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
 void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, float*, ConvWorkspace*) {}
+void BlockedConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
+                         ConvWorkspace*) {}
 
 #endif
 

@@ -36,6 +36,10 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
 void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
                                ConvWorkspace* ws);
 
+// Stride 1: dW and dL/din together, with g copied into the blocked layout once.
+void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
+                         bool accumulate, float* dweight, ConvWorkspace* ws);
+
 }  // namespace zdepth::nn
 
 #endif  // ZDEPTH_SRC_NN_CONV_BLOCKED_H_
