@@ -206,9 +206,10 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
       {1, 5, 9, 11, 24, 7, 1, Activation::kIdentity, false},
       // 7x7 over > 3 input blocks: the reduction in chunks of input blocks (forward, then din).
       {1, 40, 5, 20, 24, 7, 1, Activation::kElu, true},    {1, 20, 6, 14, 44, 7, 1, Activation::kIdentity, false},
-      // Stride 2 forward, odd and even sizes.
-      {2, 9, 7, 27, 40, 3, 2, Activation::kElu, false},    {1, 6, 8, 30, 16, 5, 2, Activation::kIdentity, false},
-      {1, 3, 9, 17, 8, 7, 2, Activation::kSigmoid, false},
+      // Stride 2 (forward, dW, dL/din by parity phases), odd and even sizes, k 1 to 7.
+      {2, 9, 7, 27, 40, 3, 2, Activation::kElu, false},    {1, 6, 8, 30, 16, 5, 2, Activation::kIdentity, true},
+      {1, 3, 9, 17, 8, 7, 2, Activation::kSigmoid, false}, {1, 10, 6, 9, 12, 1, 2, Activation::kIdentity, true},
+      {1, 20, 10, 22, 36, 7, 2, Activation::kElu, true},
   };
   for (const Case& c : cases) {
     const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
@@ -240,7 +241,11 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
     std::vector<float> dwf(s.weight_count(), 0.5f);
     BlockedConvWeightGradient(s, inf.data(), gf.data(), dwf.data(), &ws);
     EXPECT_LT(ScaledError(dwf, dw_ref), 2e-6) << "dL/dW";
-    if (s.stride == 2) continue;  // the blocked dL/din is stride 1 only
+    if (s.stride == 2) {
+      BlockedConvInputGradientStride2(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
+      EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "stride-2 dL/din";
+      continue;
+    }
     BlockedConvInputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
     EXPECT_LT(ScaledError(din, din_ref), 2e-6);
     // Both at once, g copied once.

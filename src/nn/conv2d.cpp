@@ -83,14 +83,14 @@ bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
 
 // The AVX2 routing, measured per pass and layer in the network (512 x 256, batch 4, Zen 1;
 // README, "Speed"; AVX-512's 32 registers keep its row kernels ahead everywhere):
-// - the channel-blocked layout (conv_blocked.h) for the forward (stride 1 or 2) and the
-//   stride-1 dL/din of layers with >= 32 input and >= 16 output channels (the 8-channel
-//   blocks full or nearly so) and rows of >= 16 columns;
+// - the channel-blocked layout (conv_blocked.h) for the forward, dW and dL/din (stride 1 or 2)
+//   of layers with >= 32 input and >= 16 output channels (the 8-channel
+//   blocks full or nearly so) and rows of >= 16 columns (dL/din of stride 2 by parity phases);
 // - im2col + GEMM (conv2d_gemm.h) for dW of the mid-sized layers (32 to 128 output columns,
 //   >= 16 output channels), whose rows are too short for the row kernels' 16-register tiles
 //   and border masks, and for their other passes where the blocked layout does not apply;
-// - the row kernels (conv_kernels.h) for the rest: the first layer, the heads, the coarsest
-//   scales, the wide layers' dW.
+// - the row kernels (conv_kernels.h) for the rest: the first layer (3 input channels),
+//   iconv1 (18), the 2-channel heads and the 4- and 8-column scales.
 bool MidSizedLayer(const Conv2dShape& s) {
 #if defined(__AVX512F__)
   (void)s;
@@ -111,7 +111,7 @@ bool BlockedBase(const Conv2dShape& s) {
 #endif
 }
 bool BlockedForward(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
-bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.stride == 1 && s.out_width() >= 16; }
+bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
 bool BlockedWeights(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
@@ -515,7 +515,7 @@ void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, co
     BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
     g_rows = ws->gradient.data();
   }
-  if (blocked_dw && blocked_din) {
+  if (blocked_dw && blocked_din && s.stride == 1) {
     BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
     return;
   }
@@ -529,8 +529,10 @@ void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, co
     WeightGradientIm2col(s, in, g_rows, dweight, ws);
   }
   if (din == nullptr) return;
-  if (blocked_din) {
+  if (blocked_din && s.stride == 1) {
     BlockedConvInputGradient(s, weight, g, din, accumulate_din, ws);
+  } else if (blocked_din) {
+    BlockedConvInputGradientStride2(s, weight, g, din, accumulate_din, ws);
   } else if (gemm_din) {
     Conv2dInputGradientGemm(s, weight, g, din, accumulate_din, ws);
   } else if (!direct_din) {

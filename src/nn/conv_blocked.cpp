@@ -7,6 +7,8 @@
 #include <omp.h>
 
 #include <algorithm>
+
+#include "src/nn/conv_kernels.h"
 #include <cstdint>
 #include <cstring>
 #include <vector>
@@ -22,13 +24,15 @@ constexpr std::size_t kWeightChunkBytes = 192 * 1024;  // of Zen 1's 512 KB L2 p
 
 int Blocks(int channels) { return (channels + kB - 1) / kB; }
 
-// The blocked problem: in_b (N, ib, Hp, Wp, 8) -> out_b (N, ob, Ho, Wt, 8), k x k taps at
-// stride st: out pixel (y, x) reads in_b rows st y + ky, columns st x + kx.
+// The blocked problem: in_b (N, ib, Hp, Wp, 8) -> out_b (N, ob, Ho, Wt, 8), kh x kw taps at
+// stride st: out pixel (y, x) reads in_b rows oy + st y + ky, columns ox + st x + kx. in_b holds
+// the tensor with `pad` zero rows and columns around (k = kh = kw for the square kernels).
 struct Blocked {
   int n, ib, ob, ho, wt, k, hp, wp, st;
+  int kh, kw, oy = 0, ox = 0, pad;
   std::size_t in_image() const { return static_cast<std::size_t>(ib) * hp * wp * kB; }
   std::size_t out_image() const { return static_cast<std::size_t>(ob) * ho * wt * kB; }
-  std::size_t weight_block() const { return static_cast<std::size_t>(ib) * k * k * kB * kB; }  // one ob
+  std::size_t weight_block() const { return static_cast<std::size_t>(ib) * kh * kw * kB * kB; }  // one ob
 };
 
 // Input (height, width) with "same" padding p = (k-1)/2 around: Hp = H + 2p rows hold every
@@ -38,9 +42,10 @@ Blocked MakeBlocked(int batch, int in_channels, int out_channels, int height, in
   b.n = batch;
   b.ib = Blocks(in_channels);
   b.ob = Blocks(out_channels);
-  b.k = k;
+  b.k = b.kh = b.kw = k;
   b.st = stride;
   const int p = (k - 1) / 2;
+  b.pad = p;
   b.ho = (height + 2 * p - k) / stride + 1;
   b.wt = (width + 2 * p - k) / stride + 1;
   b.hp = height + 2 * p;
@@ -51,7 +56,7 @@ Blocked MakeBlocked(int batch, int in_channels, int out_channels, int height, in
 // in (N, C, H, W) NCHW -> in_b with p = (k-1)/2 zero rows/columns around (and zero channels
 // past C, zero columns past W).
 void ToBlocked(const float* in, int channels, int height, int width, const Blocked& b, float* in_b) {
-  const int p = (b.k - 1) / 2;
+  const int p = b.pad;
   const std::int64_t rows = static_cast<std::int64_t>(b.n) * b.ib * b.hp;
 #pragma omp parallel for schedule(static)
   for (std::int64_t r = 0; r < rows; ++r) {
@@ -92,16 +97,16 @@ void GroupOf(int ob, int blocks, int* ob0, int* nb) {
 // immediate offsets reach a tile's weight vectors.
 template <typename F>
 void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value, float* w_b) {
-  const int k = b.k;
+  const int kh = b.kh, kw = b.kw;
 #pragma omp parallel for schedule(static)
   for (int ob = 0; ob < b.ob; ++ob) {
     int ob0, nb;
     GroupOf(ob, b.ob, &ob0, &nb);
     for (int ib = 0; ib < b.ib; ++ib)
-      for (int ky = 0; ky < k; ++ky)
-        for (int kx = 0; kx < k; ++kx) {
+      for (int ky = 0; ky < kh; ++ky)
+        for (int kx = 0; kx < kw; ++kx) {
           float* dst = w_b + ob0 * b.weight_block() +
-                       ((static_cast<std::size_t>(ib) * k + ky) * k + kx) * kB * nb * kB + (ob - ob0) * kB;
+                       ((static_cast<std::size_t>(ib) * kh + ky) * kw + kx) * kB * nb * kB + (ob - ob0) * kB;
           for (int i = 0; i < kB; ++i)
             for (int o = 0; o < kB; ++o) {
               const int oc = ob * kB + o, ic = ib * kB + i;
@@ -125,14 +130,14 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
   }
   const std::size_t wblock = b.weight_block();
   const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
-  const int k = b.k;
+  const int kh = b.kh, kw = b.kw;
   for (int ib = ib0; ib < ib1; ++ib) {
     const float* ip_c = in_image + ib * plane;
-    const float* wp_c = w_b + static_cast<std::size_t>(ob0) * wblock + static_cast<std::size_t>(ib) * k * k * kB * NB * kB;
-    for (int ky = 0; ky < k; ++ky) {
-      const float* ip_row = ip_c + (static_cast<std::size_t>(ST * y + ky) * b.wp + ST * x0) * kB;
-      const float* wp_row = wp_c + static_cast<std::size_t>(ky) * k * kB * NB * kB;
-      for (int kx = 0; kx < k; ++kx) {
+    const float* wp_c = w_b + static_cast<std::size_t>(ob0) * wblock + static_cast<std::size_t>(ib) * kh * kw * kB * NB * kB;
+    for (int ky = 0; ky < kh; ++ky) {
+      const float* ip_row = ip_c + (static_cast<std::size_t>(b.oy + ST * y + ky) * b.wp + b.ox + ST * x0) * kB;
+      const float* wp_row = wp_c + static_cast<std::size_t>(ky) * kw * kB * NB * kB;
+      for (int kx = 0; kx < kw; ++kx) {
         const float* ip = ip_row + kx * kB;
         const float* wp = wp_row + kx * kB * NB * kB;
 #pragma GCC unroll 2
@@ -220,7 +225,7 @@ void BlockedCore(const Blocked& b, const float* in_b, const float* w_b, float* o
   const std::int64_t items = static_cast<std::int64_t>(b.n) * count * b.ho;
   // Input blocks in chunks whose weights (4 output blocks' worth) stay in L2 while every item
   // passes over them; later chunks add to the tile's partial sums in out_b.
-  const int chunk = std::max<int>(1, static_cast<int>(kWeightChunkBytes / (4 * b.k * b.k * kB * kB * sizeof(float))));
+  const int chunk = std::max<int>(1, static_cast<int>(kWeightChunkBytes / (4 * b.kh * b.kw * kB * kB * sizeof(float))));
 #pragma omp parallel
   {
     const int nt = omp_get_num_threads(), id = omp_get_thread_num();
@@ -450,6 +455,69 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
   InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws);
 }
 
+void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din,
+                                     bool accumulate, ConvWorkspace* ws) {
+  const int k = s.kernel, p = (k - 1) / 2, Ci = s.in_channels, Co = s.out_channels;
+  const int H = s.in_height, W = s.in_width, Ho = s.out_height(), Wo = s.out_width();
+  // g padded by p: every phase offset |(r + p - k') / 2| <= (p + 1) / 2 <= p.
+  const Blocked gb = MakeBlocked(s.batch, Co, Ci, Ho, Wo, k, 1);
+  ws->staging.Resize(gb.in_image() * gb.n);
+  ToBlocked(g, Co, Ho, Wo, gb, ws->staging.data());
+  for (int r = 0; r < 4; ++r) {
+    const int ry = r / 2, rx = r % 2;
+    // Phase (ry, rx): din(2a + ry, 2b + rx) = sum over ky = ry + p (mod 2), kx = rx + p (mod 2)
+    // of W(o, i, ky, kx) g(o, a + (ry + p - ky) / 2, b + (rx + p - kx) / 2): a stride-1
+    // correlation of g with the sub-kernel, taps in ascending offset (descending k).
+    int ky_of[kernels::kMaxTapSide], kx_of[kernels::kMaxTapSide], nty = 0, ntx = 0;
+    for (int t = k - 1; t >= 0; --t) {
+      if (((ry + p - t) & 1) == 0) ky_of[nty++] = t;
+      if (((rx + p - t) & 1) == 0) kx_of[ntx++] = t;
+    }
+    const int hph = (H - ry + 1) / 2, wph = (W - rx + 1) / 2;
+    if (hph <= 0 || wph <= 0) continue;
+    auto each_pixel = [&](auto&& f) {
+#pragma omp parallel for schedule(static)
+      for (std::int64_t row = 0; row < static_cast<std::int64_t>(s.batch) * Ci * hph; ++row) {
+        const int a = static_cast<int>(row % hph), i = static_cast<int>((row / hph) % Ci);
+        const int n = static_cast<int>(row / (static_cast<std::int64_t>(hph) * Ci));
+        float* dst = din + ((static_cast<std::size_t>(n) * Ci + i) * H + 2 * a + ry) * W + rx;
+        f(n, i, a, dst);
+      }
+    };
+    if (nty == 0 || ntx == 0) {  // no tap reaches this phase (k = 1)
+      if (!accumulate)
+        each_pixel([&](int, int, int, float* dst) {
+          for (int b = 0; b < wph; ++b) dst[2 * b] = 0.0f;
+        });
+      continue;
+    }
+    Blocked bp = gb;
+    bp.kh = nty;
+    bp.kw = ntx;
+    bp.ho = hph;
+    bp.wt = wph;
+    bp.oy = p + (ry + p - ky_of[0]) / 2;
+    bp.ox = p + (rx + p - kx_of[0]) / 2;
+    ws->packed.Resize(bp.weight_block() * bp.ob);
+    ws->gradient.Resize(bp.out_image() * bp.n);
+    PackWeights(Ci, Co, bp,
+                [&](int i, int o, int t, int u) {
+                  return weight[((static_cast<std::size_t>(o) * Ci + i) * k + ky_of[t]) * k + kx_of[u]];
+                },
+                ws->packed.data());
+    BlockedCore(bp, ws->staging.data(), ws->packed.data(), ws->gradient.data());
+    const float* out_b = ws->gradient.data();
+    each_pixel([&](int n, int i, int a, float* dst) {
+      const float* src = out_b + n * bp.out_image() + ((static_cast<std::size_t>(i / kB) * bp.ho + a) * bp.wt) * kB + i % kB;
+      if (accumulate) {
+        for (int b = 0; b < wph; ++b) dst[2 * b] += src[static_cast<std::size_t>(b) * kB];
+      } else {
+        for (int b = 0; b < wph; ++b) dst[2 * b] = src[static_cast<std::size_t>(b) * kB];
+      }
+    });
+  }
+}
+
 void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
                          bool accumulate, float* dweight, ConvWorkspace* ws) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
@@ -472,6 +540,7 @@ void BlockedConvInputGradient(const Conv2dShape&, const float*, const float*, fl
 void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, float*, ConvWorkspace*) {}
 void BlockedConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
                          ConvWorkspace*) {}
+void BlockedConvInputGradientStride2(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
 
 #endif
 

@@ -36,6 +36,11 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
 void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
                                ConvWorkspace* ws);
 
+// Stride 2: dL/din as four stride-1 correlations of g with the sub-kernels of each input
+// parity (ry, rx), scattered into din(2a + ry, 2b + rx); overwritten or added to.
+void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din,
+                                     bool accumulate, ConvWorkspace* ws);
+
 // Stride 1: dW and dL/din together, with g copied into the blocked layout once.
 void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
                          bool accumulate, float* dweight, ConvWorkspace* ws);
