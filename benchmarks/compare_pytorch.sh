@@ -55,7 +55,7 @@ configs=(
 )
 names="forward_512x256_b1 forward_conf_512x256_b1 network_512x256_b4 step_512x256_b4 step_256x128_b4"
 
-cpu_model=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
+cpu_model=$(benchmarks/cpu_model.sh)
 peak=$(OMP_PROC_BIND=true build/benchmarks/fma_peak_benchmark --threads 2 --seconds 2)  # pinned: unpinned threads can share a core
 echo "compare_pytorch.sh: CPU '$cpu_model', FMA peak: $peak"
 

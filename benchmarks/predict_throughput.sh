@@ -23,7 +23,7 @@ trap 'rm -rf "$work"' EXIT
 head -n "$frames" "$data/splits/test_files.txt" >"$work/frames.txt"
 build/experiments/train --data_path "$data" --filenames_file "$data/splits/train_files.txt" --net paper \
   --input_width 512 --input_height 256 --max_steps 0 --out "$work/run" >"$work/train.log" 2>&1
-cpu_model=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
+cpu_model=$(benchmarks/cpu_model.sh)
 start=$(date +%s.%N)
 build/experiments/predict --checkpoint "$work/run/checkpoints/latest.ckpt" --data_path "$data" \
   --filenames_file "$work/frames.txt" --kitti_calibration --threads 2 --out "$work/pred" >"$work/predict.log" 2>&1

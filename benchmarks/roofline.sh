@@ -20,7 +20,7 @@ python=/usr/bin/python3
 [[ -x "$ours" ]] || { echo "roofline.sh: $ours not built; run scripts/build.sh" >&2; exit 1; }
 
 alloc_env=(MALLOC_MMAP_THRESHOLD_=4294967296 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824)
-cpu_model=$(grep -m1 'model name' /proc/cpuinfo | cut -d: -f2- | sed 's/^ *//')
+cpu_model=$(benchmarks/cpu_model.sh)
 peak=$(OMP_PROC_BIND=true build/benchmarks/fma_peak_benchmark --threads 2 --seconds 2)
 echo "roofline.sh: CPU '$cpu_model', FMA peak: $peak"
 
