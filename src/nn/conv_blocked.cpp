@@ -7,11 +7,11 @@
 #include <omp.h>
 
 #include <algorithm>
-
-#include "src/nn/conv_kernels.h"
 #include <cstdint>
 #include <cstring>
 #include <vector>
+
+#include "src/nn/conv_kernels.h"
 
 namespace zdepth::nn {
 
