@@ -248,26 +248,32 @@ void BlockedCore(const Blocked& b, const float* in_b, const float* w_b, float* o
   }
 }
 
-// out (N, C, H, W) from out_b: plain copy (+ bias), or added to.
+// out (N, C, H, W) from out_b: plain copy (+ bias), or added to. One item per blocked row
+// (n, block, y), so the row's 8 channels are read from L1 rather than the whole block plane
+// being streamed once per channel.
 void FromBlocked(const float* out_b, const Blocked& b, int channels, int height, int width, const float* bias,
                  bool accumulate, float* out) {
-  const std::int64_t rows = static_cast<std::int64_t>(b.n) * channels * height;
+  const int blocks = Blocks(channels);
+  const std::int64_t rows = static_cast<std::int64_t>(b.n) * blocks * height;
 #pragma omp parallel for schedule(static)
   for (std::int64_t r = 0; r < rows; ++r) {
-    const int y = static_cast<int>(r % height), ch = static_cast<int>((r / height) % channels);
-    const int n = static_cast<int>(r / (static_cast<std::int64_t>(height) * channels));
-    const float* src = out_b + n * b.out_image() + ((static_cast<std::size_t>(ch / kB) * b.ho + y) * b.wt) * kB + ch % kB;
-    float* dst = out + r * width;
-    if (accumulate) {
-      for (int x = 0; x < width; ++x) dst[x] += src[static_cast<std::size_t>(x) * kB];
-    } else {
-      const float bv = bias != nullptr ? bias[ch] : 0.0f;
-      for (int x = 0; x < width; ++x) dst[x] = src[static_cast<std::size_t>(x) * kB] + bv;
+    const int y = static_cast<int>(r % height), cb = static_cast<int>((r / height) % blocks);
+    const int n = static_cast<int>(r / (static_cast<std::int64_t>(height) * blocks));
+    const float* row = out_b + n * b.out_image() + ((static_cast<std::size_t>(cb) * b.ho + y) * b.wt) * kB;
+    for (int c = 0; c < kB; ++c) {
+      const int ch = cb * kB + c;
+      if (ch >= channels) break;
+      const float* src = row + c;
+      float* dst = out + ((static_cast<std::size_t>(n) * channels + ch) * height + y) * width;
+      if (accumulate) {
+        for (int x = 0; x < width; ++x) dst[x] += src[static_cast<std::size_t>(x) * kB];
+      } else {
+        const float bv = bias != nullptr ? bias[ch] : 0.0f;
+        for (int x = 0; x < width; ++x) dst[x] = src[static_cast<std::size_t>(x) * kB] + bv;
+      }
     }
   }
 }
-
-
 
 // dW tile: NOB output blocks x NI input channels (of one input block, from i0) of one tap,
 // over one output row: acc[j][q] (8 output channels) += in_b(s y + ky, s x + kx)[i0 + q] g_b(y, x)
@@ -402,19 +408,18 @@ void WeightGradientCore(const Conv2dShape& s, const Blocked& b, const float* in_
   for (std::int64_t t = 0; t < count; ++t) {
     const Item& it = items[t];
     const float* dw = dw_b + (static_cast<std::size_t>(it.ib) * b.ob + it.ob0) * tap_floats;
-    for (int ky = 0; ky < k; ++ky)
-      for (int kx = 0; kx < k; ++kx)
-        for (int i = 0; i < kB; ++i) {
-          const int ic = it.ib * kB + i;
-          if (ic >= Ci) break;
-          for (int j = 0; j < it.nob; ++j)
-            for (int o = 0; o < kB; ++o) {
-              const int oc = (it.ob0 + j) * kB + o;
-              if (oc >= Co) break;
-              dweight[((static_cast<std::size_t>(oc) * Ci + ic) * k + ky) * k + kx] +=
-                  dw[(((static_cast<std::size_t>(ky) * k + kx) * kB + i) * it.nob + j) * kB + o];
-            }
-        }
+    // Per output channel, the item's (i, ky, kx) entries are one contiguous run of dweight: the
+    // scattered reads stay in the item's L1-sized scratch.
+    const int ni = std::min(kB, Ci - it.ib * kB);
+    for (int j = 0; j < it.nob; ++j)
+      for (int o = 0; o < kB; ++o) {
+        const int oc = (it.ob0 + j) * kB + o;
+        if (oc >= Co) break;
+        float* dst = dweight + (static_cast<std::size_t>(oc) * Ci + it.ib * kB) * k * k;
+        for (int i = 0; i < ni; ++i)
+          for (int t = 0; t < k * k; ++t)
+            dst[i * k * k + t] += dw[((static_cast<std::size_t>(t) * kB + i) * it.nob + j) * kB + o];
+      }
   }
 }
 
@@ -475,13 +480,16 @@ void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, 
     }
     const int hph = (H - ry + 1) / 2, wph = (W - rx + 1) / 2;
     if (hph <= 0 || wph <= 0) continue;
+    // Phase rows (n, input block, a), the block's channels innermost: a blocked row is read
+    // from L1 by its 8 channels.
+    const int iblocks = Blocks(Ci);
     auto each_pixel = [&](auto&& f) {
 #pragma omp parallel for schedule(static)
-      for (std::int64_t row = 0; row < static_cast<std::int64_t>(s.batch) * Ci * hph; ++row) {
-        const int a = static_cast<int>(row % hph), i = static_cast<int>((row / hph) % Ci);
-        const int n = static_cast<int>(row / (static_cast<std::int64_t>(hph) * Ci));
-        float* dst = din + ((static_cast<std::size_t>(n) * Ci + i) * H + 2 * a + ry) * W + rx;
-        f(n, i, a, dst);
+      for (std::int64_t row = 0; row < static_cast<std::int64_t>(s.batch) * iblocks * hph; ++row) {
+        const int a = static_cast<int>(row % hph), ibk = static_cast<int>((row / hph) % iblocks);
+        const int n = static_cast<int>(row / (static_cast<std::int64_t>(hph) * iblocks));
+        for (int i = ibk * kB; i < std::min(Ci, (ibk + 1) * kB); ++i)
+          f(n, i, a, din + ((static_cast<std::size_t>(n) * Ci + i) * H + 2 * a + ry) * W + rx);
       }
     };
     if (nty == 0 || ntx == 0) {  // no tap reaches this phase (k = 1)
