@@ -9,7 +9,7 @@
 // (3x3) and iconv_j (3x3 over upconv_j ++ skip enc_{j-1} ++ the upsampled disparity for
 // j <= 3), and heads disp_j (2 channels) for j <= 4. Prints one JSON line per layer.
 //
-//   layer_passes_benchmark --height 256 --width 512 --batch 4 --threads 2 --reps 3
+//   layer_passes_benchmark --height 256 --width 512 --batch 4 --threads 2 --reps 3 [--layers iconv1,upconv1]
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -30,6 +30,7 @@ DEFINE_int32(width, 512, "network input width (multiple of 128)");
 DEFINE_int32(batch, 4, "images per pass");
 DEFINE_int32(threads, 0, "OpenMP threads (0: all cores)");
 DEFINE_int32(reps, 3, "timed repetitions per pass (the median is reported)");
+DEFINE_string(layers, "", "comma-separated layer names to time (empty: every layer)");
 
 namespace zdepth::nn {
 namespace {
@@ -87,7 +88,9 @@ void Run() {
   const auto layers = DepthNetLayers(DepthNetConfig::Paper(), FLAGS_batch, FLAGS_height, FLAGS_width);
   std::mt19937 rng(1);
   std::uniform_real_distribution<float> u(-1.0f, 1.0f);
+  const std::string wanted = "," + FLAGS_layers + ",";
   for (const Layer& l : layers) {
+    if (!FLAGS_layers.empty() && wanted.find("," + l.name + ",") == std::string::npos) continue;
     const Conv2dShape& s = l.shape;
     auto filled = [&](std::size_t n) {
       std::vector<float> v(n);

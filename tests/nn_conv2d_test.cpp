@@ -210,6 +210,8 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
       {2, 9, 7, 27, 40, 3, 2, Activation::kElu, false},    {1, 6, 8, 30, 16, 5, 2, Activation::kIdentity, true},
       {1, 3, 9, 17, 8, 7, 2, Activation::kSigmoid, false}, {1, 10, 6, 9, 12, 1, 2, Activation::kIdentity, true},
       {1, 20, 10, 22, 36, 7, 2, Activation::kElu, true},
+      // >= 16 dW items (no row split), a last input block holding 1 channel; rows of > 128.
+      {1, 41, 4, 18, 56, 3, 1, Activation::kElu, true},    {1, 3, 3, 141, 16, 3, 1, Activation::kIdentity, false},
   };
   for (const Case& c : cases) {
     const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,

@@ -30,6 +30,8 @@ int Blocks(int channels) { return (channels + kB - 1) / kB; }
 struct Blocked {
   int n, ib, ob, ho, wt, k, hp, wp, st;
   int kh, kw, oy = 0, ox = 0, pad;
+  int il;  // input channels in the last input block (1 to 8): the reductions skip its zeros
+  int channels_in(int block) const { return block == ib - 1 ? il : kB; }
   std::size_t in_image() const { return static_cast<std::size_t>(ib) * hp * wp * kB; }
   std::size_t out_image() const { return static_cast<std::size_t>(ob) * ho * wt * kB; }
   std::size_t weight_block() const { return static_cast<std::size_t>(ib) * kh * kw * kB * kB; }  // one ob
@@ -41,6 +43,7 @@ Blocked MakeBlocked(int batch, int in_channels, int out_channels, int height, in
   Blocked b;
   b.n = batch;
   b.ib = Blocks(in_channels);
+  b.il = in_channels - (b.ib - 1) * kB;
   b.ob = Blocks(out_channels);
   b.k = b.kh = b.kw = k;
   b.st = stride;
@@ -308,31 +311,31 @@ inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, fl
     for (int q = 0; q < NI; ++q) _mm256_store_ps(dw_tap + (q * NOB + j) * kB, acc[j][q]);
 }
 
-// dW_b for one (group of NOB output blocks from ob0, input block ib) item, all images and rows:
-// dw_b[(ob - ob0)][ky][kx][i][o] (the item's own scratch, NOB x k x k x 64 floats).
+// dW_b for one (group of NOB output blocks from ob0, input block ib) item over the output rows
+// [r0, r1) of all images (row r = n Ho + y): dw_b[(ob - ob0)][ky][kx][i][o] (the item's own
+// scratch, NOB x k x k x 64 floats).
 template <int NOB, int ST>
 void WeightItem(const Blocked& b, const Blocked& gb, int gpad, const float* in_b, const float* g_b, int ob0, int ib,
-                float* dw) {
+                std::int64_t r0, std::int64_t r1, float* dw) {
   constexpr int NI = NOB == 1 ? 8 : 4;  // NOB x NI <= 12 accumulators
-  const int k = b.k;
+  const int k = b.k, ni = b.channels_in(ib);
   const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
   const std::size_t gplane = static_cast<std::size_t>(gb.hp) * gb.wp * kB;
-  for (int n = 0; n < b.n; ++n) {
+  for (std::int64_t r = r0; r < r1; ++r) {
+    const int n = static_cast<int>(r / b.ho), y = static_cast<int>(r % b.ho);
     const float* in_c = in_b + n * b.in_image() + ib * plane;
     const float* g_image = g_b + n * gb.in_image();
-    for (int y = 0; y < b.ho; ++y) {
-      const float* g_rows[3];
-      for (int j = 0; j < NOB; ++j)
-        g_rows[j] = g_image + (ob0 + j) * gplane + (static_cast<std::size_t>(y + gpad) * gb.wp + gpad) * kB;
-      for (int ky = 0; ky < k; ++ky) {
-        const float* in_row = in_c + static_cast<std::size_t>(ST * y + ky) * b.wp * kB;
-        for (int kx = 0; kx < k; ++kx)
-          for (int i0 = 0; i0 < kB; i0 += NI) {
-            // dw layout [ky][kx][i][j][o]: a tile's NOB x NI vectors at one pointer.
-            float* dw_tap = dw + ((static_cast<std::size_t>(ky) * k + kx) * kB + i0) * NOB * kB;
-            WeightRow<NOB, NI, ST>(b.wt, in_row + kx * kB + i0, g_rows, dw_tap);
-          }
-      }
+    const float* g_rows[3];
+    for (int j = 0; j < NOB; ++j)
+      g_rows[j] = g_image + (ob0 + j) * gplane + (static_cast<std::size_t>(y + gpad) * gb.wp + gpad) * kB;
+    for (int ky = 0; ky < k; ++ky) {
+      const float* in_row = in_c + static_cast<std::size_t>(ST * y + ky) * b.wp * kB;
+      for (int kx = 0; kx < k; ++kx)
+        for (int i0 = 0; i0 < ni; i0 += NI) {
+          // dw layout [ky][kx][i][j][o]: a tile's NOB x NI vectors at one pointer.
+          float* dw_tap = dw + ((static_cast<std::size_t>(ky) * k + kx) * kB + i0) * NOB * kB;
+          WeightRow<NOB, NI, ST>(b.wt, in_row + kx * kB + i0, g_rows, dw_tap);
+        }
     }
   }
 }
@@ -382,43 +385,60 @@ void WeightGradientCore(const Conv2dShape& s, const Blocked& b, const float* in_
     for (; ob < b.ob; ++ob) items.push_back({ob, 1, ib});
   }
   const std::size_t tap_floats = static_cast<std::size_t>(k) * k * kB * kB;  // per (ob, ib)
-  scratch->Resize(tap_floats * b.ob * b.ib);
+  const std::int64_t count = static_cast<std::int64_t>(items.size()), rows = static_cast<std::int64_t>(b.n) * b.ho;
+  // Few items (few channels, e.g. 18 -> 16) would leave a thread idle: each item's rows are then
+  // split into parts with their own scratch, summed in part order below. The split does not
+  // depend on the thread count, so neither does the sum.
+  constexpr std::int64_t kMinUnits = 16;
+  const std::int64_t parts = std::clamp<std::int64_t>((kMinUnits + count - 1) / count, 1, rows);
+  const std::size_t part_floats = tap_floats * b.ob * b.ib;
+  scratch->Resize(part_floats * parts);
   float* dw_b = scratch->data();
-  const std::int64_t count = static_cast<std::int64_t>(items.size());
+  const std::int64_t units = count * parts;
 #pragma omp parallel
   {
-    // Fixed contiguous shares of the items, each owning its dW entries: no reduction needed.
-    const int nt = omp_get_num_threads(), id = omp_get_thread_num();
-    for (std::int64_t t = count * id / nt; t < count * (id + 1) / nt; ++t) {
-      const Item& it = items[t];
-      float* dw = dw_b + (static_cast<std::size_t>(it.ib) * b.ob + it.ob0) * tap_floats;
+    // Fixed contiguous shares of the (item, part) units, each owning its dW scratch: the result
+    // does not depend on the thread count's timing.
+    const int nth = omp_get_num_threads(), id = omp_get_thread_num();
+    for (std::int64_t u = units * id / nth; u < units * (id + 1) / nth; ++u) {
+      const Item& it = items[u / parts];
+      const std::int64_t q = u % parts, r0 = rows * q / parts, r1 = rows * (q + 1) / parts;
+      float* dw = dw_b + q * part_floats + (static_cast<std::size_t>(it.ib) * b.ob + it.ob0) * tap_floats;
       std::memset(dw, 0, sizeof(float) * tap_floats * it.nob);
       const bool s1 = b.st == 1;
       if (it.nob == 3) {
-        s1 ? WeightItem<3, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<3, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw);
+        s1 ? WeightItem<3, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, r0, r1, dw)
+           : WeightItem<3, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, r0, r1, dw);
       } else if (it.nob == 2) {
-        s1 ? WeightItem<2, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<2, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw);
+        s1 ? WeightItem<2, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, r0, r1, dw)
+           : WeightItem<2, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, r0, r1, dw);
       } else {
-        s1 ? WeightItem<1, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw) : WeightItem<1, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, dw);
+        s1 ? WeightItem<1, 1>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, r0, r1, dw)
+           : WeightItem<1, 2>(b, gb, gpad, in_b, g_b, it.ob0, it.ib, r0, r1, dw);
       }
     }
   }
-  // dweight (Co, Ci, k, k) += dw_b: item (ob0, nob, ib) holds [ky][kx][i][j][o] for ob0 + j.
+  // dweight (Co, Ci, k, k) += the parts of dw_b: item (ob0, nob, ib) holds [ky][kx][i][j][o]
+  // for ob0 + j.
 #pragma omp parallel for schedule(static)
   for (std::int64_t t = 0; t < count; ++t) {
     const Item& it = items[t];
     const float* dw = dw_b + (static_cast<std::size_t>(it.ib) * b.ob + it.ob0) * tap_floats;
     // Per output channel, the item's (i, ky, kx) entries are one contiguous run of dweight: the
     // scattered reads stay in the item's L1-sized scratch.
-    const int ni = std::min(kB, Ci - it.ib * kB);
+    const int ni = b.channels_in(it.ib);
     for (int j = 0; j < it.nob; ++j)
       for (int o = 0; o < kB; ++o) {
         const int oc = (it.ob0 + j) * kB + o;
         if (oc >= Co) break;
         float* dst = dweight + (static_cast<std::size_t>(oc) * Ci + it.ib * kB) * k * k;
         for (int i = 0; i < ni; ++i)
-          for (int t = 0; t < k * k; ++t)
-            dst[i * k * k + t] += dw[((static_cast<std::size_t>(t) * kB + i) * it.nob + j) * kB + o];
+          for (int t2 = 0; t2 < k * k; ++t2) {
+            const std::size_t at = ((static_cast<std::size_t>(t2) * kB + i) * it.nob + j) * kB + o;
+            float sum = 0.0f;
+            for (std::int64_t q = 0; q < parts; ++q) sum += dw[q * part_floats + at];
+            dst[i * k * k + t2] += sum;
+          }
       }
   }
 }
