@@ -303,26 +303,41 @@ void RowsToBatch(const float* rows, int batch, int channels, std::size_t plane, 
                   rows + (static_cast<std::size_t>(c) * batch + n) * plane, plane * sizeof(float));
 }
 
-void ParallelActivationBackward(const Conv2dShape& s, const float* out, float* dout) {
-  const std::size_t n = s.out_count(), chunk = 1 << 16;
-  const std::int64_t chunks = static_cast<std::int64_t>((n + chunk - 1) / chunk);
-#pragma omp parallel for schedule(static) if (chunks > 1)
-  for (std::int64_t c = 0; c < chunks; ++c) {
-    const std::size_t b = c * chunk, len = std::min(chunk, n - b);
-    ActivationBackward<float>(s.activation, out + b, dout + b, dout + b, len, static_cast<float>(s.activation_scale));
+// The sum of n floats, 4 vector accumulators then their lanes (a fixed order).
+float SumFloats(const float* p, std::size_t n) {
+  using namespace simd;
+  constexpr std::size_t L = kLanes;
+  Vec a0 = Zero(), a1 = Zero(), a2 = Zero(), a3 = Zero();
+  std::size_t i = 0;
+  for (; i + 4 * L <= n; i += 4 * L) {
+    a0 = Add(a0, Load(p + i));
+    a1 = Add(a1, Load(p + i + L));
+    a2 = Add(a2, Load(p + i + 2 * L));
+    a3 = Add(a3, Load(p + i + 3 * L));
   }
+  for (; i + L <= n; i += L) a0 = Add(a0, Load(p + i));
+  float sum = ReduceAdd(Add(Add(a0, a1), Add(a2, a3)));
+  for (; i < n; ++i) sum += p[i];
+  return sum;
 }
 
-void BiasGradient(const Conv2dShape& s, const float* g, float* dbias) {
+// dout = act'(out) dout (dL/dpre), and dbias += its per-channel sums, in one pass over the
+// output: each chunk is summed while it is still in L1.
+void ActivationAndBiasBackward(const Conv2dShape& s, const float* out, float* dout, float* dbias) {
   const std::size_t plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
+  constexpr std::size_t kChunk = 2048;
 #pragma omp parallel for schedule(static) if (s.out_count() > 32768)
   for (int o = 0; o < s.out_channels; ++o) {
     double sum = 0.0;
     for (int n = 0; n < s.batch; ++n) {
-      const float* p = g + (static_cast<std::size_t>(n) * s.out_channels + o) * plane;
-      float partial = 0.0f;
-      for (std::size_t j = 0; j < plane; ++j) partial += p[j];
-      sum += partial;
+      const std::size_t at = (static_cast<std::size_t>(n) * s.out_channels + o) * plane;
+      for (std::size_t b = 0; b < plane; b += kChunk) {
+        const std::size_t len = std::min(kChunk, plane - b);
+        if (s.activation != Activation::kIdentity)
+          ActivationBackward<float>(s.activation, out + at + b, dout + at + b, dout + at + b, len,
+                                    static_cast<float>(s.activation_scale));
+        sum += SumFloats(dout + at + b, len);
+      }
     }
     dbias[o] += static_cast<float>(sum);
   }
@@ -557,8 +572,7 @@ template <>
 void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
                            float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
   s.Validate();
-  ParallelActivationBackward(s, out, dout);
-  BiasGradient(s, dout, dbias);
+  ActivationAndBiasBackward(s, out, dout, dbias);
   BackwardFast(s, in, weight, dout, din, accumulate_din, dweight, ws);
 }
 

@@ -251,11 +251,12 @@ void BlockedCore(const Blocked& b, const float* in_b, const float* w_b, float* o
   }
 }
 
-// out (N, C, H, W) from out_b: plain copy (+ bias), or added to. One item per blocked row
+// out (N, C, H, W) from out_b: plain copy (+ bias, then act applied to the row while it is in
+// L1), or added to. One item per blocked row
 // (n, block, y), so the row's 8 channels are read from L1 rather than the whole block plane
 // being streamed once per channel.
 void FromBlocked(const float* out_b, const Blocked& b, int channels, int height, int width, const float* bias,
-                 bool accumulate, float* out) {
+                 bool accumulate, float* out, Activation act = Activation::kIdentity, float act_scale = 1.0f) {
   const int blocks = Blocks(channels);
   const std::int64_t rows = static_cast<std::int64_t>(b.n) * blocks * height;
 #pragma omp parallel for schedule(static)
@@ -273,6 +274,7 @@ void FromBlocked(const float* out_b, const Blocked& b, int channels, int height,
       } else {
         const float bv = bias != nullptr ? bias[ch] : 0.0f;
         for (int x = 0; x < width; ++x) dst[x] = src[static_cast<std::size_t>(x) * kB] + bv;
+        if (act != Activation::kIdentity) ActivationForward<float>(act, dst, dst, width, act_scale);
       }
     }
   }
@@ -356,15 +358,8 @@ void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weig
               [&](int o, int i, int ky, int kx) { return weight[((static_cast<std::size_t>(o) * Ci + i) * k + ky) * k + kx]; },
               ws->packed.data());
   BlockedCore(b, ws->columns.data(), ws->packed.data(), ws->staging.data());
-  FromBlocked(ws->staging.data(), b, Co, b.ho, b.wt, bias, false, out);
-  const std::size_t plane = static_cast<std::size_t>(b.ho) * b.wt, n = s.out_count();
-  const std::int64_t chunks = static_cast<std::int64_t>((n + plane - 1) / plane);
-  if (s.activation != Activation::kIdentity) {
-#pragma omp parallel for schedule(static)
-    for (std::int64_t c = 0; c < chunks; ++c)
-      ActivationForward<float>(s.activation, out + c * plane, out + c * plane, std::min(plane, n - c * plane),
-                               static_cast<float>(s.activation_scale));
-  }
+  FromBlocked(ws->staging.data(), b, Co, b.ho, b.wt, bias, false, out, s.activation,
+              static_cast<float>(s.activation_scale));
 }
 
 namespace {
