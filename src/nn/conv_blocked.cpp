@@ -30,7 +30,7 @@ int Blocks(int channels) { return (channels + kB - 1) / kB; }
 struct Blocked {
   int n, ib, ob, ho, wt, k, hp, wp, st;
   int kh, kw, oy = 0, ox = 0, pad;
-  int il;  // input channels in the last input block (1 to 8): the reductions skip its zeros
+  int il;  // input channels in the last input block (1 to 8): dW skips the block's zero channels
   int channels_in(int block) const { return block == ib - 1 ? il : kB; }
   std::size_t in_image() const { return static_cast<std::size_t>(ib) * hp * wp * kB; }
   std::size_t out_image() const { return static_cast<std::size_t>(ob) * ho * wt * kB; }
