@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "src/common/uniform_values.h"
@@ -185,6 +187,8 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
       {1, 32, 5, 70, 17, 5, 1, Activation::kIdentity, false}, {1, 36, 4, 31, 24, 3, 1, Activation::kElu, true},
       {1, 32, 9, 40, 33, 5, 1, Activation::kSigmoid, true},  {2, 32, 9, 70, 24, 5, 2, Activation::kElu, false},
       {1, 40, 6, 63, 16, 3, 2, Activation::kIdentity, true},
+      // 3x3 stride 1, even sizes, >= 32 channels on both sides: Winograd forward and din.
+      {2, 32, 4, 32, 32, 3, 1, Activation::kElu, true},     {1, 35, 6, 40, 33, 3, 1, Activation::kSigmoid, false},
   };
   for (const Case& c : cases) CheckCase(c);
 }
@@ -258,6 +262,64 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
   }
 }
 
+TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
+  // F(2x2, 3x3) on 3x3 stride-1 layers with even sizes: channels off the 8-blocks (a last
+  // block of 1 channel), tile rows crossing images, and bands of the default size, one tile
+  // row, and a few rows with a partial last band. The banding only regroups tile rows, so
+  // every banding must give the same floats.
+#if !(defined(__AVX2__) && defined(__FMA__))
+  ASSERT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 32, 4, 4, 32, 3, 1)));
+  return;
+#endif
+  const Case cases[] = {
+      {2, 33, 6, 20, 40, 3, 1, Activation::kElu, true},
+      {1, 32, 8, 34, 35, 3, 1, Activation::kIdentity, false},
+      {3, 48, 4, 16, 32, 3, 1, Activation::kSigmoid, true},
+  };
+  for (const Case& c : cases) {
+    const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
+                                            c.act == Activation::kSigmoid ? 0.3 : 1.0);
+    SCOPED_TRACE(s.ToString());
+    std::mt19937 rng(7 + c.w);
+    const auto in = RandomValues(s.in_count(), &rng);
+    const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
+    const auto b = RandomValues(s.out_channels, &rng, -0.2, 0.2);
+    const auto g = RandomValues(s.out_count(), &rng);
+    const auto din0 = RandomValues(s.in_count(), &rng);
+    std::vector<double> out_ref(s.out_count()), din_ref = din0, dw_ref(s.weight_count()), db(s.out_channels);
+    Conv2dForwardReference(s, in.data(), w.data(), b.data(), out_ref.data());
+    Conv2dShape linear = s;
+    linear.activation = Activation::kIdentity;
+    std::vector<double> g_ref = g;
+    Conv2dBackwardReference(linear, in.data(), w.data(), out_ref.data(), g_ref.data(), din_ref.data(), c.accumulate,
+                            dw_ref.data(), db.data());
+    const auto inf = ToFloat(in), wf = ToFloat(w), bf = ToFloat(b), gf = ToFloat(g);
+    // One tile row holds 16 x max(input, output blocks) x W/2 x 8 floats.
+    const std::size_t row_floats = 16 * static_cast<std::size_t>((std::max(c.ci, c.co) + 7) / 8) * (c.w / 2) * 8;
+    std::vector<float> out_first, din_first;
+    for (const std::size_t band : {std::size_t{0}, std::size_t{1}, 2 * row_floats + 5}) {
+      SCOPED_TRACE("band floats " + std::to_string(band));
+      ConvWorkspace ws;
+      std::vector<float> out(s.out_count()), din = ToFloat(din0), din_both = ToFloat(din0);
+      std::vector<float> dw(s.weight_count(), 0.0f);
+      BlockedConvForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, band);
+      EXPECT_LT(ScaledError(out, out_ref), 2e-6);
+      BlockedConvInputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, band);
+      EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "dL/din";
+      BlockedConvBackward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw.data(), &ws, band);
+      EXPECT_LT(ScaledError(din_both, din_ref), 2e-6) << "BlockedConvBackward dL/din";
+      EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "BlockedConvBackward dL/dW";
+      if (out_first.empty()) {
+        out_first = out;
+        din_first = din;
+      } else {
+        EXPECT_EQ(out, out_first);
+        EXPECT_EQ(din, din_first);
+      }
+    }
+  }
+}
+
 // dL/dW and dL/din of the float production kernels against central differences of the float
 // forward itself, for L = sum(r * out) with identity activation: L is linear in W and in the
 // input, so the differences are exact up to float rounding and a 0.1 % error stands out.
@@ -309,6 +371,7 @@ const Conv2dShape kDifferenceShapes[] = {
     Conv2dShape::Make(3, 12, 3, 6, 20, 3, 1),   // im2col row kernels (coarse layer)
     Conv2dShape::Make(1, 32, 4, 64, 16, 3, 1),  // AVX2: blocked forward and din, GEMM dW
     Conv2dShape::Make(1, 32, 5, 66, 16, 3, 2),  // AVX2: blocked stride-2 forward
+    Conv2dShape::Make(1, 32, 4, 32, 40, 3, 1),  // AVX2: Winograd forward and din, blocked dW
 };
 
 TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {

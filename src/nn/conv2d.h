@@ -58,8 +58,10 @@ struct ConvWorkspace {
   AlignedBuffer<float> columns;
   AlignedBuffer<float> staging;
   AlignedBuffer<float> gradient;
+  AlignedBuffer<float> winograd;  // the transformed weights, tiles and products of a band
   std::size_t allocations() const {
-    return packed.allocations() + columns.allocations() + staging.allocations() + gradient.allocations();
+    return packed.allocations() + columns.allocations() + staging.allocations() + gradient.allocations() +
+           winograd.allocations();
   }
 };
 

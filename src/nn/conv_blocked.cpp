@@ -31,6 +31,7 @@ struct Blocked {
   int n, ib, ob, ho, wt, k, hp, wp, st;
   int kh, kw, oy = 0, ox = 0, pad;
   int il;  // input channels in the last input block (1 to 8): dW skips the block's zero channels
+  std::size_t wstride = 0;  // > 0: image n convolves with the weights at w_b + n wstride (Winograd's 16 products)
   int channels_in(int block) const { return block == ib - 1 ? il : kB; }
   std::size_t in_image() const { return static_cast<std::size_t>(ib) * hp * wp * kB; }
   std::size_t out_image() const { return static_cast<std::size_t>(ob) * ho * wt * kB; }
@@ -242,10 +243,11 @@ void BlockedCore(const Blocked& b, const float* in_b, const float* w_b, float* o
         const int g = static_cast<int>((item / b.ho) % count);
         const int n = static_cast<int>(item / (static_cast<std::int64_t>(b.ho) * count));
         const Group& gr = groups[g];
+        const float* w = w_b + n * b.wstride;
         if (b.st == 1)
-          RowOfGroup<1>(gr.nb, b, in_b, w_b, n, gr.ob0, y, ib0, ib1, out_b);
+          RowOfGroup<1>(gr.nb, b, in_b, w, n, gr.ob0, y, ib0, ib1, out_b);
         else
-          RowOfGroup<2>(gr.nb, b, in_b, w_b, n, gr.ob0, y, ib0, ib1, out_b);
+          RowOfGroup<2>(gr.nb, b, in_b, w, n, gr.ob0, y, ib0, ib1, out_b);
       }
     }
   }
@@ -279,6 +281,164 @@ void FromBlocked(const float* out_b, const Blocked& b, int channels, int height,
     }
   }
 }
+
+// Winograd F(2x2, 3x3) (Lavin and Gray, "Fast Algorithms for Convolutional Neural Networks",
+// 2016) for the 3x3 stride-1 layers with even H and W: each 2x2 block of outputs from the 4x4
+// input tile around it as Y = A^T [ sum_i (G g_oi G^T) . (B^T d_i B) ] A, 16 products per
+// (tile, o, i) instead of 36 multiplies. The 16 element-wise products are 16 channel GEMMs,
+// run as 1x1 blocked convolutions (the Tile kernel above, kh = kw = 1) over the transformed
+// tiles; the transforms work on whole blocks of 8 channels.
+//   B^T = [1 0 -1 0; 0 1 1 0; 0 -1 1 0; 0 1 0 -1]   G = [1 0 0; .5 .5 .5; .5 -.5 .5; 0 0 1]
+//   A^T = [1 1 1 0; 0 1 -1 -1]
+// Tile rows (n, ty) go in bands whose transformed tiles stay within kWinogradBandFloats
+// (L3-sized), so the 16 products of a band are computed while its tiles are cached.
+constexpr std::size_t kWinogradBandFloats = std::size_t{1} << 20;
+
+// u[(o Ci + i) 16 + 4 a + c] = (G g G^T)[a][c] for g = value(o, i, ., .).
+template <typename F>
+void WinogradWeights(int out_channels, int in_channels, F&& value, float* u) {
+#pragma omp parallel for schedule(static)
+  for (int o = 0; o < out_channels; ++o)
+    for (int i = 0; i < in_channels; ++i) {
+      float gg[4][3];
+      for (int x = 0; x < 3; ++x) {
+        const float g0 = value(o, i, 0, x), g1 = value(o, i, 1, x), g2 = value(o, i, 2, x);
+        gg[0][x] = g0;
+        gg[1][x] = 0.5f * (g0 + g1 + g2);
+        gg[2][x] = 0.5f * (g0 - g1 + g2);
+        gg[3][x] = g2;
+      }
+      float* dst = u + (static_cast<std::size_t>(o) * in_channels + i) * 16;
+      for (int a = 0; a < 4; ++a) {
+        dst[4 * a + 0] = gg[a][0];
+        dst[4 * a + 1] = 0.5f * (gg[a][0] + gg[a][1] + gg[a][2]);
+        dst[4 * a + 2] = 0.5f * (gg[a][0] - gg[a][1] + gg[a][2]);
+        dst[4 * a + 3] = gg[a][2];
+      }
+    }
+}
+
+// Tile rows [r0, r0 + rows) (r = n H/2 + ty) of in_b (blocked as b, padded by 1) -> v, the 16
+// transformed planes (N' = 16 images of vb: (ib, rows, W/2, 8) each), v_xi = B^T d B.
+void WinogradInput(const Blocked& b, const float* in_b, std::int64_t r0, int rows, float* v) {
+  const int th = b.ho / 2, tw = b.wt / 2;
+  const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
+  const std::size_t xi_stride = static_cast<std::size_t>(b.ib) * rows * tw * kB;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t u = 0; u < static_cast<std::int64_t>(rows) * b.ib; ++u) {
+    const int cb = static_cast<int>(u / rows), rr = static_cast<int>(u % rows);
+    const std::int64_t r = r0 + rr;
+    const int n = static_cast<int>(r / th), ty = static_cast<int>(r % th);
+    const float* src = in_b + n * b.in_image() + cb * plane + static_cast<std::size_t>(2 * ty) * b.wp * kB;
+    float* dst = v + (static_cast<std::size_t>(cb) * rows + rr) * tw * kB;
+    for (int tx = 0; tx < tw; ++tx) {
+      __m256 t[4][4];
+#pragma GCC unroll 4
+      for (int c = 0; c < 4; ++c) {
+        const float* col = src + static_cast<std::size_t>(2 * tx + c) * kB;
+        const __m256 d0 = _mm256_load_ps(col), d1 = _mm256_load_ps(col + b.wp * kB);
+        const __m256 d2 = _mm256_load_ps(col + 2 * b.wp * kB), d3 = _mm256_load_ps(col + 3 * b.wp * kB);
+        t[0][c] = _mm256_sub_ps(d0, d2);
+        t[1][c] = _mm256_add_ps(d1, d2);
+        t[2][c] = _mm256_sub_ps(d2, d1);
+        t[3][c] = _mm256_sub_ps(d1, d3);
+      }
+      float* at = dst + static_cast<std::size_t>(tx) * kB;
+#pragma GCC unroll 4
+      for (int a = 0; a < 4; ++a) {
+        _mm256_store_ps(at + (4 * a + 0) * xi_stride, _mm256_sub_ps(t[a][0], t[a][2]));
+        _mm256_store_ps(at + (4 * a + 1) * xi_stride, _mm256_add_ps(t[a][1], t[a][2]));
+        _mm256_store_ps(at + (4 * a + 2) * xi_stride, _mm256_sub_ps(t[a][2], t[a][1]));
+        _mm256_store_ps(at + (4 * a + 3) * xi_stride, _mm256_sub_ps(t[a][1], t[a][3]));
+      }
+    }
+  }
+}
+
+// m (16 planes (ob, rows, W/2, 8) of the band's products) -> out_b (blocked as b: N, ob, H, W,
+// 8) rows 2 ty, 2 ty + 1 of the band's tile rows: Y = A^T m A.
+void WinogradOutput(const Blocked& b, const float* m, std::int64_t r0, int rows, float* out_b) {
+  const int th = b.ho / 2, tw = b.wt / 2;
+  const std::size_t xi_stride = static_cast<std::size_t>(b.ob) * rows * tw * kB;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t u = 0; u < static_cast<std::int64_t>(rows) * b.ob; ++u) {
+    const int cb = static_cast<int>(u / rows), rr = static_cast<int>(u % rows);
+    const std::int64_t r = r0 + rr;
+    const int n = static_cast<int>(r / th), ty = static_cast<int>(r % th);
+    const float* src = m + (static_cast<std::size_t>(cb) * rows + rr) * tw * kB;
+    float* dst0 = out_b + n * b.out_image() + ((static_cast<std::size_t>(cb) * b.ho + 2 * ty) * b.wt) * kB;
+    float* dst1 = dst0 + static_cast<std::size_t>(b.wt) * kB;
+    for (int tx = 0; tx < tw; ++tx) {
+      const float* at = src + static_cast<std::size_t>(tx) * kB;
+      __m256 s0[4], s1[4];
+#pragma GCC unroll 4
+      for (int c = 0; c < 4; ++c) {
+        const __m256 m0 = _mm256_load_ps(at + (0 + c) * xi_stride), m1 = _mm256_load_ps(at + (4 + c) * xi_stride);
+        const __m256 m2 = _mm256_load_ps(at + (8 + c) * xi_stride), m3 = _mm256_load_ps(at + (12 + c) * xi_stride);
+        s0[c] = _mm256_add_ps(_mm256_add_ps(m0, m1), m2);
+        s1[c] = _mm256_sub_ps(_mm256_sub_ps(m1, m2), m3);
+      }
+      float* o0 = dst0 + static_cast<std::size_t>(2 * tx) * kB;
+      float* o1 = dst1 + static_cast<std::size_t>(2 * tx) * kB;
+      _mm256_store_ps(o0, _mm256_add_ps(_mm256_add_ps(s0[0], s0[1]), s0[2]));
+      _mm256_store_ps(o0 + kB, _mm256_sub_ps(_mm256_sub_ps(s0[1], s0[2]), s0[3]));
+      _mm256_store_ps(o1, _mm256_add_ps(_mm256_add_ps(s1[0], s1[1]), s1[2]));
+      _mm256_store_ps(o1 + kB, _mm256_sub_ps(_mm256_sub_ps(s1[1], s1[2]), s1[3]));
+    }
+  }
+}
+
+// out_b (blocked as b) = the 3x3 "same" correlation of in_b (blocked as b, padded by 1) with
+// value(o, i, ky, kx), o < out_channels, i < in_channels; H and W even. band_floats bounds a
+// band's transformed tiles (tests pass small bands to cover several).
+template <typename F>
+void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_channels, F&& value, float* out_b,
+                  ConvWorkspace* ws, std::size_t band_floats) {
+  const int th = b.ho / 2, tw = b.wt / 2;
+  const std::int64_t tile_rows = static_cast<std::int64_t>(b.n) * th;
+  // vb: one band as 16 images (one per product xi) of rows x tw pixels, 1x1 taps, image xi
+  // with the packed weights of product xi.
+  const std::size_t per_row = static_cast<std::size_t>(16) * std::max(b.ib, b.ob) * tw * kB;
+  const int band = static_cast<int>(std::clamp<std::int64_t>(static_cast<std::int64_t>(band_floats / per_row), 1, tile_rows));
+  Blocked vb = b;
+  vb.n = 16;
+  vb.k = vb.kh = vb.kw = 1;
+  vb.st = 1;
+  vb.oy = vb.ox = vb.pad = 0;
+  vb.wp = vb.wt = tw;
+  const std::size_t u_floats = static_cast<std::size_t>(out_channels) * in_channels * 16;
+  const std::size_t pack_floats = vb.weight_block() * vb.ob;
+  const std::size_t v_floats = static_cast<std::size_t>(16) * b.ib * band * tw * kB;
+  const std::size_t m_floats = static_cast<std::size_t>(16) * b.ob * band * tw * kB;
+  ws->winograd.Resize(u_floats + 16 * pack_floats + v_floats + m_floats);
+  float* u = ws->winograd.data();
+  float* packed = u + u_floats;
+  float* v = packed + 16 * pack_floats;
+  float* m = v + v_floats;
+  WinogradWeights(out_channels, in_channels, value, u);
+  for (int xi = 0; xi < 16; ++xi)
+    PackWeights(out_channels, in_channels, vb,
+                [&](int o, int i, int, int) { return u[(static_cast<std::size_t>(o) * in_channels + i) * 16 + xi]; },
+                packed + xi * pack_floats);
+  vb.wstride = pack_floats;
+  for (std::int64_t r0 = 0; r0 < tile_rows; r0 += band) {
+    const int rows = static_cast<int>(std::min<std::int64_t>(band, tile_rows - r0));
+    vb.hp = vb.ho = rows;
+    WinogradInput(b, in_b, r0, rows, v);
+    BlockedCore(vb, v, packed, m);
+    WinogradOutput(b, m, r0, rows, out_b);
+  }
+}
+
+// For a 3x3 stride-1 correlation from conv_in to conv_out channels (the layer's, or swapped
+// for dL/din). With fewer than 32 channels on either side (upconv1: 32 -> 16 at 512 x 256)
+// the 16 GEMMs are too thin to pay for the transforms' memory traffic: measured no faster.
+bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out) {
+  return s.kernel == 3 && s.stride == 1 && s.in_height % 2 == 0 && s.in_width % 2 == 0 && conv_in >= 32 &&
+         conv_out >= 32;
+}
+
+std::size_t BandFloats(std::size_t requested) { return requested > 0 ? requested : kWinogradBandFloats; }
 
 // dW tile: NOB output blocks x NI input channels (of one input block, from i0) of one tap,
 // over one output row: acc[j][q] (8 output channels) += in_b(s y + ky, s x + kx)[i0 + q] g_b(y, x)
@@ -347,17 +507,20 @@ void WeightItem(const Blocked& b, const Blocked& gb, int gpad, const float* in_b
 bool BlockedConvAvailable(const Conv2dShape& s) { return s.kernel % 2 == 1; }
 
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
-                        ConvWorkspace* ws) {
+                        ConvWorkspace* ws, std::size_t winograd_band_floats) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
   const Blocked b = MakeBlocked(s.batch, Ci, Co, H, W, k, s.stride);
   ws->columns.Resize(b.in_image() * b.n);
   ws->packed.Resize(b.weight_block() * b.ob);
   ws->staging.Resize(b.out_image() * b.n);
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
-  PackWeights(Co, Ci, b,
-              [&](int o, int i, int ky, int kx) { return weight[((static_cast<std::size_t>(o) * Ci + i) * k + ky) * k + kx]; },
-              ws->packed.data());
-  BlockedCore(b, ws->columns.data(), ws->packed.data(), ws->staging.data());
+  auto value = [&](int o, int i, int ky, int kx) { return weight[((static_cast<std::size_t>(o) * Ci + i) * k + ky) * k + kx]; };
+  if (WinogradApplies(s, Ci, Co)) {
+    WinogradCore(b, ws->columns.data(), Co, Ci, value, ws->staging.data(), ws, BandFloats(winograd_band_floats));
+  } else {
+    PackWeights(Co, Ci, b, value, ws->packed.data());
+    BlockedCore(b, ws->columns.data(), ws->packed.data(), ws->staging.data());
+  }
   FromBlocked(ws->staging.data(), b, Co, b.ho, b.wt, bias, false, out, s.activation,
               static_cast<float>(s.activation_scale));
 }
@@ -440,16 +603,19 @@ void WeightGradientCore(const Conv2dShape& s, const Blocked& b, const float* in_
 
 // din (+)= conv(g_b, W~) for a g_b blocked as gb (Co input blocks, padded by p).
 void InputGradientCore(const Conv2dShape& s, const Blocked& gb, const float* g_b, const float* weight, float* din,
-                       bool accumulate, ConvWorkspace* ws) {
+                       bool accumulate, ConvWorkspace* ws, std::size_t winograd_band_floats) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels;
-  ws->packed.Resize(gb.weight_block() * gb.ob);
   ws->gradient.Resize(gb.out_image() * gb.n);
-  PackWeights(Ci, Co, gb,
-              [&](int i, int o, int ky, int kx) {
-                return weight[((static_cast<std::size_t>(o) * Ci + i) * k + (k - 1 - ky)) * k + (k - 1 - kx)];
-              },
-              ws->packed.data());
-  BlockedCore(gb, g_b, ws->packed.data(), ws->gradient.data());
+  auto value = [&](int i, int o, int ky, int kx) {
+    return weight[((static_cast<std::size_t>(o) * Ci + i) * k + (k - 1 - ky)) * k + (k - 1 - kx)];
+  };
+  if (WinogradApplies(s, Co, Ci)) {
+    WinogradCore(gb, g_b, Ci, Co, value, ws->gradient.data(), ws, BandFloats(winograd_band_floats));
+  } else {
+    ws->packed.Resize(gb.weight_block() * gb.ob);
+    PackWeights(Ci, Co, gb, value, ws->packed.data());
+    BlockedCore(gb, g_b, ws->packed.data(), ws->gradient.data());
+  }
   FromBlocked(ws->gradient.data(), gb, Ci, s.in_height, s.in_width, nullptr, accumulate, din);
 }
 
@@ -467,12 +633,12 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
 }
 
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                              ConvWorkspace* ws) {
+                              ConvWorkspace* ws, std::size_t winograd_band_floats) {
   // din = conv(g, W~): Co -> Ci channels, the taps mirrored (stride 1 only).
   const Blocked gb = MakeBlocked(s.batch, s.out_channels, s.in_channels, s.in_height, s.in_width, s.kernel, 1);
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(g, s.out_channels, s.in_height, s.in_width, gb, ws->staging.data());
-  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws);
+  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats);
 }
 
 void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din,
@@ -542,7 +708,7 @@ void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, 
 }
 
 void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
-                         bool accumulate, float* dweight, ConvWorkspace* ws) {
+                         bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
   // g blocked once, padded for dL/din's taps; dW reads it at the offset p.
   const Blocked gb = MakeBlocked(s.batch, Co, Ci, H, W, k, 1);
@@ -552,17 +718,19 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
   ToBlocked(g, Co, H, W, gb, ws->staging.data());
   WeightGradientCore(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, &ws->packed);
-  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws);
+  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats);
 }
 
 #else  // no AVX2
 
 bool BlockedConvAvailable(const Conv2dShape&) { return false; }
-void BlockedConvForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*) {}
-void BlockedConvInputGradient(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
+void BlockedConvForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*,
+                        std::size_t) {}
+void BlockedConvInputGradient(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*,
+                              std::size_t) {}
 void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, float*, ConvWorkspace*) {}
 void BlockedConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
-                         ConvWorkspace*) {}
+                         ConvWorkspace*, std::size_t) {}
 void BlockedConvInputGradientStride2(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
 
 #endif

@@ -23,12 +23,15 @@ namespace zdepth::nn {
 // dL/din stride 1).
 bool BlockedConvAvailable(const Conv2dShape& s);
 
-// Same contracts as the passes of Conv2dForward / Conv2dBackward (conv2d.h).
+// Same contracts as the passes of Conv2dForward / Conv2dBackward (conv2d.h). 3x3 stride 1 with
+// even H and W (the forward and dL/din) runs as Winograd F(2x2, 3x3): 16 channel GEMMs on
+// transformed 4x4 tiles, in bands of tile rows whose transformed tiles take at most
+// winograd_band_floats floats (0: the default, L3-sized; tests pass small bands).
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
-                        ConvWorkspace* ws);
+                        ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
 // Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                              ConvWorkspace* ws);
+                              ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
 
 // dweight (Co, Ci, k, k) += sum over images and output pixels of g(o, y, x) in(i, s y + ky - p,
 // s x + kx - p), stride 1 or 2; tiles of 3 output blocks x 4 input channels of one tap along
@@ -43,7 +46,7 @@ void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, 
 
 // Stride 1: dW and dL/din together, with g copied into the blocked layout once.
 void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
-                         bool accumulate, float* dweight, ConvWorkspace* ws);
+                         bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
 
 }  // namespace zdepth::nn
 
