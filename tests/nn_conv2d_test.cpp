@@ -187,8 +187,9 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
       {1, 32, 5, 70, 17, 5, 1, Activation::kIdentity, false}, {1, 36, 4, 31, 24, 3, 1, Activation::kElu, true},
       {1, 32, 9, 40, 33, 5, 1, Activation::kSigmoid, true},  {2, 32, 9, 70, 24, 5, 2, Activation::kElu, false},
       {1, 40, 6, 63, 16, 3, 2, Activation::kIdentity, true},
-      // 3x3 stride 1, even sizes, >= 32 channels on both sides: Winograd forward and din.
-      {2, 32, 4, 32, 32, 3, 1, Activation::kElu, true},     {1, 35, 6, 40, 33, 3, 1, Activation::kSigmoid, false},
+      // 3x3 stride 1, even sizes, >= 32 channels on both sides, >= 128 tiles: Winograd
+      // forward and din.
+      {2, 32, 8, 32, 32, 3, 1, Activation::kElu, true},     {1, 35, 8, 64, 33, 3, 1, Activation::kSigmoid, false},
   };
   for (const Case& c : cases) CheckCase(c);
 }
@@ -266,20 +267,29 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
   // F(2x2, 3x3) on 3x3 stride-1 layers with even sizes: channels off the 8-blocks (a last
   // block of 1 channel), tile rows crossing images, and bands of the default size, one tile
   // row, and a few rows with a partial last band. The banding only regroups tile rows, so
-  // every banding must give the same floats.
+  // every banding must give the same floats. The routing bounds: a thin side or few tiles
+  // keep the direct kernel.
 #if !(defined(__AVX2__) && defined(__FMA__))
   ASSERT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 32, 4, 4, 32, 3, 1)));
   return;
 #endif
+  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), false));  // 16 outputs
+  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), true));   // din: 16 inputs
+  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 512, 8, 16, 512, 3, 1), false)); // 32 tiles
+  EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 512, 8, 16, 512, 3, 1), false));  // 128 tiles
+  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 64, 8, 17, 64, 3, 1), false));   // odd width
+  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 64, 8, 16, 64, 5, 1), false));   // 5x5
   const Case cases[] = {
-      {2, 33, 6, 20, 40, 3, 1, Activation::kElu, true},
-      {1, 32, 8, 34, 35, 3, 1, Activation::kIdentity, false},
-      {3, 48, 4, 16, 32, 3, 1, Activation::kSigmoid, true},
+      {2, 33, 8, 32, 40, 3, 1, Activation::kElu, true},
+      {1, 32, 16, 34, 35, 3, 1, Activation::kIdentity, false},
+      {3, 48, 6, 30, 32, 3, 1, Activation::kSigmoid, true},
   };
   for (const Case& c : cases) {
     const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
                                             c.act == Activation::kSigmoid ? 0.3 : 1.0);
     SCOPED_TRACE(s.ToString());
+    ASSERT_TRUE(BlockedConvUsesWinograd(s, false));
+    ASSERT_TRUE(BlockedConvUsesWinograd(s, true));
     std::mt19937 rng(7 + c.w);
     const auto in = RandomValues(s.in_count(), &rng);
     const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
@@ -371,7 +381,7 @@ const Conv2dShape kDifferenceShapes[] = {
     Conv2dShape::Make(3, 12, 3, 6, 20, 3, 1),   // im2col row kernels (coarse layer)
     Conv2dShape::Make(1, 32, 4, 64, 16, 3, 1),  // AVX2: blocked forward and din, GEMM dW
     Conv2dShape::Make(1, 32, 5, 66, 16, 3, 2),  // AVX2: blocked stride-2 forward
-    Conv2dShape::Make(1, 32, 4, 32, 40, 3, 1),  // AVX2: Winograd forward and din, blocked dW
+    Conv2dShape::Make(2, 32, 8, 32, 40, 3, 1),  // AVX2: Winograd forward and din, blocked dW
 };
 
 TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {

@@ -294,28 +294,42 @@ void FromBlocked(const float* out_b, const Blocked& b, int channels, int height,
 // (L3-sized), so the 16 products of a band are computed while its tiles are cached.
 constexpr std::size_t kWinogradBandFloats = std::size_t{1} << 20;
 
-// u[(o Ci + i) 16 + 4 a + c] = (G g G^T)[a][c] for g = value(o, i, ., .).
+// packed + xi pack_floats: the 1x1 weights of product xi in PackWeights' layout for vb,
+// (G g G^T)[a][c] for xi = 4 a + c and g = value(o, i, ., .), zero past the channel counts;
+// transformed and packed in one pass over the weights.
 template <typename F>
-void WinogradWeights(int out_channels, int in_channels, F&& value, float* u) {
+void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, F&& value, float* packed,
+                     std::size_t pack_floats) {
 #pragma omp parallel for schedule(static)
-  for (int o = 0; o < out_channels; ++o)
-    for (int i = 0; i < in_channels; ++i) {
-      float gg[4][3];
-      for (int x = 0; x < 3; ++x) {
-        const float g0 = value(o, i, 0, x), g1 = value(o, i, 1, x), g2 = value(o, i, 2, x);
-        gg[0][x] = g0;
-        gg[1][x] = 0.5f * (g0 + g1 + g2);
-        gg[2][x] = 0.5f * (g0 - g1 + g2);
-        gg[3][x] = g2;
-      }
-      float* dst = u + (static_cast<std::size_t>(o) * in_channels + i) * 16;
-      for (int a = 0; a < 4; ++a) {
-        dst[4 * a + 0] = gg[a][0];
-        dst[4 * a + 1] = 0.5f * (gg[a][0] + gg[a][1] + gg[a][2]);
-        dst[4 * a + 2] = 0.5f * (gg[a][0] - gg[a][1] + gg[a][2]);
-        dst[4 * a + 3] = gg[a][2];
-      }
-    }
+  for (int ob = 0; ob < vb.ob; ++ob) {
+    int ob0, nb;
+    GroupOf(ob, vb.ob, &ob0, &nb);
+    for (int ib = 0; ib < vb.ib; ++ib)
+      for (int i8 = 0; i8 < kB; ++i8)
+        for (int o8 = 0; o8 < kB; ++o8) {
+          const int o = ob * kB + o8, i = ib * kB + i8;
+          float u[16] = {};
+          if (o < out_channels && i < in_channels) {
+            float gg[4][3];
+            for (int x = 0; x < 3; ++x) {
+              const float g0 = value(o, i, 0, x), g1 = value(o, i, 1, x), g2 = value(o, i, 2, x);
+              gg[0][x] = g0;
+              gg[1][x] = 0.5f * (g0 + g1 + g2);
+              gg[2][x] = 0.5f * (g0 - g1 + g2);
+              gg[3][x] = g2;
+            }
+            for (int r = 0; r < 4; ++r) {
+              u[4 * r + 0] = gg[r][0];
+              u[4 * r + 1] = 0.5f * (gg[r][0] + gg[r][1] + gg[r][2]);
+              u[4 * r + 2] = 0.5f * (gg[r][0] - gg[r][1] + gg[r][2]);
+              u[4 * r + 3] = gg[r][2];
+            }
+          }
+          const std::size_t at = ob0 * vb.weight_block() + (static_cast<std::size_t>(ib) * kB + i8) * nb * kB +
+                                 (ob - ob0) * kB + o8;
+          for (int xi = 0; xi < 16; ++xi) packed[xi * pack_floats + at] = u[xi];
+        }
+  }
 }
 
 // Tile rows [r0, r0 + rows) (r = n H/2 + ty) of in_b (blocked as b, padded by 1) -> v, the 16
@@ -406,20 +420,14 @@ void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_
   vb.st = 1;
   vb.oy = vb.ox = vb.pad = 0;
   vb.wp = vb.wt = tw;
-  const std::size_t u_floats = static_cast<std::size_t>(out_channels) * in_channels * 16;
   const std::size_t pack_floats = vb.weight_block() * vb.ob;
   const std::size_t v_floats = static_cast<std::size_t>(16) * b.ib * band * tw * kB;
   const std::size_t m_floats = static_cast<std::size_t>(16) * b.ob * band * tw * kB;
-  ws->winograd.Resize(u_floats + 16 * pack_floats + v_floats + m_floats);
-  float* u = ws->winograd.data();
-  float* packed = u + u_floats;
+  ws->winograd.Resize(16 * pack_floats + v_floats + m_floats);
+  float* packed = ws->winograd.data();
   float* v = packed + 16 * pack_floats;
   float* m = v + v_floats;
-  WinogradWeights(out_channels, in_channels, value, u);
-  for (int xi = 0; xi < 16; ++xi)
-    PackWeights(out_channels, in_channels, vb,
-                [&](int o, int i, int, int) { return u[(static_cast<std::size_t>(o) * in_channels + i) * 16 + xi]; },
-                packed + xi * pack_floats);
+  WinogradWeights(out_channels, in_channels, vb, value, packed, pack_floats);
   vb.wstride = pack_floats;
   for (std::int64_t r0 = 0; r0 < tile_rows; r0 += band) {
     const int rows = static_cast<int>(std::min<std::int64_t>(band, tile_rows - r0));
@@ -431,11 +439,15 @@ void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_
 }
 
 // For a 3x3 stride-1 correlation from conv_in to conv_out channels (the layer's, or swapped
-// for dL/din). With fewer than 32 channels on either side (upconv1: 32 -> 16 at 512 x 256)
-// the 16 GEMMs are too thin to pay for the transforms' memory traffic: measured no faster.
+// for dL/din); both bounds measured in layer_passes_benchmark. With fewer than 32 channels on
+// either side (upconv1: 32 -> 16 at 512 x 256) the 16 GEMMs are too thin to pay for the
+// transforms' memory traffic. With fewer than 128 tiles (the 16 x 8 layers at batch 1: 32)
+// transforming the weights (16 x Ci x Co floats) costs more than the multiplies it saves.
+constexpr std::int64_t kWinogradMinTiles = 128;
 bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out) {
+  const std::int64_t tiles = static_cast<std::int64_t>(s.batch) * (s.in_height / 2) * (s.in_width / 2);
   return s.kernel == 3 && s.stride == 1 && s.in_height % 2 == 0 && s.in_width % 2 == 0 && conv_in >= 32 &&
-         conv_out >= 32;
+         conv_out >= 32 && tiles >= kWinogradMinTiles;
 }
 
 std::size_t BandFloats(std::size_t requested) { return requested > 0 ? requested : kWinogradBandFloats; }
@@ -505,6 +517,11 @@ void WeightItem(const Blocked& b, const Blocked& gb, int gpad, const float* in_b
 }  // namespace
 
 bool BlockedConvAvailable(const Conv2dShape& s) { return s.kernel % 2 == 1; }
+
+bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient) {
+  return input_gradient ? WinogradApplies(s, s.out_channels, s.in_channels)
+                        : WinogradApplies(s, s.in_channels, s.out_channels);
+}
 
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                         ConvWorkspace* ws, std::size_t winograd_band_floats) {
@@ -724,6 +741,7 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
 #else  // no AVX2
 
 bool BlockedConvAvailable(const Conv2dShape&) { return false; }
+bool BlockedConvUsesWinograd(const Conv2dShape&, bool) { return false; }
 void BlockedConvForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*,
                         std::size_t) {}
 void BlockedConvInputGradient(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*,

@@ -29,6 +29,9 @@ bool BlockedConvAvailable(const Conv2dShape& s);
 // winograd_band_floats floats (0: the default, L3-sized; tests pass small bands).
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                         ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
+// Whether BlockedConvForward (input_gradient false) or the stride-1 dL/din (true) of s runs as
+// Winograd: 3x3 stride 1, even H and W, >= 32 channels on both sides, >= 128 tiles of 2 x 2.
+bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient);
 // Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
                               ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
