@@ -267,8 +267,8 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
   // F(2x2, 3x3) on 3x3 stride-1 layers with even sizes: channels off the 8-blocks (a last
   // block of 1 channel), tile rows crossing images, and bands of the default size, one tile
   // row, and a few rows with a partial last band. The banding only regroups tile rows, so
-  // every banding must give the same floats. The routing bounds: a thin side or few tiles
-  // keep the direct kernel.
+  // every banding must give the same floats. dW too (F(3x3, 2x2)), with dL/din and alone.
+  // The routing bounds: a thin side or few tiles keep the direct kernel.
 #if !(defined(__AVX2__) && defined(__FMA__))
   ASSERT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 32, 4, 4, 32, 3, 1)));
   return;
@@ -319,6 +319,9 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
       BlockedConvBackward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw.data(), &ws, band);
       EXPECT_LT(ScaledError(din_both, din_ref), 2e-6) << "BlockedConvBackward dL/din";
       EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "BlockedConvBackward dL/dW";
+      std::vector<float> dw_alone(s.weight_count(), 0.0f);
+      BlockedConvWeightGradient(s, inf.data(), gf.data(), dw_alone.data(), &ws);
+      EXPECT_LT(ScaledError(dw_alone, dw_ref), 2e-6) << "BlockedConvWeightGradient";
       if (out_first.empty()) {
         out_first = out;
         din_first = din;

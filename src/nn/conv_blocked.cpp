@@ -618,6 +618,108 @@ void WeightGradientCore(const Conv2dShape& s, const Blocked& b, const float* in_
   }
 }
 
+// dW by Winograd F(3x3, 2x2): per 2x2 tile of g, its contribution to the 3x3 dW is
+// A^T [(G g G^T) . (B^T d B)] A with the forward's input transform B^T d B of the 4x4 input
+// tile (so V is WinogradInput's), G = [1 0; .5 .5; .5 -.5; 0 -1] (its last row negated to
+// match that B^T's last row [0 1 0 -1]) and A^T = [1 1 1 0; 0 1 -1 0; 0 1 1 1]. The sums over
+// tiles are 16 channel GEMMs M_xi (Co x Ci) += Gt_xi^T V_xi, run by WeightGradientCore with
+// 1x1 taps; dweight += A^T M A once at the end.
+
+// Tile rows [r0, r0 + rows) of g_b (blocked as gb, read at the offset gpad) -> gt, 16 planes
+// of (ob, rows, W/2, 8): G g G^T of each 2x2 tile.
+void WinogradGradientTiles(const Blocked& gb, int gpad, int th, int tw, const float* g_b, std::int64_t r0, int rows,
+                           float* gt) {
+  const int blocks = gb.ib;
+  const std::size_t plane = static_cast<std::size_t>(gb.hp) * gb.wp * kB;
+  const std::size_t xi_stride = static_cast<std::size_t>(blocks) * rows * tw * kB;
+  const __m256 half = _mm256_set1_ps(0.5f);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t u = 0; u < static_cast<std::int64_t>(rows) * blocks; ++u) {
+    const int cb = static_cast<int>(u / rows), rr = static_cast<int>(u % rows);
+    const std::int64_t r = r0 + rr;
+    const int n = static_cast<int>(r / th), ty = static_cast<int>(r % th);
+    const float* src =
+        g_b + n * gb.in_image() + cb * plane + (static_cast<std::size_t>(2 * ty + gpad) * gb.wp + gpad) * kB;
+    float* dst = gt + (static_cast<std::size_t>(cb) * rows + rr) * tw * kB;
+    for (int tx = 0; tx < tw; ++tx) {
+      const float* at = src + static_cast<std::size_t>(2 * tx) * kB;
+      const __m256 g00 = _mm256_load_ps(at), g01 = _mm256_load_ps(at + kB);
+      const __m256 g10 = _mm256_load_ps(at + gb.wp * kB), g11 = _mm256_load_ps(at + gb.wp * kB + kB);
+      // G g: rows g0, (g0 + g1) / 2, (g0 - g1) / 2, -g1, each a pair (x0, x1).
+      const __m256 t[4][2] = {{g00, g01},
+                              {_mm256_mul_ps(half, _mm256_add_ps(g00, g10)), _mm256_mul_ps(half, _mm256_add_ps(g01, g11))},
+                              {_mm256_mul_ps(half, _mm256_sub_ps(g00, g10)), _mm256_mul_ps(half, _mm256_sub_ps(g01, g11))},
+                              {_mm256_sub_ps(_mm256_setzero_ps(), g10), _mm256_sub_ps(_mm256_setzero_ps(), g11)}};
+      float* o = dst + static_cast<std::size_t>(tx) * kB;
+#pragma GCC unroll 4
+      for (int a = 0; a < 4; ++a) {
+        _mm256_store_ps(o + (4 * a + 0) * xi_stride, t[a][0]);
+        _mm256_store_ps(o + (4 * a + 1) * xi_stride, _mm256_mul_ps(half, _mm256_add_ps(t[a][0], t[a][1])));
+        _mm256_store_ps(o + (4 * a + 2) * xi_stride, _mm256_mul_ps(half, _mm256_sub_ps(t[a][0], t[a][1])));
+        _mm256_store_ps(o + (4 * a + 3) * xi_stride, _mm256_sub_ps(_mm256_setzero_ps(), t[a][1]));
+      }
+    }
+  }
+}
+
+// dweight (Co, Ci, 3, 3) += the 3x3 stride-1 dW of in_b (blocked as b, padded by 1) and g_b
+// (blocked as gb, offset gpad); H and W even.
+void WinogradWeightGradient(const Conv2dShape& s, const Blocked& b, const float* in_b, const Blocked& gb, int gpad,
+                            const float* g_b, float* dweight, ConvWorkspace* ws, std::size_t band_floats) {
+  const int Ci = s.in_channels, Co = s.out_channels, th = b.ho / 2, tw = b.wt / 2;
+  const std::int64_t tile_rows = static_cast<std::int64_t>(b.n) * th;
+  // Each GEMM reads one product's planes only, so a band may hold 16 x band_floats: one
+  // product's tiles stay within band_floats. Fewer bands, fewer passes over M's Co x Ci.
+  const std::size_t per_row = static_cast<std::size_t>(b.ib + b.ob) * tw * kB;
+  const int band = static_cast<int>(std::clamp<std::int64_t>(static_cast<std::int64_t>(band_floats / per_row), 1, tile_rows));
+  const std::size_t v_floats = static_cast<std::size_t>(16) * b.ib * band * tw * kB;
+  const std::size_t gt_floats = static_cast<std::size_t>(16) * b.ob * band * tw * kB;
+  const std::size_t m_floats = static_cast<std::size_t>(Co) * Ci;
+  ws->winograd.Resize(v_floats + gt_floats + 16 * m_floats);
+  float* v = ws->winograd.data();
+  float* gt = v + v_floats;
+  float* m = gt + gt_floats;
+  std::memset(m, 0, sizeof(float) * 16 * m_floats);
+  Conv2dShape s1 = s;
+  s1.kernel = 1;
+  for (std::int64_t r0 = 0; r0 < tile_rows; r0 += band) {
+    const int rows = static_cast<int>(std::min<std::int64_t>(band, tile_rows - r0));
+    WinogradInput(b, in_b, r0, rows, v);
+    WinogradGradientTiles(gb, gpad, th, tw, g_b, r0, rows, gt);
+    // One product xi: V_xi as one image of rows x tw pixels (Ci blocks), Gt_xi likewise (Co).
+    Blocked vb = b;
+    vb.n = 1;
+    vb.k = vb.kh = vb.kw = 1;
+    vb.st = 1;
+    vb.oy = vb.ox = vb.pad = 0;
+    vb.hp = vb.ho = rows;
+    vb.wp = vb.wt = tw;
+    Blocked gv = vb;
+    gv.ib = b.ob;
+    for (int xi = 0; xi < 16; ++xi)
+      WeightGradientCore(s1, vb, v + xi * (v_floats / 16 / band * rows), gv, 0, gt + xi * (gt_floats / 16 / band * rows),
+                         m + xi * m_floats, &ws->packed);
+  }
+#pragma omp parallel for schedule(static)
+  for (int o = 0; o < Co; ++o)
+    for (int i = 0; i < Ci; ++i) {
+      const std::size_t at = static_cast<std::size_t>(o) * Ci + i;
+      float x[4][4], t[3][4];
+      for (int xi = 0; xi < 16; ++xi) x[xi / 4][xi % 4] = m[xi * m_floats + at];
+      for (int c = 0; c < 4; ++c) {
+        t[0][c] = x[0][c] + x[1][c] + x[2][c];
+        t[1][c] = x[1][c] - x[2][c];
+        t[2][c] = x[1][c] + x[2][c] + x[3][c];
+      }
+      float* dst = dweight + at * 9;
+      for (int ky = 0; ky < 3; ++ky) {
+        dst[ky * 3 + 0] += t[ky][0] + t[ky][1] + t[ky][2];
+        dst[ky * 3 + 1] += t[ky][1] - t[ky][2];
+        dst[ky * 3 + 2] += t[ky][1] + t[ky][2] + t[ky][3];
+      }
+    }
+}
+
 // din (+)= conv(g_b, W~) for a g_b blocked as gb (Co input blocks, padded by p).
 void InputGradientCore(const Conv2dShape& s, const Blocked& gb, const float* g_b, const float* weight, float* din,
                        bool accumulate, ConvWorkspace* ws, std::size_t winograd_band_floats) {
@@ -646,7 +748,10 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, s.in_channels, s.in_height, s.in_width, b, ws->columns.data());
   ToBlocked(g, s.out_channels, b.ho, b.wt, gb, ws->staging.data());
-  WeightGradientCore(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, &ws->packed);
+  if (WinogradApplies(s, s.in_channels, s.out_channels))
+    WinogradWeightGradient(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, ws, kWinogradBandFloats);
+  else
+    WeightGradientCore(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, &ws->packed);
 }
 
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
@@ -734,7 +839,11 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
   ToBlocked(g, Co, H, W, gb, ws->staging.data());
-  WeightGradientCore(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, &ws->packed);
+  if (WinogradApplies(s, Ci, Co))
+    WinogradWeightGradient(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, ws,
+                           BandFloats(winograd_band_floats));
+  else
+    WeightGradientCore(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, &ws->packed);
   InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats);
 }
 
