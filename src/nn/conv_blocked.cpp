@@ -98,7 +98,13 @@ void GroupOf(int ob, int blocks, int* ob0, int* nb) {
 
 // w_b: per group (starting ob0 * weight_block() floats in), [ib][ky][kx][i][nb][o] =
 // value(o_channel, i_channel, ky, kx), zero past the channel counts: one pointer and
-// immediate offsets reach a tile's weight vectors.
+// immediate offsets reach a tile's weight vectors. The offset of block ob's tap (ib, ky, kx),
+// its (i, o) entry at + i nb 8 + o:
+std::size_t PackedTap(const Blocked& b, int ob, int ob0, int nb, int ib, int ky, int kx) {
+  return ob0 * b.weight_block() + ((static_cast<std::size_t>(ib) * b.kh + ky) * b.kw + kx) * kB * nb * kB +
+         (ob - ob0) * kB;
+}
+
 template <typename F>
 void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value, float* w_b) {
   const int kh = b.kh, kw = b.kw;
@@ -109,8 +115,7 @@ void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value,
     for (int ib = 0; ib < b.ib; ++ib)
       for (int ky = 0; ky < kh; ++ky)
         for (int kx = 0; kx < kw; ++kx) {
-          float* dst = w_b + ob0 * b.weight_block() +
-                       ((static_cast<std::size_t>(ib) * kh + ky) * kw + kx) * kB * nb * kB + (ob - ob0) * kB;
+          float* dst = w_b + PackedTap(b, ob, ob0, nb, ib, ky, kx);
           for (int i = 0; i < kB; ++i)
             for (int o = 0; o < kB; ++o) {
               const int oc = ob * kB + o, ic = ib * kB + i;
@@ -325,8 +330,7 @@ void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, F&& v
               u[4 * r + 3] = gg[r][2];
             }
           }
-          const std::size_t at = ob0 * vb.weight_block() + (static_cast<std::size_t>(ib) * kB + i8) * nb * kB +
-                                 (ob - ob0) * kB + o8;
+          const std::size_t at = PackedTap(vb, ob, ob0, nb, ib, 0, 0) + i8 * nb * kB + o8;
           for (int xi = 0; xi < 16; ++xi) packed[xi * pack_floats + at] = u[xi];
         }
   }
@@ -684,6 +688,8 @@ void WinogradWeightGradient(const Conv2dShape& s, const Blocked& b, const float*
   s1.kernel = 1;
   for (std::int64_t r0 = 0; r0 < tile_rows; r0 += band) {
     const int rows = static_cast<int>(std::min<std::int64_t>(band, tile_rows - r0));
+    const std::size_t v_xi = static_cast<std::size_t>(b.ib) * rows * tw * kB;  // one product's planes
+    const std::size_t gt_xi = static_cast<std::size_t>(b.ob) * rows * tw * kB;
     WinogradInput(b, in_b, r0, rows, v);
     WinogradGradientTiles(gb, gpad, th, tw, g_b, r0, rows, gt);
     // One product xi: V_xi as one image of rows x tw pixels (Ci blocks), Gt_xi likewise (Co).
@@ -697,8 +703,7 @@ void WinogradWeightGradient(const Conv2dShape& s, const Blocked& b, const float*
     Blocked gv = vb;
     gv.ib = b.ob;
     for (int xi = 0; xi < 16; ++xi)
-      WeightGradientCore(s1, vb, v + xi * (v_floats / 16 / band * rows), gv, 0, gt + xi * (gt_floats / 16 / band * rows),
-                         m + xi * m_floats, &ws->packed);
+      WeightGradientCore(s1, vb, v + xi * v_xi, gv, 0, gt + xi * gt_xi, m + xi * m_floats, &ws->packed);
   }
 #pragma omp parallel for schedule(static)
   for (int o = 0; o < Co; ++o)
