@@ -194,6 +194,41 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
   for (const Case& c : cases) CheckCase(c);
 }
 
+// A case's inputs for the blocked passes (float), and the double reference's results for
+// g = dL/dpre (identity activation): out, din (over din0, added to if c.accumulate) and dW
+// (added to dw_start).
+struct BlockedCase {
+  Conv2dShape s;
+  std::vector<double> din0, out_ref, din_ref, dw_ref;
+  std::vector<float> in, w, b, g;
+};
+
+BlockedCase MakeBlockedCase(const Case& c, unsigned seed, double dw_start) {
+  BlockedCase r{Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
+                                  c.act == Activation::kSigmoid ? 0.3 : 1.0), {}, {}, {}, {}, {}, {}, {}, {}};
+  const Conv2dShape& s = r.s;
+  std::mt19937 rng(seed);
+  const auto in = RandomValues(s.in_count(), &rng);
+  const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
+  const auto b = RandomValues(s.out_channels, &rng, -0.2, 0.2);
+  const auto g = RandomValues(s.out_count(), &rng);
+  r.din0 = RandomValues(s.in_count(), &rng);
+  r.out_ref.resize(s.out_count());
+  Conv2dForwardReference(s, in.data(), w.data(), b.data(), r.out_ref.data());
+  Conv2dShape linear = s;
+  linear.activation = Activation::kIdentity;
+  std::vector<double> g_ref = g, db(s.out_channels);
+  r.din_ref = r.din0;
+  r.dw_ref.assign(s.weight_count(), dw_start);
+  Conv2dBackwardReference(linear, in.data(), w.data(), r.out_ref.data(), g_ref.data(), r.din_ref.data(), c.accumulate,
+                          r.dw_ref.data(), db.data());
+  r.in = ToFloat(in);
+  r.w = ToFloat(w);
+  r.b = ToFloat(b);
+  r.g = ToFloat(g);
+  return r;
+}
+
 TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
   // The blocked passes called directly: channels not multiples of 8 (padded blocks), row
   // tails narrower than a tile, every tile group (4, 2, 1 output blocks), k 1 to 7, reductions
@@ -219,32 +254,16 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
       {1, 41, 4, 18, 56, 3, 1, Activation::kElu, true},    {1, 3, 3, 141, 16, 3, 1, Activation::kIdentity, false},
   };
   for (const Case& c : cases) {
-    const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
-                                            c.act == Activation::kSigmoid ? 0.3 : 1.0);
+    // dW accumulated into 0.5, against the reference's.
+    const BlockedCase r = MakeBlockedCase(c, 99 + c.w, 0.5);
+    const Conv2dShape& s = r.s;
     SCOPED_TRACE(s.ToString());
-    std::mt19937 rng(99 + c.w);
-    const auto in = RandomValues(s.in_count(), &rng);
-    const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
-    const auto b = RandomValues(s.out_channels, &rng, -0.2, 0.2);
-    const auto g = RandomValues(s.out_count(), &rng);
-    const auto din0 = RandomValues(s.in_count(), &rng);
-    std::vector<double> out_ref(s.out_count()), din_ref = din0, dw(s.weight_count()), db(s.out_channels);
-    Conv2dForwardReference(s, in.data(), w.data(), b.data(), out_ref.data());
-    // dL/din of the reference for g = dL/dpre: identity activation, the same g.
-    Conv2dShape linear = s;
-    linear.activation = Activation::kIdentity;
-    std::vector<double> g_ref = g;
-    Conv2dBackwardReference(linear, in.data(), w.data(), out_ref.data(), g_ref.data(), din_ref.data(), c.accumulate,
-                            dw.data(), db.data());
+    const auto &inf = r.in, &wf = r.w, &bf = r.b, &gf = r.g;
+    const auto &out_ref = r.out_ref, &din_ref = r.din_ref, &dw_ref = r.dw_ref, &din0 = r.din0;
     ConvWorkspace ws;
-    const auto inf = ToFloat(in), wf = ToFloat(w), bf = ToFloat(b), gf = ToFloat(g);
     std::vector<float> out(s.out_count()), din = ToFloat(din0);
     BlockedConvForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
     EXPECT_LT(ScaledError(out, out_ref), 2e-6);
-    // dW (accumulated into 0.5) against the reference's, for g = dL/dpre.
-    std::vector<double> dw_ref(s.weight_count(), 0.5), db2(s.out_channels), g2 = g, din2(s.in_count());
-    Conv2dBackwardReference(linear, in.data(), w.data(), out_ref.data(), g2.data(), din2.data(), false, dw_ref.data(),
-                            db2.data());
     std::vector<float> dwf(s.weight_count(), 0.5f);
     BlockedConvWeightGradient(s, inf.data(), gf.data(), dwf.data(), &ws);
     EXPECT_LT(ScaledError(dwf, dw_ref), 2e-6) << "dL/dW";
@@ -285,25 +304,13 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
       {3, 48, 6, 30, 32, 3, 1, Activation::kSigmoid, true},
   };
   for (const Case& c : cases) {
-    const Conv2dShape s = Conv2dShape::Make(c.batch, c.ci, c.h, c.w, c.co, c.k, c.stride, c.act,
-                                            c.act == Activation::kSigmoid ? 0.3 : 1.0);
+    const BlockedCase r = MakeBlockedCase(c, 7 + c.w, 0.0);
+    const Conv2dShape& s = r.s;
     SCOPED_TRACE(s.ToString());
     ASSERT_TRUE(BlockedConvUsesWinograd(s, false));
     ASSERT_TRUE(BlockedConvUsesWinograd(s, true));
-    std::mt19937 rng(7 + c.w);
-    const auto in = RandomValues(s.in_count(), &rng);
-    const auto w = RandomValues(s.weight_count(), &rng, -0.3, 0.3);
-    const auto b = RandomValues(s.out_channels, &rng, -0.2, 0.2);
-    const auto g = RandomValues(s.out_count(), &rng);
-    const auto din0 = RandomValues(s.in_count(), &rng);
-    std::vector<double> out_ref(s.out_count()), din_ref = din0, dw_ref(s.weight_count()), db(s.out_channels);
-    Conv2dForwardReference(s, in.data(), w.data(), b.data(), out_ref.data());
-    Conv2dShape linear = s;
-    linear.activation = Activation::kIdentity;
-    std::vector<double> g_ref = g;
-    Conv2dBackwardReference(linear, in.data(), w.data(), out_ref.data(), g_ref.data(), din_ref.data(), c.accumulate,
-                            dw_ref.data(), db.data());
-    const auto inf = ToFloat(in), wf = ToFloat(w), bf = ToFloat(b), gf = ToFloat(g);
+    const auto &inf = r.in, &wf = r.w, &bf = r.b, &gf = r.g;
+    const auto &out_ref = r.out_ref, &din_ref = r.din_ref, &dw_ref = r.dw_ref, &din0 = r.din0;
     // One tile row holds 16 x max(input, output blocks) x W/2 x 8 floats.
     const std::size_t row_floats = 16 * static_cast<std::size_t>((std::max(c.ci, c.co) + 7) / 8) * (c.w / 2) * 8;
     std::vector<float> out_first, din_first;

@@ -98,31 +98,31 @@ void GroupOf(int ob, int blocks, int* ob0, int* nb) {
 
 // w_b: per group (starting ob0 * weight_block() floats in), [ib][ky][kx][i][nb][o] =
 // value(o_channel, i_channel, ky, kx), zero past the channel counts: one pointer and
-// immediate offsets reach a tile's weight vectors. The offset of block ob's tap (ib, ky, kx),
-// its (i, o) entry at + i nb 8 + o:
-std::size_t PackedTap(const Blocked& b, int ob, int ob0, int nb, int ib, int ky, int kx) {
-  return ob0 * b.weight_block() + ((static_cast<std::size_t>(ib) * b.kh + ky) * b.kw + kx) * kB * nb * kB +
-         (ob - ob0) * kB;
-}
-
+// immediate offsets reach a tile's weight vectors. f(o_channel, i_channel, ky, kx, offset)
+// for every entry of that layout, output blocks split between the threads.
 template <typename F>
-void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value, float* w_b) {
-  const int kh = b.kh, kw = b.kw;
+void ForEachPackedEntry(const Blocked& b, F&& f) {
 #pragma omp parallel for schedule(static)
   for (int ob = 0; ob < b.ob; ++ob) {
     int ob0, nb;
     GroupOf(ob, b.ob, &ob0, &nb);
     for (int ib = 0; ib < b.ib; ++ib)
-      for (int ky = 0; ky < kh; ++ky)
-        for (int kx = 0; kx < kw; ++kx) {
-          float* dst = w_b + PackedTap(b, ob, ob0, nb, ib, ky, kx);
+      for (int ky = 0; ky < b.kh; ++ky)
+        for (int kx = 0; kx < b.kw; ++kx) {
+          const std::size_t tap = ob0 * b.weight_block() +
+                                  ((static_cast<std::size_t>(ib) * b.kh + ky) * b.kw + kx) * kB * nb * kB +
+                                  (ob - ob0) * kB;
           for (int i = 0; i < kB; ++i)
-            for (int o = 0; o < kB; ++o) {
-              const int oc = ob * kB + o, ic = ib * kB + i;
-              dst[i * nb * kB + o] = (oc < out_channels && ic < in_channels) ? value(oc, ic, ky, kx) : 0.0f;
-            }
+            for (int o = 0; o < kB; ++o) f(ob * kB + o, ib * kB + i, ky, kx, tap + i * nb * kB + o);
         }
   }
+}
+
+template <typename F>
+void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value, float* w_b) {
+  ForEachPackedEntry(b, [&](int oc, int ic, int ky, int kx, std::size_t at) {
+    w_b[at] = (oc < out_channels && ic < in_channels) ? value(oc, ic, ky, kx) : 0.0f;
+  });
 }
 
 // One tile: UR pixels (x0 ..) of row y, NB output blocks (ob0 ..), the whole reduction.
@@ -305,35 +305,26 @@ constexpr std::size_t kWinogradBandFloats = std::size_t{1} << 20;
 template <typename F>
 void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, F&& value, float* packed,
                      std::size_t pack_floats) {
-#pragma omp parallel for schedule(static)
-  for (int ob = 0; ob < vb.ob; ++ob) {
-    int ob0, nb;
-    GroupOf(ob, vb.ob, &ob0, &nb);
-    for (int ib = 0; ib < vb.ib; ++ib)
-      for (int i8 = 0; i8 < kB; ++i8)
-        for (int o8 = 0; o8 < kB; ++o8) {
-          const int o = ob * kB + o8, i = ib * kB + i8;
-          float u[16] = {};
-          if (o < out_channels && i < in_channels) {
-            float gg[4][3];
-            for (int x = 0; x < 3; ++x) {
-              const float g0 = value(o, i, 0, x), g1 = value(o, i, 1, x), g2 = value(o, i, 2, x);
-              gg[0][x] = g0;
-              gg[1][x] = 0.5f * (g0 + g1 + g2);
-              gg[2][x] = 0.5f * (g0 - g1 + g2);
-              gg[3][x] = g2;
-            }
-            for (int r = 0; r < 4; ++r) {
-              u[4 * r + 0] = gg[r][0];
-              u[4 * r + 1] = 0.5f * (gg[r][0] + gg[r][1] + gg[r][2]);
-              u[4 * r + 2] = 0.5f * (gg[r][0] - gg[r][1] + gg[r][2]);
-              u[4 * r + 3] = gg[r][2];
-            }
-          }
-          const std::size_t at = PackedTap(vb, ob, ob0, nb, ib, 0, 0) + i8 * nb * kB + o8;
-          for (int xi = 0; xi < 16; ++xi) packed[xi * pack_floats + at] = u[xi];
-        }
-  }
+  ForEachPackedEntry(vb, [&](int o, int i, int, int, std::size_t at) {
+    float u[16] = {};
+    if (o < out_channels && i < in_channels) {
+      float gg[4][3];
+      for (int x = 0; x < 3; ++x) {
+        const float g0 = value(o, i, 0, x), g1 = value(o, i, 1, x), g2 = value(o, i, 2, x);
+        gg[0][x] = g0;
+        gg[1][x] = 0.5f * (g0 + g1 + g2);
+        gg[2][x] = 0.5f * (g0 - g1 + g2);
+        gg[3][x] = g2;
+      }
+      for (int r = 0; r < 4; ++r) {
+        u[4 * r + 0] = gg[r][0];
+        u[4 * r + 1] = 0.5f * (gg[r][0] + gg[r][1] + gg[r][2]);
+        u[4 * r + 2] = 0.5f * (gg[r][0] - gg[r][1] + gg[r][2]);
+        u[4 * r + 3] = gg[r][2];
+      }
+    }
+    for (int xi = 0; xi < 16; ++xi) packed[xi * pack_floats + at] = u[xi];
+  });
 }
 
 // Tile rows [r0, r0 + rows) (r = n H/2 + ty) of in_b (blocked as b, padded by 1) -> v, the 16
