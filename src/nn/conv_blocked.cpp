@@ -295,22 +295,35 @@ void FromBlocked(const float* out_b, const Blocked& b, int channels, int height,
 // tiles; the transforms work on whole blocks of 8 channels.
 //   B^T = [1 0 -1 0; 0 1 1 0; 0 -1 1 0; 0 1 0 -1]   G = [1 0 0; .5 .5 .5; .5 -.5 .5; 0 0 1]
 //   A^T = [1 1 1 0; 0 1 -1 -1]
+// A k x k kernel with k = 2 S + 1 (5, 7) is split into S x S 3 x 3 sub-kernels at even
+// offsets (2 a, 2 b), a, b < S: taps 0..2 in the first, then 2 a + 1 and 2 a + 2 in sub-kernel a
+// (its first tap, 2 a, belongs to sub-kernel a - 1 and is zero here). Offsets of whole tiles
+// mean every sub-kernel reads the same transformed tiles, shifted by (a, b) on the tile grid,
+// so the 16 GEMMs become S x S-tap blocked convolutions over that grid:
+// 16 S^2 products per 2 x 2 outputs against 4 k^2 multiplies (5 x 5: 64 against 100,
+// 7 x 7: 144 against 196). The tile grid has S - 1 more rows and columns than the outputs'.
 // Tile rows (n, ty) go in bands whose transformed tiles stay within kWinogradBandFloats
-// (L3-sized), so the 16 products of a band are computed while its tiles are cached.
+// (L3-sized), so the 16 products of a band are computed while its tiles are cached; for S > 1 a
+// band stays in one image and holds S - 1 more tile rows, shared with the next band.
 constexpr std::size_t kWinogradBandFloats = std::size_t{1} << 20;
 
-// packed + xi pack_floats: the 1x1 weights of product xi in PackWeights' layout for vb,
-// (G g G^T)[a][c] for xi = 4 a + c and g = value(o, i, ., .), zero past the channel counts;
-// transformed and packed in one pass over the weights.
+int SubKernels(int k) { return (k - 1) / 2; }
+
+// packed + xi pack_floats: the S x S-tap weights of product xi in PackWeights' layout for vb,
+// tap (sa, sb) = (G g G^T)[a][c] for xi = 4 a + c and g the sub-kernel (sa, sb) of value(o, i,
+// ., .), zero past the channel counts; transformed and packed in one pass over the weights.
 template <typename F>
 void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, F&& value, float* packed,
                      std::size_t pack_floats) {
-  ForEachPackedEntry(vb, [&](int o, int i, int, int, std::size_t at) {
+  ForEachPackedEntry(vb, [&](int o, int i, int sa, int sb, std::size_t at) {
     float u[16] = {};
     if (o < out_channels && i < in_channels) {
+      auto tap = [&](int p, int q) {
+        return (p > 0 || sa == 0) && (q > 0 || sb == 0) ? value(o, i, 2 * sa + p, 2 * sb + q) : 0.0f;
+      };
       float gg[4][3];
       for (int x = 0; x < 3; ++x) {
-        const float g0 = value(o, i, 0, x), g1 = value(o, i, 1, x), g2 = value(o, i, 2, x);
+        const float g0 = tap(0, x), g1 = tap(1, x), g2 = tap(2, x);
         gg[0][x] = g0;
         gg[1][x] = 0.5f * (g0 + g1 + g2);
         gg[2][x] = 0.5f * (g0 - g1 + g2);
@@ -327,10 +340,11 @@ void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, F&& v
   });
 }
 
-// Tile rows [r0, r0 + rows) (r = n H/2 + ty) of in_b (blocked as b, padded by 1) -> v, the 16
-// transformed planes (N' = 16 images of vb: (ib, rows, W/2, 8) each), v_xi = B^T d B.
-void WinogradInput(const Blocked& b, const float* in_b, std::int64_t r0, int rows, float* v) {
-  const int th = b.ho / 2, tw = b.wt / 2;
+// Tile-grid rows [r0, r0 + rows) (r = n gh + ty, gh x gw tiles per image) of in_b (blocked as
+// b, padded by S) -> v, the 16 transformed planes (N' = 16 images of vb: (ib, rows, gw, 8)
+// each), v_xi = B^T d B of the 4 x 4 input at (2 ty, 2 tx).
+void WinogradInput(const Blocked& b, const float* in_b, int gh, int gw, std::int64_t r0, int rows, float* v) {
+  const int th = gh, tw = gw;
   const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
   const std::size_t xi_stride = static_cast<std::size_t>(b.ib) * rows * tw * kB;
 #pragma omp parallel for schedule(static)
@@ -397,26 +411,31 @@ void WinogradOutput(const Blocked& b, const float* m, std::int64_t r0, int rows,
   }
 }
 
-// out_b (blocked as b) = the 3x3 "same" correlation of in_b (blocked as b, padded by 1) with
-// value(o, i, ky, kx), o < out_channels, i < in_channels; H and W even. band_floats bounds a
-// band's transformed tiles (tests pass small bands to cover several).
+// out_b (blocked as b) = the k x k "same" correlation (k = 3, 5, 7) of in_b (blocked as b,
+// padded by S = (k - 1) / 2) with value(o, i, ky, kx), o < out_channels, i < in_channels; H
+// and W even. band_floats bounds a band's transformed tiles (tests pass small bands to cover
+// several).
 template <typename F>
 void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_channels, F&& value, float* out_b,
                   ConvWorkspace* ws, std::size_t band_floats) {
-  const int th = b.ho / 2, tw = b.wt / 2;
-  const std::int64_t tile_rows = static_cast<std::int64_t>(b.n) * th;
-  // vb: one band as 16 images (one per product xi) of rows x tw pixels, 1x1 taps, image xi
-  // with the packed weights of product xi.
-  const std::size_t per_row = static_cast<std::size_t>(16) * std::max(b.ib, b.ob) * tw * kB;
-  const int band = static_cast<int>(std::clamp<std::int64_t>(static_cast<std::int64_t>(band_floats / per_row), 1, tile_rows));
+  const int S = SubKernels(b.k), th = b.ho / 2, tw = b.wt / 2, gh = th + S - 1, gw = tw + S - 1;
+  // Without a halo (S = 1) the bands run over the tile rows of all images; with one, over each
+  // image's.
+  const std::int64_t span = S == 1 ? static_cast<std::int64_t>(b.n) * th : th;
+  const int images = S == 1 ? 1 : b.n;
+  // vb: one band as 16 images (one per product xi) of (rows + S - 1) x gw transformed tiles,
+  // S x S taps, image xi with the packed weights of product xi; rows x tw outputs.
+  const std::size_t per_row = static_cast<std::size_t>(16) * std::max(b.ib, b.ob) * gw * kB;
+  const int band = static_cast<int>(std::clamp<std::int64_t>(static_cast<std::int64_t>(band_floats / per_row), 1, span));
   Blocked vb = b;
   vb.n = 16;
-  vb.k = vb.kh = vb.kw = 1;
+  vb.k = vb.kh = vb.kw = S;
   vb.st = 1;
   vb.oy = vb.ox = vb.pad = 0;
-  vb.wp = vb.wt = tw;
+  vb.wp = gw;
+  vb.wt = tw;
   const std::size_t pack_floats = vb.weight_block() * vb.ob;
-  const std::size_t v_floats = static_cast<std::size_t>(16) * b.ib * band * tw * kB;
+  const std::size_t v_floats = static_cast<std::size_t>(16) * b.ib * (band + S - 1) * gw * kB;
   const std::size_t m_floats = static_cast<std::size_t>(16) * b.ob * band * tw * kB;
   ws->winograd.Resize(16 * pack_floats + v_floats + m_floats);
   float* packed = ws->winograd.data();
@@ -424,25 +443,32 @@ void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_
   float* m = v + v_floats;
   WinogradWeights(out_channels, in_channels, vb, value, packed, pack_floats);
   vb.wstride = pack_floats;
-  for (std::int64_t r0 = 0; r0 < tile_rows; r0 += band) {
-    const int rows = static_cast<int>(std::min<std::int64_t>(band, tile_rows - r0));
-    vb.hp = vb.ho = rows;
-    WinogradInput(b, in_b, r0, rows, v);
-    BlockedCore(vb, v, packed, m);
-    WinogradOutput(b, m, r0, rows, out_b);
-  }
+  for (int n = 0; n < images; ++n)
+    for (std::int64_t t0 = 0; t0 < span; t0 += band) {
+      const int rows = static_cast<int>(std::min<std::int64_t>(band, span - t0));
+      vb.hp = rows + S - 1;
+      vb.ho = rows;
+      WinogradInput(b, in_b, gh, gw, n * gh + t0, rows + S - 1, v);
+      BlockedCore(vb, v, packed, m);
+      WinogradOutput(b, m, n * th + t0, rows, out_b);
+    }
 }
 
-// For a 3x3 stride-1 correlation from conv_in to conv_out channels (the layer's, or swapped
-// for dL/din); both bounds measured in layer_passes_benchmark. With fewer than 32 channels on
+// For a 3x3, 5x5 or 7x7 stride-1 correlation from conv_in to conv_out channels (the layer's, or
+// swapped for dL/din); both bounds measured in layer_passes_benchmark on the 3x3 layers. With fewer than 32 channels on
 // either side (upconv1: 32 -> 16 at 512 x 256) the 16 GEMMs are too thin to pay for the
 // transforms' memory traffic. With fewer than 128 tiles (the 16 x 8 layers at batch 1: 32)
 // transforming the weights (16 x Ci x Co floats) costs more than the multiplies it saves.
 constexpr std::int64_t kWinogradMinTiles = 128;
 bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out) {
   const std::int64_t tiles = static_cast<std::int64_t>(s.batch) * (s.in_height / 2) * (s.in_width / 2);
-  return s.kernel == 3 && s.stride == 1 && s.in_height % 2 == 0 && s.in_width % 2 == 0 && conv_in >= 32 &&
+  return (s.kernel == 3 || s.kernel == 5 || s.kernel == 7) && s.stride == 1 && s.in_height % 2 == 0 && s.in_width % 2 == 0 && conv_in >= 32 &&
          conv_out >= 32 && tiles >= kWinogradMinTiles;
+}
+
+// dW by F(3x3, 2x2) for 3x3 only: the larger kernels' dW stays direct.
+bool WinogradWeightGradientApplies(const Conv2dShape& s) {
+  return s.kernel == 3 && WinogradApplies(s, s.in_channels, s.out_channels);
 }
 
 std::size_t BandFloats(std::size_t requested) { return requested > 0 ? requested : kWinogradBandFloats; }
@@ -681,7 +707,7 @@ void WinogradWeightGradient(const Conv2dShape& s, const Blocked& b, const float*
     const int rows = static_cast<int>(std::min<std::int64_t>(band, tile_rows - r0));
     const std::size_t v_xi = static_cast<std::size_t>(b.ib) * rows * tw * kB;  // one product's planes
     const std::size_t gt_xi = static_cast<std::size_t>(b.ob) * rows * tw * kB;
-    WinogradInput(b, in_b, r0, rows, v);
+    WinogradInput(b, in_b, th, tw, r0, rows, v);
     WinogradGradientTiles(gb, gpad, th, tw, g_b, r0, rows, gt);
     // One product xi: V_xi as one image of rows x tw pixels (Ci blocks), Gt_xi likewise (Co).
     Blocked vb = b;
@@ -744,7 +770,7 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, s.in_channels, s.in_height, s.in_width, b, ws->columns.data());
   ToBlocked(g, s.out_channels, b.ho, b.wt, gb, ws->staging.data());
-  if (WinogradApplies(s, s.in_channels, s.out_channels))
+  if (WinogradWeightGradientApplies(s))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, ws, kWinogradBandFloats);
   else
     WeightGradientCore(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, &ws->packed);
@@ -835,7 +861,7 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
   ToBlocked(g, Co, H, W, gb, ws->staging.data());
-  if (WinogradApplies(s, Ci, Co))
+  if (WinogradWeightGradientApplies(s))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, ws,
                            BandFloats(winograd_band_floats));
   else

@@ -23,15 +23,16 @@ namespace zdepth::nn {
 // dL/din stride 1).
 bool BlockedConvAvailable(const Conv2dShape& s);
 
-// Same contracts as the passes of Conv2dForward / Conv2dBackward (conv2d.h). 3x3 stride 1 with
-// even H and W (the forward and dL/din) runs as Winograd F(2x2, 3x3): 16 channel GEMMs on
-// transformed 4x4 tiles, in bands of tile rows whose transformed tiles take at most
+// Same contracts as the passes of Conv2dForward / Conv2dBackward (conv2d.h). 3x3, 5x5 and 7x7
+// stride 1 with even H and W (the forward and dL/din) run as Winograd F(2x2, 3x3): 16 channel
+// GEMMs on transformed 4x4 tiles (5x5 and 7x7 as 2 x 2 and 3 x 3 sub-kernels of 3x3 at even
+// offsets, sharing the tiles), in bands of tile rows whose transformed tiles take at most
 // winograd_band_floats floats (0: the default, L3-sized; tests pass small bands).
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                         ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
 // Whether BlockedConvForward and dW (input_gradient false) or the stride-1 dL/din (true) of s
-// run as Winograd: 3x3 stride 1, even H and W, >= 32 channels on both sides, >= 128 tiles of
-// 2 x 2.
+// run as Winograd: 3x3, 5x5 or 7x7 stride 1, even H and W, >= 32 channels on both sides, >= 128
+// tiles of 2 x 2 (dW: 3x3 only).
 bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient);
 // Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
@@ -40,8 +41,8 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
 // dweight (Co, Ci, k, k) += sum over images and output pixels of g(o, y, x) in(i, s y + ky - p,
 // s x + kx - p), stride 1 or 2; tiles of 3 output blocks x 4 input channels of one tap along
 // an output row (12 accumulators), each (output blocks, input block) item owned by one thread.
-// Where BlockedConvUsesWinograd(s, false), as Winograd F(3x3, 2x2) over the same 4x4 input
-// tiles (here and in BlockedConvBackward).
+// Where BlockedConvUsesWinograd(s, false) and k = 3, as Winograd F(3x3, 2x2) over the same 4x4
+// input tiles (here and in BlockedConvBackward).
 void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
                                ConvWorkspace* ws);
 
