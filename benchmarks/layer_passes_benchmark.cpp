@@ -97,26 +97,30 @@ void Run() {
       for (float& x : v) x = 0.1f * u(rng);
       return v;
     };
-    const auto in = filled(s.in_count()), w = filled(s.weight_count()), b = filled(s.out_channels);
-    const auto g0 = filled(s.out_count());
-    std::vector<float> out(s.out_count()), g(s.out_count()), din(s.in_count()), dw(s.weight_count()),
-        db(s.out_channels);
+    // The upconvs run as the network runs them: fused with their nearest x2 upsampling, from
+    // the quarter-size input x and to dL/dx, where Conv2dUpsampledFused (UpConv).
+    const bool fused = l.name.rfind("upconv", 0) == 0 && Conv2dUpsampledFused(s);
+    const auto in = filled(fused ? s.in_count() / 4 : s.in_count()), w = filled(s.weight_count());
+    const auto b = filled(s.out_channels), g0 = filled(s.out_count());
+    std::vector<float> out(s.out_count()), g(s.out_count()), din(in.size()), dw(s.weight_count()), db(s.out_channels);
     ConvWorkspace ws;
-    const double fwd = MedianMs(FLAGS_reps, [&] { Conv2dForward(s, in.data(), w.data(), b.data(), out.data(), &ws); });
-    const double weights = MedianMs(FLAGS_reps, [&] {
+    auto forward = [&] {
+      fused ? Conv2dUpsampledForward(s, in.data(), w.data(), b.data(), out.data(), &ws)
+            : Conv2dForward(s, in.data(), w.data(), b.data(), out.data(), &ws);
+    };
+    auto backward = [&](float* d) {
       g = g0;
-      Conv2dBackward(s, in.data(), w.data(), out.data(), g.data(), static_cast<float*>(nullptr), false, dw.data(),
-                     db.data(), &ws);
-    });
-    const double full = MedianMs(FLAGS_reps, [&] {
-      g = g0;
-      Conv2dBackward(s, in.data(), w.data(), out.data(), g.data(), din.data(), false, dw.data(), db.data(), &ws);
-    });
+      fused ? Conv2dUpsampledBackward(s, in.data(), w.data(), out.data(), g.data(), d, false, dw.data(), db.data(), &ws)
+            : Conv2dBackward(s, in.data(), w.data(), out.data(), g.data(), d, false, dw.data(), db.data(), &ws);
+    };
+    const double fwd = MedianMs(FLAGS_reps, forward);
+    const double weights = MedianMs(FLAGS_reps, [&] { backward(nullptr); });
+    const double full = MedianMs(FLAGS_reps, [&] { backward(din.data()); });
     const double copy = MedianMs(FLAGS_reps, [&] { g = g0; });
     std::printf(
-        "{\"layer\": \"%s\", \"mb\": %d, \"ic\": %d, \"oc\": %d, \"ih\": %d, \"iw\": %d, \"k\": %d, \"s\": %d, "
+        "{\"layer\": \"%s\", \"fused_upsample\": %s, \"mb\": %d, \"ic\": %d, \"oc\": %d, \"ih\": %d, \"iw\": %d, \"k\": %d, \"s\": %d, "
         "\"gmac\": %.6f, \"forward_ms\": %.3f, \"backward_weights_ms\": %.3f, \"backward_data_ms\": %.3f}\n",
-        l.name.c_str(), s.batch, s.in_channels, s.out_channels, s.in_height, s.in_width, s.kernel, s.stride,
+        l.name.c_str(), fused ? "true" : "false", s.batch, s.in_channels, s.out_channels, s.in_height, s.in_width, s.kernel, s.stride,
         s.macs() / 1e9, fwd, std::max(0.0, weights - copy), std::max(0.0, full - weights));
     std::fflush(stdout);
   }

@@ -58,8 +58,8 @@ void ConfidenceNet<T>::Backward() {
                    &workspace_);
   });
   for (int d = kBlocks - 1; d >= 0; --d) {
-    Tensor<T>& below = d == 0 ? encoder_.block(kBlocks - 1).grad : upconv_[d - 1].conv.grad;
-    upconv_[d].Backward(below.data(), &params_, &workspace_, &profiler_, "conf.upsample");
+    ConvLayer<T>& below = d == 0 ? encoder_.block(kBlocks - 1) : upconv_[d - 1].conv;
+    upconv_[d].Backward(below.out.data(), below.grad.data(), &params_, &workspace_, &profiler_, "conf.upsample");
   }
   encoder_.Backward(input_.data(), false, &params_, &workspace_, &profiler_);
 }

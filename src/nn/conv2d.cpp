@@ -69,6 +69,16 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
   Conv2dBackwardGemm(s, in, weight, out, dout, din, accumulate_din, dweight, dbias, ws != nullptr ? ws : &local);
 }
 
+bool Conv2dUpsampledAvailable(const Conv2dShape&) { return false; }
+bool Conv2dUpsampledFused(const Conv2dShape&) { return false; }
+void Conv2dUpsampledForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*) {
+  throw std::logic_error("Conv2dUpsampledForward: no fused pass in this build");
+}
+void Conv2dUpsampledBackward(const Conv2dShape&, const float*, const float*, const float*, float*, float*, bool,
+                             float*, float*, ConvWorkspace*) {
+  throw std::logic_error("Conv2dUpsampledBackward: no fused pass in this build");
+}
+
 #else  // ZDEPTH_SIMD_KERNELS
 
 namespace {
@@ -574,6 +584,37 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
   s.Validate();
   ActivationAndBiasBackward(s, out, dout, dbias);
   BackwardFast(s, in, weight, dout, din, accumulate_din, dweight, ws);
+}
+
+bool Conv2dUpsampledAvailable(const Conv2dShape& s) { return BlockedUpsampledConvAvailable(s); }
+
+// Taken on AVX2 only, as the blocked layout it runs in (above; AVX-512 keeps upsample + conv),
+// for inputs x of >= 32 columns (upconv1..4 at 512 x 256), measured per layer with
+// layer_passes_benchmark at batch 1 and 4: there the three passes take 0.5 to 0.8 of upsample +
+// conv (Winograd for >= 32 channels); for x of 16 columns and fewer (upconv5..7, 256 to 512
+// channels) summing the 4 parities' 2 x 2 weights costs more than the multiplies it saves.
+bool Conv2dUpsampledFused(const Conv2dShape& s) {
+#if defined(__AVX512F__)
+  (void)s;
+  return false;
+#else
+  return BlockedUpsampledConvAvailable(s) && s.in_width >= 64;
+#endif
+}
+
+void Conv2dUpsampledForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias, float* out,
+                            ConvWorkspace* ws) {
+  s.Validate();
+  if (!Conv2dUpsampledAvailable(s)) throw std::logic_error("Conv2dUpsampledForward: no fused pass for " + s.ToString());
+  BlockedUpsampledConvForward(s, x, weight, bias, out, ws);
+}
+
+void Conv2dUpsampledBackward(const Conv2dShape& s, const float* x, const float* weight, const float* out, float* dout,
+                             float* dx, bool accumulate_dx, float* dweight, float* dbias, ConvWorkspace* ws) {
+  s.Validate();
+  if (!Conv2dUpsampledAvailable(s)) throw std::logic_error("Conv2dUpsampledBackward: no fused pass for " + s.ToString());
+  ActivationAndBiasBackward(s, out, dout, dbias);
+  BlockedUpsampledConvBackward(s, x, weight, dout, dx, accumulate_dx, dweight, ws);
 }
 
 #endif  // ZDEPTH_SIMD_KERNELS

@@ -77,6 +77,20 @@ template <typename T>
 void Conv2dBackward(const Conv2dShape& s, const T* in, const T* weight, const T* out, T* dout, T* din,
                     bool accumulate_din, T* dweight, T* dbias, ConvWorkspace* ws);
 
+// The convolution s applied to u = nearest_x2(x), x (N, Ci, s.in_height / 2, s.in_width / 2),
+// in one pass that never forms u (conv_blocked.h: 16 multiplies per 2 x 2 outputs instead of
+// 36), where Conv2dUpsampledAvailable(s) (AVX2 builds; 3x3 stride 1, even sizes; else they
+// throw std::logic_error). Same contracts as Conv2dForward / Conv2dBackward, with din replaced
+// by dx (N, Ci, H / 2, W / 2), the gradient through the upsampling. Conv2dUpsampledFused(s):
+// whether the decoder (UpConv) takes this pass, where it was measured faster than upsampling
+// then convolving.
+bool Conv2dUpsampledAvailable(const Conv2dShape& s);
+bool Conv2dUpsampledFused(const Conv2dShape& s);
+void Conv2dUpsampledForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias, float* out,
+                            ConvWorkspace* ws);
+void Conv2dUpsampledBackward(const Conv2dShape& s, const float* x, const float* weight, const float* out, float* dout,
+                             float* dx, bool accumulate_dx, float* dweight, float* dbias, ConvWorkspace* ws);
+
 }  // namespace zdepth::nn
 
 #endif  // ZDEPTH_SRC_NN_CONV2D_H_

@@ -869,6 +869,163 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats);
 }
 
+// The 3x3 "same" convolution of u = nearest_x2(x), x (N, Ci, h, w), without u: output
+// (2 y + dy, 2 x + dx) reads u rows 2 y + dy + ky - 1, i.e. x rows y + floor((dy + ky - 1) / 2),
+// two distinct rows per parity dy. So each output parity (dy, dx) is a 2 x 2 correlation of x
+// (padded by 1, taps at offset (dy, dx)) with summed weights
+//   W_p(o, i, ty, tx) = sum of W(o, i, ky, kx) over PhaseTap(dy, ky) = ty, PhaseTap(dx, kx) = tx,
+// 16 multiplies per 2 x 2 outputs instead of 36, on a quarter of the pixels.
+namespace {
+
+int PhaseTap(int d, int k) { return (d + k + 1) / 2 - d; }
+
+// W_p of parity p = 2 dy + dx for weight (Co, Ci, 3, 3).
+float PhaseWeight(const float* weight, int Ci, int p, int o, int i, int ty, int tx) {
+  const int dy = p / 2, dx = p % 2;
+  const float* w = weight + (static_cast<std::size_t>(o) * Ci + i) * 9;
+  float sum = 0.0f;
+  for (int ky = 0; ky < 3; ++ky)
+    for (int kx = 0; kx < 3; ++kx)
+      if (PhaseTap(dy, ky) == ty && PhaseTap(dx, kx) == tx) sum += w[ky * 3 + kx];
+  return sum;
+}
+
+// The x blocked with padding 1, and the 2 x 2 problem (ho = h, wt = w) of every parity.
+Blocked UpsampledBlocked(const Conv2dShape& s) {
+  Blocked b = MakeBlocked(s.batch, s.in_channels, s.out_channels, s.in_height / 2, s.in_width / 2, 3, 1);
+  b.k = b.kh = b.kw = 2;
+  return b;
+}
+
+// out (N, Co, 2h, 2w) from the 4 parities' blocked outputs (p = 2 dy + dx, each blocked as b,
+// p_floats apart) + bias, then act on each row while it is in L1.
+void FromParities(const float* out_b, std::size_t p_floats, const Blocked& b, int channels, const float* bias,
+                  float* out, Activation act, float act_scale) {
+  const int blocks = Blocks(channels), H = 2 * b.ho, W = 2 * b.wt;
+  const std::int64_t rows = static_cast<std::int64_t>(b.n) * blocks * H;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t r = 0; r < rows; ++r) {
+    const int Y = static_cast<int>(r % H), cb = static_cast<int>((r / H) % blocks);
+    const int n = static_cast<int>(r / (static_cast<std::int64_t>(H) * blocks));
+    const float* row0 = out_b + 2 * (Y % 2) * p_floats + n * b.out_image() +
+                        ((static_cast<std::size_t>(cb) * b.ho + Y / 2) * b.wt) * kB;
+    const float* row1 = row0 + p_floats;
+    for (int c = 0; c < kB; ++c) {
+      const int ch = cb * kB + c;
+      if (ch >= channels) break;
+      float* dst = out + ((static_cast<std::size_t>(n) * channels + ch) * H + Y) * W;
+      const float bv = bias != nullptr ? bias[ch] : 0.0f;
+      for (int x = 0; x < b.wt; ++x) {
+        dst[2 * x] = row0[static_cast<std::size_t>(x) * kB + c] + bv;
+        dst[2 * x + 1] = row1[static_cast<std::size_t>(x) * kB + c] + bv;
+      }
+      if (act != Activation::kIdentity) ActivationForward<float>(act, dst, dst, W, act_scale);
+    }
+  }
+}
+
+// g (N, Co, 2h, 2w) -> gs (blocked as gs: N, 4 gob, h + 2, w + 2, 8), block p gob + cb holding
+// parity p's g(o, 2 y + dy, 2 x + dx) at row y + 1 + dy, column x + 1 + dx (zero elsewhere):
+// dL/dx then reads every parity at one offset (1, 1).
+void ToBlockedParities(const float* g, int channels, const Blocked& gs, int gob, float* gs_b) {
+  const int h = gs.ho, w = gs.wt, H = 2 * h, W = 2 * w;
+  const std::int64_t rows = static_cast<std::int64_t>(gs.n) * gs.ib * gs.hp;
+#pragma omp parallel for schedule(static)
+  for (std::int64_t r = 0; r < rows; ++r) {
+    const int R = static_cast<int>(r % gs.hp), sb = static_cast<int>((r / gs.hp) % gs.ib);
+    const int n = static_cast<int>(r / (static_cast<std::int64_t>(gs.hp) * gs.ib));
+    const int p = sb / gob, cb = sb % gob, dy = p / 2, dx = p % 2;
+    float* dst = gs_b + static_cast<std::size_t>(r) * gs.wp * kB;
+    std::memset(dst, 0, sizeof(float) * gs.wp * kB);
+    const int y = R - 1 - dy;
+    if (y < 0 || y >= h) continue;
+    for (int c = 0; c < kB; ++c) {
+      const int ch = cb * kB + c;
+      if (ch >= channels) break;
+      const float* src = g + ((static_cast<std::size_t>(n) * channels + ch) * H + 2 * y + dy) * W + dx;
+      float* d = dst + static_cast<std::size_t>(1 + dx) * kB + c;
+      for (int x = 0; x < w; ++x) d[static_cast<std::size_t>(x) * kB] = src[2 * x];
+    }
+  }
+}
+
+}  // namespace
+
+bool BlockedUpsampledConvAvailable(const Conv2dShape& s) {
+  return s.kernel == 3 && s.stride == 1 && s.in_height % 2 == 0 && s.in_width % 2 == 0;
+}
+
+void BlockedUpsampledConvForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias,
+                                 float* out, ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels;
+  const Blocked b = UpsampledBlocked(s);
+  const std::size_t w_floats = b.weight_block() * b.ob, p_floats = b.out_image() * b.n;
+  ws->columns.Resize(b.in_image() * b.n);
+  ws->packed.Resize(4 * w_floats);
+  ws->staging.Resize(4 * p_floats);
+  ToBlocked(x, Ci, b.ho, b.wt, b, ws->columns.data());
+  for (int p = 0; p < 4; ++p) {
+    Blocked bp = b;
+    bp.oy = p / 2;
+    bp.ox = p % 2;
+    float* packed = ws->packed.data() + p * w_floats;
+    PackWeights(Co, Ci, bp, [&](int o, int i, int ty, int tx) { return PhaseWeight(weight, Ci, p, o, i, ty, tx); },
+                packed);
+    BlockedCore(bp, ws->columns.data(), packed, ws->staging.data() + p * p_floats);
+  }
+  FromParities(ws->staging.data(), p_floats, b, Co, bias, out, s.activation, static_cast<float>(s.activation_scale));
+}
+
+void BlockedUpsampledConvBackward(const Conv2dShape& s, const float* x, const float* weight, const float* g,
+                                  float* dx, bool accumulate, float* dweight, ConvWorkspace* ws) {
+  const int Ci = s.in_channels, Co = s.out_channels, gob = Blocks(Co);
+  const Blocked b = UpsampledBlocked(s);
+  // The parities of g stacked as 4 gob input blocks of dL/dx's 2 x 2 correlation (Ci outputs).
+  Blocked gs = MakeBlocked(s.batch, 4 * gob * kB, Ci, b.ho, b.wt, 3, 1);
+  gs.k = gs.kh = gs.kw = 2;
+  gs.oy = gs.ox = 1;
+  ws->columns.Resize(b.in_image() * b.n);
+  ws->staging.Resize(gs.in_image() * gs.n);
+  ToBlocked(x, Ci, b.ho, b.wt, b, ws->columns.data());
+  ToBlockedParities(g, Co, gs, gob, ws->staging.data());
+  // dW_p(o, i, ty, tx) = sum over y, x of g_p(o, y, x) x(i, y + dy + ty - 1, x + dx + tx - 1): the
+  // blocked dW of each parity, then dW(o, i, ky, kx) += dW_p(o, i, PhaseTap(dy, ky), PhaseTap(dx, kx)) over p.
+  const std::size_t wp_floats = static_cast<std::size_t>(Co) * Ci * 4;
+  ws->winograd.Resize(4 * wp_floats);
+  float* dwp = ws->winograd.data();
+  std::memset(dwp, 0, sizeof(float) * 4 * wp_floats);
+  Conv2dShape s2 = s;
+  s2.kernel = 2;
+  const std::size_t gplane = static_cast<std::size_t>(gs.hp) * gs.wp * kB;
+  for (int p = 0; p < 4; ++p) {
+    // Both read from the parity's origin (dy, dx): x rows y + dy + ty, g's stacked row y + 1 + dy.
+    const float* xp = ws->columns.data() + (static_cast<std::size_t>(p / 2) * b.wp + p % 2) * kB;
+    const float* gp = ws->staging.data() + p * gob * gplane + (static_cast<std::size_t>(p / 2) * gs.wp + p % 2) * kB;
+    WeightGradientCore(s2, b, xp, gs, 1, gp, dwp + p * wp_floats, &ws->packed);
+  }
+#pragma omp parallel for schedule(static)
+  for (int o = 0; o < Co; ++o)
+    for (int i = 0; i < Ci; ++i) {
+      const std::size_t at = static_cast<std::size_t>(o) * Ci + i;
+      for (int p = 0; p < 4; ++p)
+        for (int ky = 0; ky < 3; ++ky)
+          for (int kx = 0; kx < 3; ++kx)
+            dweight[at * 9 + ky * 3 + kx] += dwp[p * wp_floats + at * 4 + PhaseTap(p / 2, ky) * 2 + PhaseTap(p % 2, kx)];
+    }
+  if (dx == nullptr) return;
+  // dx(i, r, c) = sum over p, o and (t, u) of W_p(o, i, 1 - t, 1 - u) gs(p, o, r + 1 + t, c + 1 + u).
+  ws->packed.Resize(gs.weight_block() * gs.ob);
+  PackWeights(Ci, 4 * gob * kB, gs,
+              [&](int i, int sc, int t, int u) {
+                const int p = sc / (gob * kB), o = sc % (gob * kB);
+                return o < Co ? PhaseWeight(weight, Ci, p, o, i, 1 - t, 1 - u) : 0.0f;
+              },
+              ws->packed.data());
+  ws->gradient.Resize(gs.out_image() * gs.n);
+  BlockedCore(gs, ws->staging.data(), ws->packed.data(), ws->gradient.data());
+  FromBlocked(ws->gradient.data(), gs, Ci, b.ho, b.wt, nullptr, accumulate, dx);
+}
+
 #else  // no AVX2
 
 bool BlockedConvAvailable(const Conv2dShape&) { return false; }
@@ -881,6 +1038,11 @@ void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, f
 void BlockedConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
                          ConvWorkspace*, std::size_t) {}
 void BlockedConvInputGradientStride2(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
+bool BlockedUpsampledConvAvailable(const Conv2dShape&) { return false; }
+void BlockedUpsampledConvForward(const Conv2dShape&, const float*, const float*, const float*, float*,
+                                 ConvWorkspace*) {}
+void BlockedUpsampledConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
+                                  ConvWorkspace*) {}
 
 #endif
 

@@ -55,6 +55,19 @@ void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, 
 void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
                          bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
 
+// The 3x3 stride-1 convolution s of u = nearest_x2(x) (s.in_height = 2h, s.in_width = 2w, x
+// (N, Ci, h, w)) without u: each output parity (dy, dx) is a 2 x 2 correlation of x with the
+// 3 x 3 taps summed per x pixel read, 16 multiplies per 2 x 2 outputs instead of 36. Built
+// (AVX2 + FMA) and meant for s: 3x3, stride 1, even sizes.
+bool BlockedUpsampledConvAvailable(const Conv2dShape& s);
+// out (N, Co, 2h, 2w) = act(conv(u, W) + b).
+void BlockedUpsampledConvForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias,
+                                 float* out, ConvWorkspace* ws);
+// g = dL/dpre (N, Co, 2h, 2w); dweight += dL/dW; dx (N, Ci, h, w) = dL/dx through the
+// upsampling, overwritten or added to, or null.
+void BlockedUpsampledConvBackward(const Conv2dShape& s, const float* x, const float* weight, const float* g,
+                                  float* dx, bool accumulate, float* dweight, ConvWorkspace* ws);
+
 }  // namespace zdepth::nn
 
 #endif  // ZDEPTH_SRC_NN_CONV_BLOCKED_H_

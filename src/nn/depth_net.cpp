@@ -128,8 +128,8 @@ void DepthNet<T>::Backward() {
                            coarser.out.shape.h, coarser.out.shape.w, true);
       });
     }
-    Tensor<T>& below = d == 0 ? encoder_.block(kEncoderBlocks - 1).grad : iconv_[d - 1].grad;
-    upconv_[d].Backward(below.data(), &params_, &workspace_, &profiler_, "upsample");
+    ConvLayer<T>& below = d == 0 ? encoder_.block(kEncoderBlocks - 1) : iconv_[d - 1];
+    upconv_[d].Backward(below.out.data(), below.grad.data(), &params_, &workspace_, &profiler_, "upsample");
   }
   encoder_.Backward(input_.data(), true, &params_, &workspace_, &profiler_);
 }
