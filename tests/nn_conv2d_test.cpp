@@ -306,7 +306,7 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
       {1, 32, 16, 34, 35, 3, 1, Activation::kIdentity, false},
       {3, 48, 6, 30, 32, 3, 1, Activation::kSigmoid, true},
       // 5x5 and 7x7 as 2 x 2 and 3 x 3 sub-kernels: a tile grid larger than the outputs',
-      // bands within an image with their halo rows; their dW stays direct.
+      // bands within an image with their halo rows.
       {2, 40, 12, 26, 33, 5, 1, Activation::kElu, false},
       {2, 32, 10, 28, 48, 7, 1, Activation::kIdentity, true},
   };
@@ -399,7 +399,7 @@ const Conv2dShape kDifferenceShapes[] = {
     Conv2dShape::Make(1, 32, 4, 64, 16, 3, 1),  // AVX2: blocked forward and din, GEMM dW
     Conv2dShape::Make(1, 32, 5, 66, 16, 3, 2),  // AVX2: blocked stride-2 forward
     Conv2dShape::Make(2, 32, 8, 32, 40, 3, 1),  // AVX2: Winograd forward and din, blocked dW
-    Conv2dShape::Make(1, 32, 16, 32, 32, 7, 1), // AVX2: 7x7 Winograd forward and din (3 x 3 sub-kernels)
+    Conv2dShape::Make(1, 32, 16, 32, 32, 7, 1), // AVX2: 7x7 Winograd, every pass (3 x 3 sub-kernels)
 };
 
 TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {

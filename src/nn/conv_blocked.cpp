@@ -466,11 +466,6 @@ bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out) {
          conv_out >= 32 && tiles >= kWinogradMinTiles;
 }
 
-// dW by F(3x3, 2x2) for 3x3 only: the larger kernels' dW stays direct.
-bool WinogradWeightGradientApplies(const Conv2dShape& s) {
-  return s.kernel == 3 && WinogradApplies(s, s.in_channels, s.out_channels);
-}
-
 std::size_t BandFloats(std::size_t requested) { return requested > 0 ? requested : kWinogradBandFloats; }
 
 // dW tile: NOB output blocks x NI input channels (of one input block, from i0) of one tap,
@@ -683,63 +678,77 @@ void WinogradGradientTiles(const Blocked& gb, int gpad, int th, int tw, const fl
   }
 }
 
-// dweight (Co, Ci, 3, 3) += the 3x3 stride-1 dW of in_b (blocked as b, padded by 1) and g_b
-// (blocked as gb, offset gpad); H and W even.
+// dweight (Co, Ci, k, k) += the k x k stride-1 dW (k = 3, 5, 7) of in_b (blocked as b, padded
+// by S) and g_b (blocked as gb, offset gpad); H and W even. With S x S sub-kernels (the
+// forward's split) each GEMM is an S x S-tap dW over the tile grid: M_xi(o, i, a, c) += sum over
+// tiles t of Gt_xi(o, t) V_xi(i, t + (a, c)), and each sub-kernel's 3 x 3 A^T M A adds to the
+// taps it owns.
 void WinogradWeightGradient(const Conv2dShape& s, const Blocked& b, const float* in_b, const Blocked& gb, int gpad,
                             const float* g_b, float* dweight, ConvWorkspace* ws, std::size_t band_floats) {
-  const int Ci = s.in_channels, Co = s.out_channels, th = b.ho / 2, tw = b.wt / 2;
-  const std::int64_t tile_rows = static_cast<std::int64_t>(b.n) * th;
+  const int Ci = s.in_channels, Co = s.out_channels, k = s.kernel, S = SubKernels(k);
+  const int th = b.ho / 2, tw = b.wt / 2, gh = th + S - 1, gw = tw + S - 1;
+  const std::int64_t span = S == 1 ? static_cast<std::int64_t>(b.n) * th : th;
+  const int images = S == 1 ? 1 : b.n;
   // Each GEMM reads one product's planes only, so a band may hold 16 x band_floats: one
   // product's tiles stay within band_floats. Fewer bands, fewer passes over M's Co x Ci.
-  const std::size_t per_row = static_cast<std::size_t>(b.ib + b.ob) * tw * kB;
-  const int band = static_cast<int>(std::clamp<std::int64_t>(static_cast<std::int64_t>(band_floats / per_row), 1, tile_rows));
-  const std::size_t v_floats = static_cast<std::size_t>(16) * b.ib * band * tw * kB;
+  const std::size_t per_row = (static_cast<std::size_t>(b.ib) * gw + static_cast<std::size_t>(b.ob) * tw) * kB;
+  const int band = static_cast<int>(std::clamp<std::int64_t>(static_cast<std::int64_t>(band_floats / per_row), 1, span));
+  const std::size_t v_floats = static_cast<std::size_t>(16) * b.ib * (band + S - 1) * gw * kB;
   const std::size_t gt_floats = static_cast<std::size_t>(16) * b.ob * band * tw * kB;
-  const std::size_t m_floats = static_cast<std::size_t>(Co) * Ci;
+  const std::size_t m_floats = static_cast<std::size_t>(Co) * Ci * S * S;
   ws->winograd.Resize(v_floats + gt_floats + 16 * m_floats);
   float* v = ws->winograd.data();
   float* gt = v + v_floats;
   float* m = gt + gt_floats;
   std::memset(m, 0, sizeof(float) * 16 * m_floats);
-  Conv2dShape s1 = s;
-  s1.kernel = 1;
-  for (std::int64_t r0 = 0; r0 < tile_rows; r0 += band) {
-    const int rows = static_cast<int>(std::min<std::int64_t>(band, tile_rows - r0));
-    const std::size_t v_xi = static_cast<std::size_t>(b.ib) * rows * tw * kB;  // one product's planes
-    const std::size_t gt_xi = static_cast<std::size_t>(b.ob) * rows * tw * kB;
-    WinogradInput(b, in_b, th, tw, r0, rows, v);
-    WinogradGradientTiles(gb, gpad, th, tw, g_b, r0, rows, gt);
-    // One product xi: V_xi as one image of rows x tw pixels (Ci blocks), Gt_xi likewise (Co).
-    Blocked vb = b;
-    vb.n = 1;
-    vb.k = vb.kh = vb.kw = 1;
-    vb.st = 1;
-    vb.oy = vb.ox = vb.pad = 0;
-    vb.hp = vb.ho = rows;
-    vb.wp = vb.wt = tw;
-    Blocked gv = vb;
-    gv.ib = b.ob;
-    for (int xi = 0; xi < 16; ++xi)
-      WeightGradientCore(s1, vb, v + xi * v_xi, gv, 0, gt + xi * gt_xi, m + xi * m_floats, &ws->packed);
-  }
+  Conv2dShape ss = s;
+  ss.kernel = S;
+  for (int n = 0; n < images; ++n)
+    for (std::int64_t t0 = 0; t0 < span; t0 += band) {
+      const int rows = static_cast<int>(std::min<std::int64_t>(band, span - t0));
+      const std::size_t v_xi = static_cast<std::size_t>(b.ib) * (rows + S - 1) * gw * kB;  // one product's planes
+      const std::size_t gt_xi = static_cast<std::size_t>(b.ob) * rows * tw * kB;
+      WinogradInput(b, in_b, gh, gw, n * gh + t0, rows + S - 1, v);
+      WinogradGradientTiles(gb, gpad, th, tw, g_b, n * th + t0, rows, gt);
+      // One product xi: V_xi as one image of (rows + S - 1) x gw tiles (Ci blocks), Gt_xi of
+      // rows x tw (Co blocks), S x S taps.
+      Blocked vb = b;
+      vb.n = 1;
+      vb.k = vb.kh = vb.kw = S;
+      vb.st = 1;
+      vb.oy = vb.ox = vb.pad = 0;
+      vb.hp = rows + S - 1;
+      vb.wp = gw;
+      vb.ho = rows;
+      vb.wt = tw;
+      Blocked gv = vb;
+      gv.ib = b.ob;
+      gv.hp = rows;
+      gv.wp = tw;
+      for (int xi = 0; xi < 16; ++xi)
+        WeightGradientCore(ss, vb, v + xi * v_xi, gv, 0, gt + xi * gt_xi, m + xi * m_floats, &ws->packed);
+    }
 #pragma omp parallel for schedule(static)
   for (int o = 0; o < Co; ++o)
-    for (int i = 0; i < Ci; ++i) {
-      const std::size_t at = static_cast<std::size_t>(o) * Ci + i;
-      float x[4][4], t[3][4];
-      for (int xi = 0; xi < 16; ++xi) x[xi / 4][xi % 4] = m[xi * m_floats + at];
-      for (int c = 0; c < 4; ++c) {
-        t[0][c] = x[0][c] + x[1][c] + x[2][c];
-        t[1][c] = x[1][c] - x[2][c];
-        t[2][c] = x[1][c] + x[2][c] + x[3][c];
-      }
-      float* dst = dweight + at * 9;
-      for (int ky = 0; ky < 3; ++ky) {
-        dst[ky * 3 + 0] += t[ky][0] + t[ky][1] + t[ky][2];
-        dst[ky * 3 + 1] += t[ky][1] - t[ky][2];
-        dst[ky * 3 + 2] += t[ky][1] + t[ky][2] + t[ky][3];
-      }
-    }
+    for (int i = 0; i < Ci; ++i)
+      for (int sa = 0; sa < S; ++sa)
+        for (int sb = 0; sb < S; ++sb) {
+          const std::size_t at = ((static_cast<std::size_t>(o) * Ci + i) * S + sa) * S + sb;
+          float x[4][4], t[3][4];
+          for (int xi = 0; xi < 16; ++xi) x[xi / 4][xi % 4] = m[xi * m_floats + at];
+          for (int c = 0; c < 4; ++c) {
+            t[0][c] = x[0][c] + x[1][c] + x[2][c];
+            t[1][c] = x[1][c] - x[2][c];
+            t[2][c] = x[1][c] + x[2][c] + x[3][c];
+          }
+          float* dst = dweight + (static_cast<std::size_t>(o) * Ci + i) * k * k;
+          for (int ky = 0; ky < 3; ++ky) {
+            const float row[3] = {t[ky][0] + t[ky][1] + t[ky][2], t[ky][1] - t[ky][2], t[ky][1] + t[ky][2] + t[ky][3]};
+            if (ky == 0 && sa > 0) continue;  // tap 2 sa belongs to sub-kernel sa - 1
+            for (int kx = 0; kx < 3; ++kx)
+              if (kx > 0 || sb == 0) dst[(2 * sa + ky) * k + 2 * sb + kx] += row[kx];
+          }
+        }
 }
 
 // din (+)= conv(g_b, W~) for a g_b blocked as gb (Co input blocks, padded by p).
@@ -770,7 +779,7 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, s.in_channels, s.in_height, s.in_width, b, ws->columns.data());
   ToBlocked(g, s.out_channels, b.ho, b.wt, gb, ws->staging.data());
-  if (WinogradWeightGradientApplies(s))
+  if (WinogradApplies(s, s.in_channels, s.out_channels))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, ws, kWinogradBandFloats);
   else
     WeightGradientCore(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, &ws->packed);
@@ -861,7 +870,7 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
   ToBlocked(g, Co, H, W, gb, ws->staging.data());
-  if (WinogradWeightGradientApplies(s))
+  if (WinogradApplies(s, Ci, Co))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, ws,
                            BandFloats(winograd_band_floats));
   else
