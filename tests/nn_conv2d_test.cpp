@@ -187,7 +187,7 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
       {1, 32, 5, 70, 17, 5, 1, Activation::kIdentity, false}, {1, 36, 4, 31, 24, 3, 1, Activation::kElu, true},
       {1, 32, 9, 40, 33, 5, 1, Activation::kSigmoid, true},  {2, 32, 9, 70, 24, 5, 2, Activation::kElu, false},
       {1, 40, 6, 63, 16, 3, 2, Activation::kIdentity, true},
-      // 3x3 stride 1, even sizes, >= 32 channels on both sides, >= 128 tiles: Winograd
+      // 3x3 stride 1, even sizes, >= 32 channels on both sides, >= 32 tiles: Winograd
       // forward and din.
       {2, 32, 8, 32, 32, 3, 1, Activation::kElu, true},     {1, 35, 8, 64, 33, 3, 1, Activation::kSigmoid, false},
   };
@@ -294,8 +294,8 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
 #endif
   EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), false));  // 16 outputs
   EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), true));   // din: 16 inputs
-  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 512, 8, 16, 512, 3, 1), false)); // 32 tiles
-  EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 512, 8, 16, 512, 3, 1), false));  // 128 tiles
+  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 512, 6, 16, 512, 3, 1), false)); // 24 tiles
+  EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 512, 8, 16, 512, 3, 1), false));  // 32 tiles
   EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 64, 8, 17, 64, 3, 1), false));   // odd width
   EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 64, 8, 16, 64, 5, 1), false));    // 5x5
   EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 32, 8, 16, 32, 7, 1), true));     // 7x7 din
@@ -309,6 +309,8 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
       // bands within an image with their halo rows.
       {2, 40, 12, 26, 33, 5, 1, Activation::kElu, false},
       {2, 32, 10, 28, 48, 7, 1, Activation::kIdentity, true},
+      // 32 to 127 tiles: Winograd forward and din, the direct dW.
+      {1, 40, 8, 16, 32, 3, 1, Activation::kElu, true},
   };
   for (const Case& c : cases) {
     const BlockedCase r = MakeBlockedCase(c, 7 + c.w, 0.0);

@@ -98,10 +98,11 @@ void GroupOf(int ob, int blocks, int* ob0, int* nb) {
 
 // w_b: per group (starting ob0 * weight_block() floats in), [ib][ky][kx][i][nb][o] =
 // value(o_channel, i_channel, ky, kx), zero past the channel counts: one pointer and
-// immediate offsets reach a tile's weight vectors. f(o_channel, i_channel, ky, kx, offset)
-// for every entry of that layout, output blocks split between the threads.
+// immediate offsets reach a tile's weight vectors. f(ob, i_channel, ky, kx, offset) for every
+// run of that layout, the 8 output channels ob * 8 + o at offset + o; output blocks split
+// between the threads.
 template <typename F>
-void ForEachPackedEntry(const Blocked& b, F&& f) {
+void ForEachPackedRun(const Blocked& b, F&& f) {
 #pragma omp parallel for schedule(static)
   for (int ob = 0; ob < b.ob; ++ob) {
     int ob0, nb;
@@ -112,16 +113,18 @@ void ForEachPackedEntry(const Blocked& b, F&& f) {
           const std::size_t tap = ob0 * b.weight_block() +
                                   ((static_cast<std::size_t>(ib) * b.kh + ky) * b.kw + kx) * kB * nb * kB +
                                   (ob - ob0) * kB;
-          for (int i = 0; i < kB; ++i)
-            for (int o = 0; o < kB; ++o) f(ob * kB + o, ib * kB + i, ky, kx, tap + i * nb * kB + o);
+          for (int i = 0; i < kB; ++i) f(ob, ib * kB + i, ky, kx, tap + i * nb * kB);
         }
   }
 }
 
 template <typename F>
 void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value, float* w_b) {
-  ForEachPackedEntry(b, [&](int oc, int ic, int ky, int kx, std::size_t at) {
-    w_b[at] = (oc < out_channels && ic < in_channels) ? value(oc, ic, ky, kx) : 0.0f;
+  ForEachPackedRun(b, [&](int ob, int ic, int ky, int kx, std::size_t at) {
+    for (int o = 0; o < kB; ++o) {
+      const int oc = ob * kB + o;
+      w_b[at + o] = (oc < out_channels && ic < in_channels) ? value(oc, ic, ky, kx) : 0.0f;
+    }
   });
 }
 
@@ -315,28 +318,32 @@ int SubKernels(int k) { return (k - 1) / 2; }
 template <typename F>
 void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, F&& value, float* packed,
                      std::size_t pack_floats) {
-  ForEachPackedEntry(vb, [&](int o, int i, int sa, int sb, std::size_t at) {
-    float u[16] = {};
-    if (o < out_channels && i < in_channels) {
-      auto tap = [&](int p, int q) {
-        return (p > 0 || sa == 0) && (q > 0 || sb == 0) ? value(o, i, 2 * sa + p, 2 * sb + q) : 0.0f;
-      };
-      float gg[4][3];
-      for (int x = 0; x < 3; ++x) {
-        const float g0 = tap(0, x), g1 = tap(1, x), g2 = tap(2, x);
-        gg[0][x] = g0;
-        gg[1][x] = 0.5f * (g0 + g1 + g2);
-        gg[2][x] = 0.5f * (g0 - g1 + g2);
-        gg[3][x] = g2;
+  // A run's 8 output channels in the 8 lanes: the 9 taps gathered, G g G^T as vector arithmetic.
+  ForEachPackedRun(vb, [&](int ob, int i, int sa, int sb, std::size_t at) {
+    const int valid = std::clamp(out_channels - ob * kB, 0, i < in_channels ? kB : 0);
+    alignas(32) float g[3][3][kB] = {};
+    for (int p = 0; p < 3; ++p)
+      for (int q = 0; q < 3; ++q) {
+        if ((p == 0 && sa > 0) || (q == 0 && sb > 0)) continue;  // the previous sub-kernel's tap
+        for (int o = 0; o < valid; ++o) g[p][q][o] = value(ob * kB + o, i, 2 * sa + p, 2 * sb + q);
       }
-      for (int r = 0; r < 4; ++r) {
-        u[4 * r + 0] = gg[r][0];
-        u[4 * r + 1] = 0.5f * (gg[r][0] + gg[r][1] + gg[r][2]);
-        u[4 * r + 2] = 0.5f * (gg[r][0] - gg[r][1] + gg[r][2]);
-        u[4 * r + 3] = gg[r][2];
-      }
+    const __m256 half = _mm256_set1_ps(0.5f);
+    __m256 gg[4][3];
+    for (int x = 0; x < 3; ++x) {
+      const __m256 g0 = _mm256_load_ps(g[0][x]), g1 = _mm256_load_ps(g[1][x]), g2 = _mm256_load_ps(g[2][x]);
+      const __m256 s02 = _mm256_add_ps(g0, g2);
+      gg[0][x] = g0;
+      gg[1][x] = _mm256_mul_ps(half, _mm256_add_ps(s02, g1));
+      gg[2][x] = _mm256_mul_ps(half, _mm256_sub_ps(s02, g1));
+      gg[3][x] = g2;
     }
-    for (int xi = 0; xi < 16; ++xi) packed[xi * pack_floats + at] = u[xi];
+    for (int r = 0; r < 4; ++r) {
+      const __m256 s02 = _mm256_add_ps(gg[r][0], gg[r][2]);
+      _mm256_store_ps(packed + (4 * r + 0) * pack_floats + at, gg[r][0]);
+      _mm256_store_ps(packed + (4 * r + 1) * pack_floats + at, _mm256_mul_ps(half, _mm256_add_ps(s02, gg[r][1])));
+      _mm256_store_ps(packed + (4 * r + 2) * pack_floats + at, _mm256_mul_ps(half, _mm256_sub_ps(s02, gg[r][1])));
+      _mm256_store_ps(packed + (4 * r + 3) * pack_floats + at, gg[r][2]);
+    }
   });
 }
 
@@ -455,15 +462,21 @@ void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_
 }
 
 // For a 3x3, 5x5 or 7x7 stride-1 correlation from conv_in to conv_out channels (the layer's, or
-// swapped for dL/din); both bounds measured in layer_passes_benchmark on the 3x3 layers. With fewer than 32 channels on
-// either side (upconv1: 32 -> 16 at 512 x 256) the 16 GEMMs are too thin to pay for the
-// transforms' memory traffic. With fewer than 128 tiles (the 16 x 8 layers at batch 1: 32)
-// transforming the weights (16 x Ci x Co floats) costs more than the multiplies it saves.
-constexpr std::int64_t kWinogradMinTiles = 128;
-bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out) {
+// swapped for dL/din); the bounds measured in layer_passes_benchmark on the 3x3 layers. With
+// fewer than 32 channels on either side (upconv1: 32 -> 16 at 512 x 256) the 16 GEMMs are too
+// thin to pay for the transforms' memory traffic. The forward and dL/din need >= 32 tiles (the
+// 16 x 8 layers at batch 1: 32, where the vectorized weight transform made them 10 to 30 %
+// faster than direct); the dW >= 128 (at 32 tiles its 16 (Co x Ci) reductions took 2x the
+// direct dW).
+constexpr std::int64_t kWinogradMinTiles = 32;
+constexpr std::int64_t kWinogradWeightGradientMinTiles = 128;
+bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out, std::int64_t min_tiles = kWinogradMinTiles) {
   const std::int64_t tiles = static_cast<std::int64_t>(s.batch) * (s.in_height / 2) * (s.in_width / 2);
-  return (s.kernel == 3 || s.kernel == 5 || s.kernel == 7) && s.stride == 1 && s.in_height % 2 == 0 && s.in_width % 2 == 0 && conv_in >= 32 &&
-         conv_out >= 32 && tiles >= kWinogradMinTiles;
+  return (s.kernel == 3 || s.kernel == 5 || s.kernel == 7) && s.stride == 1 && s.in_height % 2 == 0 &&
+         s.in_width % 2 == 0 && conv_in >= 32 && conv_out >= 32 && tiles >= min_tiles;
+}
+bool WinogradWeightGradientApplies(const Conv2dShape& s) {
+  return WinogradApplies(s, s.in_channels, s.out_channels, kWinogradWeightGradientMinTiles);
 }
 
 std::size_t BandFloats(std::size_t requested) { return requested > 0 ? requested : kWinogradBandFloats; }
@@ -779,7 +792,7 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, s.in_channels, s.in_height, s.in_width, b, ws->columns.data());
   ToBlocked(g, s.out_channels, b.ho, b.wt, gb, ws->staging.data());
-  if (WinogradApplies(s, s.in_channels, s.out_channels))
+  if (WinogradWeightGradientApplies(s))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, ws, kWinogradBandFloats);
   else
     WeightGradientCore(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, &ws->packed);
@@ -870,7 +883,7 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   ws->staging.Resize(gb.in_image() * gb.n);
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
   ToBlocked(g, Co, H, W, gb, ws->staging.data());
-  if (WinogradApplies(s, Ci, Co))
+  if (WinogradWeightGradientApplies(s))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, ws,
                            BandFloats(winograd_band_floats));
   else

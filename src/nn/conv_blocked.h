@@ -31,8 +31,8 @@ bool BlockedConvAvailable(const Conv2dShape& s);
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                         ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
 // Whether BlockedConvForward and dW (input_gradient false) or the stride-1 dL/din (true) of s
-// run as Winograd: 3x3, 5x5 or 7x7 stride 1, even H and W, >= 32 channels on both sides, >= 128
-// tiles of 2 x 2.
+// run as Winograd: 3x3, 5x5 or 7x7 stride 1, even H and W, >= 32 channels on both sides, >= 32
+// tiles of 2 x 2 (the dW: >= 128).
 bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient);
 // Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
@@ -41,8 +41,9 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
 // dweight (Co, Ci, k, k) += sum over images and output pixels of g(o, y, x) in(i, s y + ky - p,
 // s x + kx - p), stride 1 or 2; tiles of 3 output blocks x 4 input channels of one tap along
 // an output row (12 accumulators), each (output blocks, input block) item owned by one thread.
-// Where BlockedConvUsesWinograd(s, false), as Winograd F(3x3, 2x2) over the same 4x4 input
-// tiles (5x5 and 7x7 by the forward's sub-kernels; here and in BlockedConvBackward).
+// Where BlockedConvUsesWinograd(s, false) with >= 128 tiles, as Winograd F(3x3, 2x2) over the
+// same 4x4 input tiles (5x5 and 7x7 by the forward's sub-kernels; here and in
+// BlockedConvBackward).
 void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
                                ConvWorkspace* ws);
 
