@@ -222,7 +222,10 @@ int Run() {
   const Timing t = TimeSteps(step, &net.profiler(), with_conf ? &conf.profiler() : nullptr);
   const double macs = net.MacsPerImage(h, w) + (with_conf ? conf.MacsPerImage(h, w) : 0.0);
   PrintJson(t, macs, (train ? 6.0 : 2.0) * macs * n);
-  if (FLAGS_profile) PrintProfile(net.profiler(), FLAGS_reps);
+  if (FLAGS_profile) {
+    PrintProfile(net.profiler(), FLAGS_reps);
+    if (with_conf) PrintProfile(conf.profiler(), FLAGS_reps);
+  }
   return 0;
 }
 

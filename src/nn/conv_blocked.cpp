@@ -321,16 +321,24 @@ void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, F&& v
   // A run's 8 output channels in the 8 lanes: the 9 taps gathered, G g G^T as vector arithmetic.
   ForEachPackedRun(vb, [&](int ob, int i, int sa, int sb, std::size_t at) {
     const int valid = std::clamp(out_channels - ob * kB, 0, i < in_channels ? kB : 0);
-    alignas(32) float g[3][3][kB] = {};
-    for (int p = 0; p < 3; ++p)
-      for (int q = 0; q < 3; ++q) {
-        if ((p == 0 && sa > 0) || (q == 0 && sb > 0)) continue;  // the previous sub-kernel's tap
-        for (int o = 0; o < valid; ++o) g[p][q][o] = value(ob * kB + o, i, 2 * sa + p, 2 * sb + q);
-      }
+    const int o0 = ob * kB;
+    // Tap (p, q) of the run's sub-kernel in the 8 lanes; a full run is built in registers (8
+    // scalar stores read back as one vector would stall on store forwarding).
+    auto tap = [&](int p, int q) {
+      if ((p == 0 && sa > 0) || (q == 0 && sb > 0) || valid == 0) return _mm256_setzero_ps();  // sub-kernel sa - 1's
+      const int ky = 2 * sa + p, kx = 2 * sb + q;
+      if (valid == kB)
+        return _mm256_setr_ps(value(o0, i, ky, kx), value(o0 + 1, i, ky, kx), value(o0 + 2, i, ky, kx),
+                              value(o0 + 3, i, ky, kx), value(o0 + 4, i, ky, kx), value(o0 + 5, i, ky, kx),
+                              value(o0 + 6, i, ky, kx), value(o0 + 7, i, ky, kx));
+      alignas(32) float g[kB] = {};
+      for (int o = 0; o < valid; ++o) g[o] = value(o0 + o, i, ky, kx);
+      return _mm256_load_ps(g);
+    };
     const __m256 half = _mm256_set1_ps(0.5f);
     __m256 gg[4][3];
     for (int x = 0; x < 3; ++x) {
-      const __m256 g0 = _mm256_load_ps(g[0][x]), g1 = _mm256_load_ps(g[1][x]), g2 = _mm256_load_ps(g[2][x]);
+      const __m256 g0 = tap(0, x), g1 = tap(1, x), g2 = tap(2, x);
       const __m256 s02 = _mm256_add_ps(g0, g2);
       gg[0][x] = g0;
       gg[1][x] = _mm256_mul_ps(half, _mm256_add_ps(s02, g1));
