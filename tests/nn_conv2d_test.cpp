@@ -16,6 +16,7 @@
 #include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_blocked.h"
+#include "tests/linear_finite_differences.h"
 
 namespace zdepth::nn {
 namespace {
@@ -370,26 +371,7 @@ double FiniteDifferenceError(const Conv2dShape& s, double analytic_factor) {
   loss(in, w);
   std::vector<float> g = r, din(s.in_count()), dw(s.weight_count(), 0.0f), db(s.out_channels, 0.0f);
   Conv2dBackward(s, in.data(), w.data(), out.data(), g.data(), din.data(), false, dw.data(), db.data(), &ws);
-  const float h = 0.25f;  // exact in float; L is linear, so any step gives the derivative
-  double err = 0.0, scale = 1e-30;
-  std::uniform_int_distribution<std::size_t> pick_w(0, s.weight_count() - 1), pick_in(0, s.in_count() - 1);
-  for (int probe = 0; probe < 12; ++probe) {
-    const std::size_t j = pick_w(rng);
-    auto wp = w, wm = w;
-    wp[j] += h;
-    wm[j] -= h;
-    const double fd = (loss(in, wp) - loss(in, wm)) / (2.0 * h);
-    err = std::max(err, std::abs(analytic_factor * dw[j] - fd));
-    scale = std::max(scale, std::abs(fd));
-    const std::size_t i = pick_in(rng);
-    auto ip = in, im = in;
-    ip[i] += h;
-    im[i] -= h;
-    const double fdi = (loss(ip, w) - loss(im, w)) / (2.0 * h);
-    err = std::max(err, std::abs(analytic_factor * din[i] - fdi));
-    scale = std::max(scale, std::abs(fdi));
-  }
-  return err / scale;
+  return LinearFiniteDifferenceError(loss, in, w, din, dw, analytic_factor, &rng);
 }
 
 const Conv2dShape kDifferenceShapes[] = {

@@ -17,6 +17,7 @@
 #include "src/nn/conv2d.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/upsample.h"
+#include "tests/linear_finite_differences.h"
 
 namespace zdepth::nn {
 namespace {
@@ -125,26 +126,7 @@ double FiniteDifferenceError(const Case& c, double analytic_factor) {
   loss(x, w);
   std::vector<float> g = r, dx(x_count), dw(s.weight_count(), 0.0f), db(s.out_channels, 0.0f);
   Conv2dUpsampledBackward(s, x.data(), w.data(), out.data(), g.data(), dx.data(), false, dw.data(), db.data(), &ws);
-  const float h = 0.25f;
-  double err = 0.0, scale = 1e-30;
-  std::uniform_int_distribution<std::size_t> pick_w(0, s.weight_count() - 1), pick_x(0, x_count - 1);
-  for (int probe = 0; probe < 12; ++probe) {
-    const std::size_t j = pick_w(rng);
-    auto wp = w, wm = w;
-    wp[j] += h;
-    wm[j] -= h;
-    const double fd = (loss(x, wp) - loss(x, wm)) / (2.0 * h);
-    err = std::max(err, std::abs(analytic_factor * dw[j] - fd));
-    scale = std::max(scale, std::abs(fd));
-    const std::size_t i = pick_x(rng);
-    auto xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    const double fdi = (loss(xp, w) - loss(xm, w)) / (2.0 * h);
-    err = std::max(err, std::abs(analytic_factor * dx[i] - fdi));
-    scale = std::max(scale, std::abs(fdi));
-  }
-  return err / scale;
+  return LinearFiniteDifferenceError(loss, x, w, dx, dw, analytic_factor, &rng);
 }
 
 const Case kDifferenceCases[] = {
