@@ -182,6 +182,8 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
       {1, 6, 4, 128, 17, 3, 1, Activation::kSigmoid, false}, {1, 5, 3, 129, 18, 3, 1, Activation::kElu, true},
       {1, 7, 6, 128, 15, 3, 1, Activation::kElu, false},    {2, 4, 8, 128, 24, 5, 2, Activation::kElu, true},
       {1, 3, 7, 257, 16, 7, 2, Activation::kIdentity, false},
+      // Fewer than 32 input channels on rows of > 128 columns ({1, 5, 3, 129, ...} above and
+      // the enc1a-like 3 -> 16 7x7 stride 2): the blocked forward, the row kernels' backward.
       // The channel-blocked layout: forward from 32 columns, dL/din from 64, >= 32 input and
       // >= 16 output channels (channel counts off the 8-blocks, widths off the 12-column step).
       {1, 33, 4, 32, 20, 3, 1, Activation::kElu, false},    {2, 40, 3, 64, 16, 3, 1, Activation::kElu, true},

@@ -96,11 +96,14 @@ bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
 // - the channel-blocked layout (conv_blocked.h) for the forward, dW and dL/din (stride 1 or 2)
 //   of layers with >= 32 input and >= 16 output channels (the 8-channel
 //   blocks full or nearly so) and rows of >= 16 columns (dL/din of stride 2 by parity phases);
+//   the forward also for fewer input channels on rows of > 128 columns (enc1a: 3, iconv1: 18),
+//   the kernel skipping the last block's zero channels (batch 4 forward: enc1a 44 -> 36 ms,
+//   iconv1 142 -> 88 ms against the row kernels; their dW and dL/din measured no faster blocked);
 // - im2col + GEMM (conv2d_gemm.h) for dW of the mid-sized layers (32 to 128 output columns,
 //   >= 16 output channels), whose rows are too short for the row kernels' 16-register tiles
 //   and border masks, and for their other passes where the blocked layout does not apply;
-// - the row kernels (conv_kernels.h) for the rest: the first layer (3 input channels),
-//   iconv1 (18), the 2-channel heads and the 4- and 8-column scales.
+// - the row kernels (conv_kernels.h) for the rest: the backward of the first layer (3 input
+//   channels) and iconv1 (18), the 2-channel heads and the 4- and 8-column scales.
 bool MidSizedLayer(const Conv2dShape& s) {
 #if defined(__AVX512F__)
   (void)s;
@@ -120,7 +123,16 @@ bool BlockedBase(const Conv2dShape& s) {
   return BlockedConvAvailable(s) && s.in_channels >= 32 && s.out_channels >= 16;
 #endif
 }
-bool BlockedForward(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
+bool BlockedForward(const Conv2dShape& s) {
+#if defined(__AVX512F__)
+  (void)s;
+  return false;
+#else
+  // Fewer input channels: on the wide rows only, where the row kernels ran (measured there).
+  return (BlockedBase(s) && s.out_width() >= 16) ||
+         (BlockedConvAvailable(s) && s.out_channels >= 16 && s.out_width() > 128);
+#endif
+}
 bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
 bool BlockedWeights(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
 

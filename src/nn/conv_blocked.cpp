@@ -128,7 +128,8 @@ void PackWeights(int out_channels, int in_channels, const Blocked& b, F&& value,
   });
 }
 
-// One tile: UR pixels (x0 ..) of row y, NB output blocks (ob0 ..), the whole reduction.
+// One tile: UR pixels (x0 ..) of row y, NB output blocks (ob0 ..), the whole reduction; the
+// last input block's zero channels are skipped (enc1a has 3 of 8).
 template <int NB, int UR, int ST>
 inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int ob0, int y, int x0, int ib0, int ib1,
                  float* out_image) {
@@ -144,6 +145,7 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
   const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
   const int kh = b.kh, kw = b.kw;
   for (int ib = ib0; ib < ib1; ++ib) {
+    const int ni = b.channels_in(ib);
     const float* ip_c = in_image + ib * plane;
     const float* wp_c = w_b + static_cast<std::size_t>(ob0) * wblock + static_cast<std::size_t>(ib) * kh * kw * kB * NB * kB;
     for (int ky = 0; ky < kh; ++ky) {
@@ -153,7 +155,7 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
         const float* ip = ip_row + kx * kB;
         const float* wp = wp_row + kx * kB * NB * kB;
 #pragma GCC unroll 2
-        for (int i = 0; i < kB; ++i) {
+        for (int i = 0; i < ni; ++i) {
           if constexpr (NB == 4) {
             // UR <= 3 broadcast pixels + 1 weight vector at a time + 4 UR accumulators <= 16 registers.
             const __m256 v0 = _mm256_broadcast_ss(ip + i);
