@@ -17,22 +17,13 @@
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_blocked.h"
 #include "tests/linear_finite_differences.h"
+#include "tests/scaled_error.h"
 
 namespace zdepth::nn {
 namespace {
 
 std::vector<double> RandomValues(std::size_t n, std::mt19937* rng, double lo = -1.0, double hi = 1.0) {
   return UniformValues(n, lo, hi, rng);
-}
-std::vector<float> ToFloat(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
-
-// max |a - b| / (max |b| over the array): the float kernels sum hundreds of products, so the
-// error is judged against the array's scale.
-double ScaledError(const std::vector<float>& a, const std::vector<double>& b) {
-  double scale = 1e-30, err = 0.0;
-  for (double v : b) scale = std::max(scale, std::abs(v));
-  for (std::size_t i = 0; i < a.size(); ++i) err = std::max(err, std::abs(a[i] - b[i]));
-  return err / scale;
 }
 
 struct Case {

@@ -18,18 +18,11 @@
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/upsample.h"
 #include "tests/linear_finite_differences.h"
+#include "tests/scaled_error.h"
 
 namespace zdepth::nn {
 namespace {
 
-std::vector<float> ToFloat(const std::vector<double>& v) { return std::vector<float>(v.begin(), v.end()); }
-
-double ScaledError(const std::vector<float>& a, const std::vector<double>& b) {
-  double scale = 1e-30, err = 0.0;
-  for (double v : b) scale = std::max(scale, std::abs(v));
-  for (std::size_t i = 0; i < a.size(); ++i) err = std::max(err, std::abs(a[i] - b[i]));
-  return err / scale;
-}
 
 struct Case {
   int batch, ci, h, w, co;  // x (batch, ci, h, w); the conv runs at 2h x 2w
