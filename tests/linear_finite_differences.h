@@ -22,22 +22,19 @@ double LinearFiniteDifferenceError(Loss&& loss, const std::vector<float>& x, con
                                    std::mt19937* rng) {
   const float h = 0.25f;  // exact in float; L is linear, so any step gives the derivative
   double err = 0.0, scale = 1e-30;
-  std::uniform_int_distribution<std::size_t> pick_w(0, w.size() - 1), pick_x(0, x.size() - 1);
-  for (int probe = 0; probe < 12; ++probe) {
-    const std::size_t j = pick_w(*rng);
-    auto wp = w, wm = w;
-    wp[j] += h;
-    wm[j] -= h;
-    const double fd = (loss(x, wp) - loss(x, wm)) / (2.0 * h);
-    err = std::max(err, std::abs(analytic_factor * dw[j] - fd));
+  // One random entry of values (w when of_w, else x) against its analytic derivative.
+  auto probe = [&](const std::vector<float>& values, const std::vector<float>& analytic, bool of_w) {
+    const std::size_t j = std::uniform_int_distribution<std::size_t>(0, values.size() - 1)(*rng);
+    auto plus = values, minus = values;
+    plus[j] += h;
+    minus[j] -= h;
+    const double fd = of_w ? (loss(x, plus) - loss(x, minus)) / (2.0 * h) : (loss(plus, w) - loss(minus, w)) / (2.0 * h);
+    err = std::max(err, std::abs(analytic_factor * analytic[j] - fd));
     scale = std::max(scale, std::abs(fd));
-    const std::size_t i = pick_x(*rng);
-    auto xp = x, xm = x;
-    xp[i] += h;
-    xm[i] -= h;
-    const double fdi = (loss(xp, w) - loss(xm, w)) / (2.0 * h);
-    err = std::max(err, std::abs(analytic_factor * dx[i] - fdi));
-    scale = std::max(scale, std::abs(fdi));
+  };
+  for (int i = 0; i < 12; ++i) {
+    probe(w, dw, true);
+    probe(x, dx, false);
   }
   return err / scale;
 }

@@ -58,7 +58,7 @@ struct ConvWorkspace {
   AlignedBuffer<float> columns;
   AlignedBuffer<float> staging;
   AlignedBuffer<float> gradient;
-  AlignedBuffer<float> winograd;  // the transformed weights, tiles and products of a band
+  AlignedBuffer<float> winograd;  // Winograd's transformed weights, tiles and products; the fused upconv's parity dW
   std::size_t allocations() const {
     return packed.allocations() + columns.allocations() + staging.allocations() + gradient.allocations() +
            winograd.allocations();
