@@ -118,9 +118,9 @@ void Run() {
     const double full = MedianMs(FLAGS_reps, [&] { backward(din.data()); });
     const double copy = MedianMs(FLAGS_reps, [&] { g = g0; });
     std::printf(
-        "{\"layer\": \"%s\", \"fused_upsample\": %s, \"mb\": %d, \"ic\": %d, \"oc\": %d, \"ih\": %d, \"iw\": %d, \"k\": %d, \"s\": %d, "
+        "{\"layer\": \"%s\", \"conv_layout\": \"%s\", \"fused_upsample\": %s, \"mb\": %d, \"ic\": %d, \"oc\": %d, \"ih\": %d, \"iw\": %d, \"k\": %d, \"s\": %d, "
         "\"gmac\": %.6f, \"forward_ms\": %.3f, \"backward_weights_ms\": %.3f, \"backward_data_ms\": %.3f}\n",
-        l.name.c_str(), fused ? "true" : "false", s.batch, s.in_channels, s.out_channels, s.in_height, s.in_width, s.kernel, s.stride,
+        l.name.c_str(), ConvLayoutName(ActiveConvLayout()), fused ? "true" : "false", s.batch, s.in_channels, s.out_channels, s.in_height, s.in_width, s.kernel, s.stride,
         s.macs() / 1e9, fwd, std::max(0.0, weights - copy), std::max(0.0, full - weights));
     std::fflush(stdout);
   }

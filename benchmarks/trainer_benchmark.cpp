@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "src/nn/confidence_net.h"
+#include "src/nn/conv2d.h"
 #include "src/nn/depth_net.h"
 #include "src/trainer/trainer.h"
 
@@ -134,9 +135,9 @@ void PrintJson(const Timing& t, double macs_per_image, double flop) {
               t.median, t.min);
   for (std::size_t i = 0; i < t.times.size(); ++i) std::printf("%s%.4f", i ? ", " : "", t.times[i]);
   std::printf("], \"imgs_per_s\": %.3f, \"GFLOPs_per_s\": %.1f, \"peak_rss_MB\": %.1f, \"page_faults_per_step\": %.0f, "
-              "\"self_cores\": %.2f, \"other_cores\": %.2f}\n",
+              "\"self_cores\": %.2f, \"other_cores\": %.2f, \"conv_layout\": \"%s\"}\n",
               FLAGS_batch / t.median, flop / t.median / 1e9, PeakRssMb(), t.faults_per_step, t.self_cores,
-              t.other_cores);
+              t.other_cores, ConvLayoutName(ActiveConvLayout()));
 }
 
 std::vector<float> RandomValues(std::size_t n, std::uint64_t seed) {

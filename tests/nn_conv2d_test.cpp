@@ -32,8 +32,8 @@ struct Case {
   bool accumulate;
 };
 
-// The float implementation under test: the production dispatch (AVX-512 kernels where the
-// build has them, else im2col + GEMM) or the GEMM path itself, which is tested everywhere.
+// The float implementation under test: the production dispatch (the vector kernels of the
+// active layout where the build has them, else im2col + GEMM) or the GEMM path itself, which is tested everywhere.
 struct FloatConv {
   void (*forward)(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*);
   void (*backward)(const Conv2dShape&, const float*, const float*, const float*, float*, float*, bool, float*, float*,
@@ -163,10 +163,39 @@ TEST(Conv2dFast, ResultsDoNotDependOnTheThreadCount) {
   EXPECT_EQ(dw1, dw2);
 }
 
+// Runs body under each kernel layout (conv2d.h, ConvLayout; on AVX-512 the row kernels are
+// 16 lanes wide, the blocked layout 8), restoring the default after.
+template <typename Body>
+void ForEachConvLayout(Body&& body) {
+  const ConvLayout saved = ActiveConvLayout();
+  for (const ConvLayout layout : {ConvLayout::kRows, ConvLayout::kBlocked}) {
+    SCOPED_TRACE(ConvLayoutName(layout));
+    SetConvLayout(layout);
+    body();
+  }
+  SetConvLayout(saved);
+}
+
+TEST(Conv2dFast, TheLayoutDecidesTheRouting) {
+  // upconv1's shape at 512 x 256: fused with its upsampling only in the blocked layout.
+  const Conv2dShape upconv1 = Conv2dShape::Make(1, 32, 256, 512, 16, 3, 1, Activation::kElu);
+  const ConvLayout saved = ActiveConvLayout();
+  SetConvLayout(ConvLayout::kRows);
+  EXPECT_EQ(ActiveConvLayout(), ConvLayout::kRows);
+  EXPECT_FALSE(Conv2dUpsampledFused(upconv1));
+  SetConvLayout(ConvLayout::kBlocked);
+  EXPECT_EQ(ActiveConvLayout(), ConvLayout::kBlocked);
+  EXPECT_EQ(Conv2dUpsampledFused(upconv1), Conv2dUpsampledAvailable(upconv1));
+  SetConvLayout(saved);
+  EXPECT_STREQ(ConvLayoutName(ConvLayout::kRows), "rows");
+  EXPECT_STREQ(ConvLayoutName(ConvLayout::kBlocked), "blocked");
+}
+
 TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
-  // On AVX2 the layers of 32..128 output columns with >= 16 output channels run dW and din
-  // (and the forward up to 64 columns) as im2col + GEMM, the others on the row kernels;
-  // shapes on both sides of each bound, stride 1 and 2 (on AVX-512 all are row kernels).
+  // In the blocked layout the layers of 32..128 output columns with >= 16 output channels run
+  // dW and din (and the forward up to 64 columns) as im2col + GEMM, the others on the row
+  // kernels; shapes on both sides of each bound, stride 1 and 2 (in the row layout all are
+  // row kernels). Every case runs under both layouts.
   const Case cases[] = {
       {2, 5, 6, 32, 16, 3, 1, Activation::kElu, false},     {1, 6, 5, 31, 16, 3, 1, Activation::kElu, true},
       {1, 4, 4, 64, 20, 5, 1, Activation::kIdentity, true}, {2, 3, 5, 65, 16, 3, 1, Activation::kElu, false},
@@ -185,7 +214,9 @@ TEST(Conv2dFast, MatchesTheReferenceOnEveryRoutingOfThePasses) {
       // forward and din.
       {2, 32, 8, 32, 32, 3, 1, Activation::kElu, true},     {1, 35, 8, 64, 33, 3, 1, Activation::kSigmoid, false},
   };
-  for (const Case& c : cases) CheckCase(c);
+  ForEachConvLayout([&] {
+    for (const Case& c : cases) CheckCase(c);
+  });
 }
 
 // A case's inputs for the blocked passes (float), and the double reference's results for
@@ -368,30 +399,34 @@ double FiniteDifferenceError(const Conv2dShape& s, double analytic_factor) {
 }
 
 const Conv2dShape kDifferenceShapes[] = {
-    Conv2dShape::Make(2, 6, 5, 64, 16, 3, 1),   // AVX2: GEMM forward, dW and din
-    Conv2dShape::Make(1, 5, 6, 96, 20, 3, 2),   // AVX2: row forward, GEMM dW and din, stride 2
+    Conv2dShape::Make(2, 6, 5, 64, 16, 3, 1),   // blocked layout: GEMM forward, dW and din
+    Conv2dShape::Make(1, 5, 6, 96, 20, 3, 2),   // blocked layout: row forward, GEMM dW and din, stride 2
     Conv2dShape::Make(2, 4, 4, 144, 16, 5, 1),  // row kernels for every pass
     Conv2dShape::Make(1, 3, 6, 150, 8, 7, 2),   // row kernels, stride 2 phases
     Conv2dShape::Make(3, 12, 3, 6, 20, 3, 1),   // im2col row kernels (coarse layer)
-    Conv2dShape::Make(1, 32, 4, 64, 16, 3, 1),  // AVX2: blocked forward and din, GEMM dW
-    Conv2dShape::Make(1, 32, 5, 66, 16, 3, 2),  // AVX2: blocked stride-2 forward
-    Conv2dShape::Make(2, 32, 8, 32, 40, 3, 1),  // AVX2: Winograd forward and din, blocked dW
-    Conv2dShape::Make(1, 32, 16, 32, 32, 7, 1), // AVX2: 7x7 Winograd, every pass (3 x 3 sub-kernels)
+    Conv2dShape::Make(1, 32, 4, 64, 16, 3, 1),  // blocked layout: forward and din, GEMM dW
+    Conv2dShape::Make(1, 32, 5, 66, 16, 3, 2),  // blocked layout: stride-2 forward
+    Conv2dShape::Make(2, 32, 8, 32, 40, 3, 1),  // blocked layout: Winograd forward and din, blocked dW
+    Conv2dShape::Make(1, 32, 16, 32, 32, 7, 1), // blocked layout: 7x7 Winograd, every pass (3 x 3 sub-kernels)
 };
 
 TEST(Conv2dFast, GradientsMatchFiniteDifferencesOfTheFloatForward) {
-  for (const Conv2dShape& s : kDifferenceShapes) {
-    SCOPED_TRACE(s.ToString());
-    EXPECT_LT(FiniteDifferenceError(s, 1.0), 1e-5);  // measured 1.7e-7 to 1.7e-6
-  }
+  ForEachConvLayout([] {
+    for (const Conv2dShape& s : kDifferenceShapes) {
+      SCOPED_TRACE(s.ToString());
+      EXPECT_LT(FiniteDifferenceError(s, 1.0), 1e-5);  // measured 1.7e-7 to 1.7e-6
+    }
+  });
 }
 
 TEST(Conv2dFast, FiniteDifferencesRejectAGradientOffByATenthOfAPercent) {
   // Negative control: the same check must catch analytic gradients scaled by 1.001.
-  for (const Conv2dShape& s : kDifferenceShapes) {
-    SCOPED_TRACE(s.ToString());
-    EXPECT_GT(FiniteDifferenceError(s, 1.001), 5e-4);  // measured 1e-3
-  }
+  ForEachConvLayout([] {
+    for (const Conv2dShape& s : kDifferenceShapes) {
+      SCOPED_TRACE(s.ToString());
+      EXPECT_GT(FiniteDifferenceError(s, 1.001), 5e-4);  // measured 1e-3
+    }
+  });
 }
 
 TEST(Conv2dShape, RejectsBadShapesWithAMessage) {

@@ -45,13 +45,15 @@ TEST(Conv2dUpsampled, MatchesUpsamplingThenTheReferenceConvolution) {
   EXPECT_FALSE(Conv2dUpsampledAvailable(Conv2dShape::Make(1, 32, 8, 8, 16, 5, 1)));  // 5x5
   EXPECT_FALSE(Conv2dUpsampledAvailable(Conv2dShape::Make(1, 32, 8, 8, 16, 3, 2)));  // stride 2
   EXPECT_FALSE(Conv2dUpsampledAvailable(Conv2dShape::Make(1, 32, 8, 9, 16, 3, 1)));  // odd width
-  // The decoder's routing: x of >= 32 columns (upconv4 at 512 x 256: 32), on AVX2.
-#if !defined(__AVX512F__)
+  // The decoder's routing: in the blocked layout, x of >= 32 columns (upconv4 at 512 x 256:
+  // 32); never in the row layout.
+  const ConvLayout saved = ActiveConvLayout();
+  SetConvLayout(ConvLayout::kBlocked);
   EXPECT_TRUE(Conv2dUpsampledFused(Conv2dShape::Make(1, 256, 32, 64, 128, 3, 1)));
   EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 512, 16, 32, 256, 3, 1)));  // upconv5
-#else
+  SetConvLayout(ConvLayout::kRows);
   EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 256, 32, 64, 128, 3, 1)));
-#endif
+  SetConvLayout(saved);
   // Channels off the 8-blocks (a last block of 1 or 2), every tile group (1, 2, 4 output
   // blocks), rows shorter than a tile and with tails, dx overwritten and added to.
   const Case cases[] = {

@@ -1,11 +1,15 @@
 #include "src/nn/conv2d.h"
 
+#include <cpuid.h>
 #include <omp.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cstdint>
+#include <cstdlib>
 #include <cstring>
 #include <stdexcept>
+#include <string>
 
 #include "src/nn/backward_fault.h"
 #include "src/nn/conv2d_gemm.h"
@@ -35,6 +39,51 @@ std::string Conv2dShape::ToString() const {
          ", " + std::to_string(in_width) + "x" + std::to_string(in_height) + ", k" + std::to_string(kernel) + " s" +
          std::to_string(stride) + "]";
 }
+
+namespace {
+
+// AMD family 0x19 with AVX-512 is Zen 4, whose FMA units are 256 bits wide (Zen 3, the same
+// family, has no AVX-512 and never asks).
+[[maybe_unused]] bool SplitsWideFma() {
+  unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
+  if (!__get_cpuid(0, &eax, &ebx, &ecx, &edx)) return false;
+  const bool amd = ebx == 0x68747541u && edx == 0x69746e65u && ecx == 0x444d4163u;  // "AuthenticAMD"
+  if (!amd || !__get_cpuid(1, &eax, &ebx, &ecx, &edx)) return false;
+  const unsigned base = (eax >> 8) & 0xFu, extended = (eax >> 20) & 0xFFu;
+  return base + (base == 0xFu ? extended : 0u) == 0x19u;
+}
+
+ConvLayout DefaultConvLayout() {
+  if (const char* env = std::getenv("ZDEPTH_CONV_LAYOUT"); env != nullptr && *env != '\0') {
+    if (std::strcmp(env, "rows") == 0) return ConvLayout::kRows;
+    if (std::strcmp(env, "blocked") == 0) return ConvLayout::kBlocked;
+    throw std::invalid_argument(std::string("ZDEPTH_CONV_LAYOUT must be 'rows' or 'blocked', got '") + env + "'");
+  }
+#if !defined(ZDEPTH_SIMD_KERNELS)
+  return ConvLayout::kRows;
+#elif defined(__AVX512F__)
+  return SplitsWideFma() ? ConvLayout::kBlocked : ConvLayout::kRows;
+#else
+  return ConvLayout::kBlocked;
+#endif
+}
+
+std::atomic<int> g_conv_layout{-1};  // -1: not chosen yet
+
+}  // namespace
+
+ConvLayout ActiveConvLayout() {
+  int layout = g_conv_layout.load(std::memory_order_relaxed);
+  if (layout < 0) {
+    layout = static_cast<int>(DefaultConvLayout());
+    g_conv_layout.store(layout, std::memory_order_relaxed);
+  }
+  return static_cast<ConvLayout>(layout);
+}
+
+void SetConvLayout(ConvLayout layout) { g_conv_layout.store(static_cast<int>(layout), std::memory_order_relaxed); }
+
+const char* ConvLayoutName(ConvLayout layout) { return layout == ConvLayout::kRows ? "rows" : "blocked"; }
 
 template <>
 void Conv2dForward<double>(const Conv2dShape& s, const double* in, const double* weight, const double* bias,
@@ -91,8 +140,10 @@ using kernels::TapGrid;
 // gathered into an im2col matrix with all images' pixels side by side.
 bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
 
-// The AVX2 routing, measured per pass and layer in the network (512 x 256, batch 4, Zen 1;
-// README, "Speed"; AVX-512's 32 registers keep its row kernels ahead everywhere):
+// The routing of the blocked layout (ConvLayout::kBlocked), measured per pass and layer in the
+// network (512 x 256, batch 4) on AVX2 (Zen 1; README, "Speed"); on Zen 4 (AVX-512 split into
+// 256-bit halves) it took 1567 ms for the three passes of every layer against 2114 ms for
+// the 16-lane row kernels (kRows), with no layer's pass more than ~20 % slower:
 // - the channel-blocked layout (conv_blocked.h) for the forward, dW and dL/din (stride 1 or 2)
 //   of layers with >= 32 input and >= 16 output channels (the 8-channel
 //   blocks full or nearly so) and rows of >= 16 columns (dL/din of stride 2 by parity phases);
@@ -104,34 +155,20 @@ bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
 //   and border masks, and for their other passes where the blocked layout does not apply;
 // - the row kernels (conv_kernels.h) for the rest: the backward of the first layer (3 input
 //   channels) and iconv1 (18), the 2-channel heads and the 4- and 8-column scales.
+bool Blocked() { return ActiveConvLayout() == ConvLayout::kBlocked; }
 bool MidSizedLayer(const Conv2dShape& s) {
-#if defined(__AVX512F__)
-  (void)s;
-  return false;
-#else
-  return s.out_width() >= 32 && s.out_width() <= 128 && s.out_channels >= 16;
-#endif
+  return Blocked() && s.out_width() >= 32 && s.out_width() <= 128 && s.out_channels >= 16;
 }
 bool GemmForward(const Conv2dShape& s) { return MidSizedLayer(s) && s.out_width() <= 64; }
 bool GemmWeights(const Conv2dShape& s) { return MidSizedLayer(s); }
 bool GemmInput(const Conv2dShape& s) { return MidSizedLayer(s); }
 bool BlockedBase(const Conv2dShape& s) {
-#if defined(__AVX512F__)
-  (void)s;
-  return false;
-#else
-  return BlockedConvAvailable(s) && s.in_channels >= 32 && s.out_channels >= 16;
-#endif
+  return Blocked() && BlockedConvAvailable(s) && s.in_channels >= 32 && s.out_channels >= 16;
 }
 bool BlockedForward(const Conv2dShape& s) {
-#if defined(__AVX512F__)
-  (void)s;
-  return false;
-#else
   // Fewer input channels: on the wide rows only, where the row kernels ran (measured there).
   return (BlockedBase(s) && s.out_width() >= 16) ||
-         (BlockedConvAvailable(s) && s.out_channels >= 16 && s.out_width() > 128);
-#endif
+         (Blocked() && BlockedConvAvailable(s) && s.out_channels >= 16 && s.out_width() > 128);
 }
 bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
 bool BlockedWeights(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
@@ -606,12 +643,7 @@ bool Conv2dUpsampledAvailable(const Conv2dShape& s) { return BlockedUpsampledCon
 // conv (Winograd for >= 32 channels); for x of 16 columns and fewer (upconv5..7, 256 to 512
 // channels) summing the 4 parities' 2 x 2 weights costs more than the multiplies it saves.
 bool Conv2dUpsampledFused(const Conv2dShape& s) {
-#if defined(__AVX512F__)
-  (void)s;
-  return false;
-#else
-  return BlockedUpsampledConvAvailable(s) && s.in_width >= 64;
-#endif
+  return Blocked() && BlockedUpsampledConvAvailable(s) && s.in_width >= 64;
 }
 
 void Conv2dUpsampledForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias, float* out,

@@ -77,6 +77,23 @@ template <typename T>
 void Conv2dBackward(const Conv2dShape& s, const T* in, const T* weight, const T* out, T* dout, T* din,
                     bool accumulate_din, T* dweight, T* dbias, ConvWorkspace* ws);
 
+// The kernels the float passes run on (where ZDEPTH_SIMD_KERNELS, simd.h):
+// - kRows: the row kernels (conv_kernels.h) at the build's vector width (16 lanes on AVX-512,
+//   8 on AVX2), im2col for the coarse layers;
+// - kBlocked: the AVX2 channel-blocked layout (conv_blocked.h: Winograd, the fused upconv)
+//   and im2col + GEMM (conv2d_gemm.h) where each was measured faster, the row kernels for
+//   the rest.
+// Default: kBlocked on AVX2, and on AVX-512 CPUs that execute a 512-bit FMA as two 256-bit
+// halves (AMD Zen 4, CPUID family 0x19), where 8-lane kernels reach the same FMA peak and
+// the blocked passes' fewer multiplies decide; kRows on the other AVX-512 CPUs (Zen 5, Intel
+// Xeon: full-width units). The environment variable ZDEPTH_CONV_LAYOUT=rows|blocked
+// overrides the default; SetConvLayout too (tests, benchmarks). Not thread-safe against
+// passes running at the same time.
+enum class ConvLayout { kRows, kBlocked };
+ConvLayout ActiveConvLayout();
+void SetConvLayout(ConvLayout layout);
+const char* ConvLayoutName(ConvLayout layout);
+
 // The convolution s applied to u = nearest_x2(x), x (N, Ci, s.in_height / 2, s.in_width / 2),
 // in one pass that never forms u (conv_blocked.h: 16 multiplies per 2 x 2 outputs instead of
 // 36), where Conv2dUpsampledAvailable(s) (AVX2 builds; 3x3 stride 1, even sizes; else they
