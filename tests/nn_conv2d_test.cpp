@@ -277,6 +277,10 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
       {1, 20, 10, 22, 36, 7, 2, Activation::kElu, true},
       // >= 16 dW items (no row split), a last input block holding 1 channel; rows of > 128.
       {1, 41, 4, 18, 56, 3, 1, Activation::kElu, true},    {1, 3, 3, 141, 16, 3, 1, Activation::kIdentity, false},
+      // Rows of whole tiles and a tail on the wide tiles of AVX-512VL builds (24 accumulators:
+      // 24 pixels of 1 output block, 12 of 2, 6 of 4).
+      {1, 12, 3, 53, 8, 3, 1, Activation::kElu, true},     {1, 16, 4, 31, 16, 5, 1, Activation::kIdentity, false},
+      {2, 10, 3, 15, 32, 3, 1, Activation::kElu, false},
   };
   for (const Case& c : cases) {
     // dW accumulated into 0.5, against the reference's.
@@ -336,6 +340,10 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
       {2, 32, 10, 28, 48, 7, 1, Activation::kIdentity, true},
       // 32 to 127 tiles: Winograd forward and din, the direct dW.
       {1, 40, 8, 16, 32, 3, 1, Activation::kElu, true},
+      // >= 256 tiles: the Winograd dW also on AVX-512VL builds (below 256 they take the direct
+      // dW), 3x3 and 7x7.
+      {2, 32, 16, 34, 40, 3, 1, Activation::kElu, true},
+      {2, 32, 16, 32, 32, 7, 1, Activation::kIdentity, false},
   };
   for (const Case& c : cases) {
     const BlockedCase r = MakeBlockedCase(c, 7 + c.w, 0.0);

@@ -20,6 +20,15 @@ namespace zdepth::nn {
 namespace {
 
 constexpr int kB = 8;  // channels per block = AVX2 lanes
+// Accumulators per register tile: 12 of AVX2's 16 vector registers. With AVX-512VL the same
+// 256-bit instructions have 32 registers, and tiles of 24 halve the loads per FMA (Zen 4,
+// 512 x 256, batch 4, the three passes of every DepthNet layer: 1391 against 1720 ms and 1515
+// against 1618 in two interleaved pairs of layer_passes_benchmark runs).
+#if defined(__AVX512VL__)
+constexpr int kTileAccumulators = 24;
+#else
+constexpr int kTileAccumulators = 12;
+#endif
 constexpr std::size_t kWeightChunkBytes = 192 * 1024;  // of Zen 1's 512 KB L2 per core
 
 int Blocks(int channels) { return (channels + kB - 1) / kB; }
@@ -138,7 +147,7 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
 #pragma GCC unroll 4
   for (int ii = 0; ii < NB; ++ii) {
     const float* o = out_image + ((static_cast<std::size_t>(ob0 + ii) * b.ho + y) * b.wt + x0) * kB;
-#pragma GCC unroll 12
+#pragma GCC unroll 24
     for (int jj = 0; jj < UR; ++jj) acc[ii][jj] = ib0 == 0 ? _mm256_setzero_ps() : _mm256_load_ps(o + jj * kB);
   }
   const std::size_t wblock = b.weight_block();
@@ -156,8 +165,8 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
         const float* wp = wp_row + kx * kB * NB * kB;
 #pragma GCC unroll 2
         for (int i = 0; i < ni; ++i) {
-          if constexpr (NB == 4) {
-            // UR <= 3 broadcast pixels + 1 weight vector at a time + 4 UR accumulators <= 16 registers.
+          if constexpr (NB == 4 && UR <= 3) {
+            // UR broadcast pixels + 1 weight vector at a time + 4 UR accumulators <= 16 registers.
             const __m256 v0 = _mm256_broadcast_ss(ip + i);
             __m256 v1 = v0, v2 = v0;
             if constexpr (UR > 1) v1 = _mm256_broadcast_ss(ip + P + i);
@@ -170,11 +179,11 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
               if constexpr (UR > 2) acc[ii][2] = _mm256_fmadd_ps(v2, w, acc[ii][2]);
             }
           } else {
-            // NB weight vectors + 1 broadcast pixel at a time + 12 accumulators.
+            // NB weight vectors + 1 broadcast pixel at a time + NB UR accumulators.
             __m256 w[NB];
 #pragma GCC unroll 4
             for (int ii = 0; ii < NB; ++ii) w[ii] = _mm256_load_ps(wp + (i * NB + ii) * kB);
-#pragma GCC unroll 12
+#pragma GCC unroll 24
             for (int jj = 0; jj < UR; ++jj) {
               const __m256 v = _mm256_broadcast_ss(ip + jj * P + i);
 #pragma GCC unroll 4
@@ -188,7 +197,7 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
 #pragma GCC unroll 4
   for (int ii = 0; ii < NB; ++ii) {
     float* o = out_image + ((static_cast<std::size_t>(ob0 + ii) * b.ho + y) * b.wt + x0) * kB;
-#pragma GCC unroll 12
+#pragma GCC unroll 24
     for (int jj = 0; jj < UR; ++jj) _mm256_store_ps(o + jj * kB, acc[ii][jj]);
   }
 }
@@ -216,12 +225,13 @@ void Row(const Blocked& b, const float* in_b, const float* w_b, int n, int ob0, 
 template <int ST>
 void RowOfGroup(int nb, const Blocked& b, const float* in_b, const float* w_b, int n, int ob0, int y, int ib0, int ib1,
                 float* out_b) {
+  constexpr int A = kTileAccumulators;
   if (nb == 4)
-    Row<4, 3, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
+    Row<4, A / 4, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
   else if (nb == 2)
-    Row<2, 6, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
+    Row<2, A / 2, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
   else
-    Row<1, 12, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
+    Row<1, A, ST>(b, in_b, w_b, n, ob0, y, ib0, ib1, out_b);
 }
 
 // out_b = conv(in_b, w_b): output blocks in groups of 4 (then 2, 1), items (n, group, row)
@@ -477,9 +487,11 @@ void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_
 // thin to pay for the transforms' memory traffic. The forward and dL/din need >= 32 tiles (the
 // 16 x 8 layers at batch 1: 32, where the vectorized weight transform made them 10 to 30 %
 // faster than direct); the dW >= 128 (at 32 tiles its 16 (Co x Ci) reductions took 2x the
-// direct dW).
+// direct dW), >= 256 with the wide tiles of AVX-512VL builds (Zen 4, batch 4: the 16 x 8
+// layers' 128 tiles, e.g. iconv6's dW 38.9 direct against 43.0 ms Winograd, min of 3
+// interleaved runs).
 constexpr std::int64_t kWinogradMinTiles = 32;
-constexpr std::int64_t kWinogradWeightGradientMinTiles = 128;
+constexpr std::int64_t kWinogradWeightGradientMinTiles = kTileAccumulators >= 24 ? 256 : 128;
 bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out, std::int64_t min_tiles = kWinogradMinTiles) {
   const std::int64_t tiles = static_cast<std::int64_t>(s.batch) * (s.in_height / 2) * (s.in_width / 2);
   return (s.kernel == 3 || s.kernel == 5 || s.kernel == 7) && s.stride == 1 && s.in_height % 2 == 0 &&
@@ -493,7 +505,7 @@ std::size_t BandFloats(std::size_t requested) { return requested > 0 ? requested
 
 // dW tile: NOB output blocks x NI input channels (of one input block, from i0) of one tap,
 // over one output row: acc[j][q] (8 output channels) += in_b(s y + ky, s x + kx)[i0 + q] g_b(y, x)
-// of block ob0 + j, for every x. 12 accumulators + NOB loaded g vectors + 1 broadcast.
+// of block ob0 + j, for every x. NOB x NI accumulators + NOB loaded g vectors + 1 broadcast.
 template <int NOB, int NI, int ST>
 inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, float* dw_tap) {
   constexpr int P = ST * kB;
@@ -530,7 +542,7 @@ inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, fl
 template <int NOB, int ST>
 void WeightItem(const Blocked& b, const Blocked& gb, int gpad, const float* in_b, const float* g_b, int ob0, int ib,
                 std::int64_t r0, std::int64_t r1, float* dw) {
-  constexpr int NI = NOB == 1 ? 8 : 4;  // NOB x NI <= 12 accumulators
+  constexpr int NI = NOB == 1 || kTileAccumulators >= 24 ? 8 : 4;  // NOB x NI <= kTileAccumulators
   const int k = b.k, ni = b.channels_in(ib);
   const std::size_t plane = static_cast<std::size_t>(b.hp) * b.wp * kB;
   const std::size_t gplane = static_cast<std::size_t>(gb.hp) * gb.wp * kB;

@@ -8,7 +8,8 @@
 // written out (the kernel then has no borders) and the weights into
 // (ceil(Co/8), ceil(Ci/8), k, k, 8 ci, 8 co); the output is copied back to NCHW with bias and
 // activation (or added to dL/din). A register tile holds UR pixels x NB blocks of 8 output
-// channels, 12 accumulators (3 x 4, 6 x 2 or 12 x 1; a row's last pixels in a narrower tile):
+// channels, 12 accumulators (3 x 4, 6 x 2 or 12 x 1; a row's last pixels in a narrower tile;
+// 24 on AVX-512VL builds, whose 256-bit instructions have 32 registers):
 //   out_b(n, ob, y, x)[o] = sum_{ib, ky, kx, i} in_b(n, ib, s y + ky, s x + kx)[i] w_b(ob, ib, ky, kx, i)[o]
 // Forward:     out = act(conv(in, W) + b), stride 1 or 2
 // dL/din:      din (+)= conv(g, W~) with W~(i, o, ky, kx) = W(o, i, k-1-ky, k-1-kx) (stride 1,
@@ -32,7 +33,7 @@ void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weig
                         ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
 // Whether BlockedConvForward and dW (input_gradient false) or the stride-1 dL/din (true) of s
 // run as Winograd: 3x3, 5x5 or 7x7 stride 1, even H and W, >= 32 channels on both sides, >= 32
-// tiles of 2 x 2 (the dW: >= 128).
+// tiles of 2 x 2 (the dW: >= 128, on AVX-512VL builds >= 256).
 bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient);
 // Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
