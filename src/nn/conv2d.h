@@ -10,10 +10,11 @@
 // Ho = (H + 2p - k) / s + 1 (= ceil(H / s) for odd k).
 //
 // Conv2dForward / Conv2dBackward are templates on the scalar. double (gradient checks) runs
-// the plain loops of conv2d_reference.h; float runs the vector kernels of conv_kernels.h
-// (AVX-512 or AVX2: direct row convolution for wide layers, im2col + the same register-tiled
-// kernel for the coarse ones; on AVX2 the mid-sized layers' passes go to im2col + GEMM,
-// conv2d_gemm.h), which the tests compare against the reference. The workspace holds their
+// the plain loops of conv2d_reference.h; float runs the vector kernels of the active layout
+// (ConvLayout below: the row kernels of conv_kernels.h, direct row convolution for wide layers
+// and im2col + the same register-tiled kernel for the coarse ones; or the channel-blocked
+// layout of conv_blocked.h with im2col + GEMM, conv2d_gemm.h, for the mid-sized layers),
+// which the tests compare against the reference. The workspace holds their
 // scratch buffers; it only grows, so after the first step nothing touches the heap.
 
 #include <cstddef>
