@@ -21,7 +21,8 @@ namespace {
 
 constexpr int kB = 8;  // channels per block = AVX2 lanes
 // Accumulators per register tile: 12 of AVX2's 16 vector registers. With AVX-512VL the same
-// 256-bit instructions have 32 registers, and tiles of 24 halve the loads per FMA (Zen 4,
+// 256-bit instructions have 32 registers, and tiles of 24 need fewer loads per FMA (4 output
+// blocks: 4 weight vectors + 6 broadcasts per 24 FMAs instead of 4 + 3 per 12; Zen 4,
 // 512 x 256, batch 4, the three passes of every DepthNet layer: 1391 against 1720 ms and 1515
 // against 1618 in two interleaved pairs of layer_passes_benchmark runs).
 #if defined(__AVX512VL__)
