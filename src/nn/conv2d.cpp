@@ -1,6 +1,8 @@
 #include "src/nn/conv2d.h"
 
+#if defined(__x86_64__) || defined(__i386__)
 #include <cpuid.h>
+#endif
 #include <omp.h>
 
 #include <algorithm>
@@ -45,12 +47,16 @@ namespace {
 // AMD family 0x19 with AVX-512 is Zen 4, whose FMA units are 256 bits wide (Zen 3, the same
 // family, has no AVX-512 and never asks).
 [[maybe_unused]] bool SplitsWideFma() {
+#if !(defined(__x86_64__) || defined(__i386__))
+  return false;
+#else
   unsigned eax = 0, ebx = 0, ecx = 0, edx = 0;
   if (!__get_cpuid(0, &eax, &ebx, &ecx, &edx)) return false;
   const bool amd = ebx == 0x68747541u && edx == 0x69746e65u && ecx == 0x444d4163u;  // "AuthenticAMD"
   if (!amd || !__get_cpuid(1, &eax, &ebx, &ecx, &edx)) return false;
   const unsigned base = (eax >> 8) & 0xFu, extended = (eax >> 20) & 0xFFu;
   return base + (base == 0xFu ? extended : 0u) == 0x19u;
+#endif
 }
 
 ConvLayout DefaultConvLayout() {
@@ -143,7 +149,7 @@ bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
 // The routing of the blocked layout (ConvLayout::kBlocked), measured per pass and layer in the
 // network (512 x 256, batch 4) on AVX2 (Zen 1; README, "Speed"); on Zen 4 (AVX-512 split into
 // 256-bit halves) it took 1567 ms for the three passes of every layer against 2114 ms for
-// the 16-lane row kernels (kRows), with no layer's pass more than ~20 % slower:
+// the 16-lane row kernels (kRows), before the wide tiles of conv_blocked.cpp:
 // - the channel-blocked layout (conv_blocked.h) for the forward, dW and dL/din (stride 1 or 2)
 //   of layers with >= 32 input and >= 16 output channels (the 8-channel
 //   blocks full or nearly so) and rows of >= 16 columns (dL/din of stride 2 by parity phases);
