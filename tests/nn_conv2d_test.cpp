@@ -16,6 +16,7 @@
 #include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_blocked.h"
+#include "tests/conv_layout_scope.h"
 #include "tests/linear_finite_differences.h"
 #include "tests/scaled_error.h"
 
@@ -33,7 +34,8 @@ struct Case {
 };
 
 // The float implementation under test: the production dispatch (the vector kernels of the
-// active layout where the build has them, else im2col + GEMM) or the GEMM path itself, which is tested everywhere.
+// active layout where the build has them, else im2col + GEMM) or the GEMM path itself, which
+// is tested everywhere.
 struct FloatConv {
   void (*forward)(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*);
   void (*backward)(const Conv2dShape&, const float*, const float*, const float*, float*, float*, bool, float*, float*,
@@ -167,26 +169,25 @@ TEST(Conv2dFast, ResultsDoNotDependOnTheThreadCount) {
 // 16 lanes wide, the blocked layout 8), restoring the default after.
 template <typename Body>
 void ForEachConvLayout(Body&& body) {
-  const ConvLayout saved = ActiveConvLayout();
   for (const ConvLayout layout : {ConvLayout::kRows, ConvLayout::kBlocked}) {
     SCOPED_TRACE(ConvLayoutName(layout));
-    SetConvLayout(layout);
+    const ConvLayoutScope scope(layout);
     body();
   }
-  SetConvLayout(saved);
 }
 
 TEST(Conv2dFast, TheLayoutDecidesTheRouting) {
   // upconv1's shape at 512 x 256: fused with its upsampling only in the blocked layout.
   const Conv2dShape upconv1 = Conv2dShape::Make(1, 32, 256, 512, 16, 3, 1, Activation::kElu);
-  const ConvLayout saved = ActiveConvLayout();
-  SetConvLayout(ConvLayout::kRows);
-  EXPECT_EQ(ActiveConvLayout(), ConvLayout::kRows);
-  EXPECT_FALSE(Conv2dUpsampledFused(upconv1));
-  SetConvLayout(ConvLayout::kBlocked);
+  const ConvLayoutScope blocked(ConvLayout::kBlocked);
   EXPECT_EQ(ActiveConvLayout(), ConvLayout::kBlocked);
   EXPECT_EQ(Conv2dUpsampledFused(upconv1), Conv2dUpsampledAvailable(upconv1));
-  SetConvLayout(saved);
+  {
+    const ConvLayoutScope rows(ConvLayout::kRows);
+    EXPECT_EQ(ActiveConvLayout(), ConvLayout::kRows);
+    EXPECT_FALSE(Conv2dUpsampledFused(upconv1));
+  }
+  EXPECT_EQ(ActiveConvLayout(), ConvLayout::kBlocked);  // the inner scope restored what it found
   EXPECT_STREQ(ConvLayoutName(ConvLayout::kRows), "rows");
   EXPECT_STREQ(ConvLayoutName(ConvLayout::kBlocked), "blocked");
 }

@@ -17,6 +17,7 @@
 #include "src/nn/conv2d.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/upsample.h"
+#include "tests/conv_layout_scope.h"
 #include "tests/linear_finite_differences.h"
 #include "tests/scaled_error.h"
 
@@ -47,13 +48,15 @@ TEST(Conv2dUpsampled, MatchesUpsamplingThenTheReferenceConvolution) {
   EXPECT_FALSE(Conv2dUpsampledAvailable(Conv2dShape::Make(1, 32, 8, 9, 16, 3, 1)));  // odd width
   // The decoder's routing: in the blocked layout, x of >= 32 columns (upconv4 at 512 x 256:
   // 32); never in the row layout.
-  const ConvLayout saved = ActiveConvLayout();
-  SetConvLayout(ConvLayout::kBlocked);
-  EXPECT_TRUE(Conv2dUpsampledFused(Conv2dShape::Make(1, 256, 32, 64, 128, 3, 1)));
-  EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 512, 16, 32, 256, 3, 1)));  // upconv5
-  SetConvLayout(ConvLayout::kRows);
-  EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 256, 32, 64, 128, 3, 1)));
-  SetConvLayout(saved);
+  {
+    const ConvLayoutScope blocked(ConvLayout::kBlocked);
+    EXPECT_TRUE(Conv2dUpsampledFused(Conv2dShape::Make(1, 256, 32, 64, 128, 3, 1)));
+    EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 512, 16, 32, 256, 3, 1)));  // upconv5
+  }
+  {
+    const ConvLayoutScope rows(ConvLayout::kRows);
+    EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 256, 32, 64, 128, 3, 1)));
+  }
   // Channels off the 8-blocks (a last block of 1 or 2), every tile group (1, 2, 4 output
   // blocks), rows shorter than a tile and with tails, dx overwritten and added to.
   const Case cases[] = {

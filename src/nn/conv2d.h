@@ -88,8 +88,8 @@ void Conv2dBackward(const Conv2dShape& s, const T* in, const T* weight, const T*
 // halves (AMD Zen 4, CPUID family 0x19), where 8-lane kernels reach the same FMA peak and
 // the blocked passes' fewer multiplies decide; kRows on the other AVX-512 CPUs (Zen 5, Intel
 // Xeon: full-width units). The environment variable ZDEPTH_CONV_LAYOUT=rows|blocked
-// overrides the default; SetConvLayout too (tests, benchmarks). Not thread-safe against
-// passes running at the same time.
+// overrides the default; SetConvLayout too (tests, benchmarks). Each pass reads the layout as
+// it routes, so it should not be changed while passes run.
 enum class ConvLayout { kRows, kBlocked };
 ConvLayout ActiveConvLayout();
 void SetConvLayout(ConvLayout layout);
