@@ -36,7 +36,7 @@ awk -v n="$n_kitti" -v k="$OPTIMIZER_PAIRS" 'BEGIN { for (i = 0; i < k; ++i) pic
 rm "$lists/kitti2015_all.txt"
 echo "== $(wc -l < "$lists/test_files.txt") test frames, $(wc -l < "$lists/kitti2015_files.txt") KITTI 2015 frames"
 
-world_of() { case $1 in *strong*) echo "$WORLD_STRONG" ;; *) echo "$WORLD_DEFAULT" ;; esac; }
+world_of() { case $1 in *_camera_*) echo "$WORLD_CAMERA" ;; *) echo "$WORLD_DEFAULT" ;; esac; }
 
 predict_run() {  # name checkpoint world
   local p=$OUT/predictions/$1

@@ -15,18 +15,33 @@ source "$conf"
 only=("$@")
 bin=build/experiments
 
-make_world() {  # folder jitter; a lock keeps two queues from writing one world
-  mkdir -p "$(dirname "$1")"
-  exec {lock}> "$1.lock"
+make_world() {  # folder [generator flags...]; a lock keeps two queues from writing one world
+  local dir=$1
+  shift
+  mkdir -p "$(dirname "$dir")"
+  exec {lock}> "$dir.lock"
   flock "$lock"
-  if [[ ! -f $1/README.md ]]; then
-    echo "== world $1 (right_photometric_jitter $2)"
-    rm -rf "$1"
+  if [[ ! -f $dir/README.md ]]; then
+    echo "== world $dir ($*)"
+    rm -rf "$dir"
     local start=$(date +%s)
-    "$bin/synthesize_kitti" --out "$1" "${WORLD_FLAGS[@]}" --right_photometric_jitter "$2" --threads "$THREADS"
-    echo "== world $1: $(( $(date +%s) - start )) s"
+    "$bin/synthesize_kitti" --out "$dir" "${WORLD_FLAGS[@]}" "$@" --threads "$THREADS"
+    echo "== world $dir: $(( $(date +%s) - start )) s"
   fi
   flock -u "$lock"
+}
+
+# One line per (resumed) piece of a run, written as it starts (a piece that a session's end
+# kills keeps its line): the commit, how many files of what the step computes differed from
+# it (0: a clean tree), the CPU and the threads.
+provenance() {  # run_dir
+  local commit tree cpu
+  commit=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
+  # The tree is clean for what the step computes, or the run says which files differed.
+  tree=$(git status --porcelain -- src cost_functions experiments/train CMakeLists.txt 2>/dev/null | wc -l)
+  cpu=$(bash benchmarks/cpu_model.sh 2>/dev/null | head -n 1 || echo unknown)
+  [[ -f $1/provenance.tsv ]] || printf 'commit\tchanged_source_files\tcpu\tthreads\tstarted\n' > "$1/provenance.tsv"
+  printf '%s\t%s\t%s\t%s\t%s\n' "$commit" "$tree" "$cpu" "$THREADS" "$(date -u +%FT%TZ)" >> "$1/provenance.tsv"
 }
 
 # A run is trained when its done marker and its checkpoint are both there: a fresh clone has
@@ -49,9 +64,11 @@ train_one() {  # name loss world seed
   else
     rm -rf "$out"; mkdir -p "$out"
   fi
-  local start=$(date +%s)
-  "$bin/train" "${args[@]}"
+  local start=$(date +%s) status=0
+  provenance "$out"
+  "$bin/train" "${args[@]}" || status=$?
   echo "$(( $(date +%s) - start ))" >> "$out/wall_seconds"   # one line per (resumed) piece
+  [[ $status -eq 0 ]] || { echo "== $name: train failed ($status)" >&2; exit "$status"; }
   touch "$out/done"
   flock -u "$claim"
 }
@@ -71,14 +88,14 @@ untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
 }
 
 mkdir -p "$OUT/runs"
-make_world "$WORLD_DEFAULT" 1
+make_world "$WORLD_DEFAULT"
 untrained
 while read -r name loss world seed; do
   [[ -z $name || $name == \#* ]] && continue
   if [[ ${#only[@]} -gt 0 && ! " ${only[*]} " == *" $name "* ]]; then continue; fi
   case $world in
     default) dir=$WORLD_DEFAULT ;;
-    strong) make_world "$WORLD_STRONG" "$STRONG_JITTER"; dir=$WORLD_STRONG ;;
+    camera) make_world "$WORLD_CAMERA" "${CAMERA_EFFECTS[@]}"; dir=$WORLD_CAMERA ;;
     *) echo "runs.txt: unknown world '$world'" >&2; exit 1 ;;
   esac
   train_one "$name" "$loss" "$dir" "$seed"

@@ -33,6 +33,20 @@ DEFINE_uint64(seed, 1, "World seed: the same seed and flags give byte-identical 
 DEFINE_double(right_photometric_jitter, 1.0,
               "Strength of the right camera's gain / bias / gamma difference (1 = mild: gain +-6 %, "
               "bias +-0.01, gamma +-5 %; 0 = identical cameras).");
+// Local and per-frame differences of real cameras (src/world/camera_effects.h, issue 25);
+// experiments/study/full.conf's real-camera world sets 1, 0.3, 0.4, 1.
+DEFINE_double(auto_exposure, 0.0,
+              "Each camera meters its own frame (centre-weighted) and its exposure loop hunts by "
+              "+-0.15 stop per frame: 0 = one shared exposure, 1 = full per-camera auto-exposure.");
+DEFINE_double(vignetting, 0.0,
+              "Lens fall-off at the half diagonal, per camera (strength x (1 +- 0.3), centre within "
+              "+-5 % x strength of the image centre); 0 = none, KITTI-like lenses about 0.3.");
+DEFINE_double(response_difference, 0.0,
+              "Tone curves after the gamma encoding: the left camera an S-curve, the right its inverse, "
+              "of size in [0.5, 1] x this; 0 = identical curves.");
+DEFINE_double(specular, 0.0,
+              "View-dependent highlights and sky reflections on car paint and glass (Schlick Fresnel, "
+              "Blinn-Phong lobes); 0 = every surface Lambertian, 1 = clear coat and glass.");
 DEFINE_string(textures, "", "Optional folder of .jpg/.png photographs used on some façades "
                             "(e.g. /usr/share/doc/opencv-doc/examples/data).");
 DEFINE_int32(test_drives, 2, "The last N drives are test drives (disjoint from train/val).");
@@ -65,6 +79,10 @@ world::WorldOptions OptionsFromFlags() {
   o.jpeg_quality = FLAGS_jpeg_quality;
   o.seed = FLAGS_seed;
   o.right_photometric_jitter = FLAGS_right_photometric_jitter;
+  o.effects.auto_exposure = FLAGS_auto_exposure;
+  o.effects.vignetting = FLAGS_vignetting;
+  o.effects.response_difference = FLAGS_response_difference;
+  o.effects.specular = FLAGS_specular;
   o.textures = FLAGS_textures;
   o.test_drives = FLAGS_test_drives;
   o.val_every = FLAGS_val_every;

@@ -41,7 +41,7 @@ class PixelTracer {
     const double length = Norm(d);
     const double cosine = std::fabs(Dot(hit.surface.normal, d)) / length;
     const double footprint = hit.surface.t * length / cam_.fx / std::fmax(0.2, cosine);
-    s.radiance = SurfaceRadiance(ctx_, hit, view_.origin + hit.surface.t * d, footprint);
+    s.radiance = SurfaceRadiance(ctx_, hit, view_.origin + hit.surface.t * d, footprint, (1.0 / length) * d);
     return s;
   }
 

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <vector>
 
+#include "src/world/camera_effects.h"
 #include "src/world/hash_noise.h"
 
 namespace zdepth {
@@ -29,7 +30,7 @@ cv::Mat FormImage(const Image& radiance, double exposure, const CameraResponse& 
   constexpr int kKnots = 4096;
   std::vector<double> curve(kKnots + 2);
   for (int i = 0; i <= kKnots + 1; ++i) {
-    curve[i] = std::min(1.0, std::pow(static_cast<double>(i) / kKnots, 2.0 * exponent));
+    curve[i] = ApplyResponseCurve(response.tone, std::min(1.0, std::pow(static_cast<double>(i) / kKnots, 2.0 * exponent)));
   }
   const bool noisy = noise.shot > 0.0 || noise.read > 0.0;
 #pragma omp parallel for schedule(static)

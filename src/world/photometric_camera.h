@@ -19,6 +19,7 @@ struct CameraResponse {
   double gain = 1.0;   // multiplies the exposed radiance
   double bias = 0.0;   // added after the gain (linear units)
   double gamma = 1.0;  // multiplies the encoding exponent 1 / 2.2
+  double tone = 0.0;   // s of the tone curve after the encoding (camera_effects.h, response)
 };
 
 struct SensorNoise {
@@ -32,7 +33,8 @@ struct SensorNoise {
 CameraResponse RightCameraResponse(std::uint64_t seed, int drive, double strength);
 
 // 8-bit BGR image (cv::imwrite order) of exposure * radiance through the response, with
-// noise drawn per pixel and channel from noise_seed (independent of the thread count).
+// noise drawn per pixel and channel from noise_seed (independent of the thread count):
+// 255 ApplyResponseCurve(tone, max(0, gain (v + noise) + bias)^(1 / (2.2 gamma))), rounded.
 cv::Mat FormImage(const Image& radiance, double exposure, const CameraResponse& response,
                   const SensorNoise& noise, std::uint64_t noise_seed);
 

@@ -23,6 +23,9 @@ struct ShadingContext {
   std::size_t first_moving = 0;  // primitives[first_moving..] are moving cars (not in the map)
   const SunShadowMap* shadows = nullptr;
   const TextureLibrary* photos = nullptr;
+  // Strength of the view-dependent highlights on car paint and glass (--specular; 0 = every
+  // surface Lambertian, the default world).
+  double specular = 0.0;
 };
 
 // Sky radiance in world direction d (unit): horizon-to-zenith gradient and soft clouds.
@@ -32,8 +35,17 @@ Vec3 SkyRadiance(const Lighting& light, const Vec3& d);
 Vec3 HitAlbedo(const ShadingContext& context, const RayHit& hit, const Vec3& point, double footprint);
 
 // Radiance leaving a hit towards the viewer: albedo * (ambient * sky fraction +
-// sun * max(0, n . l) * sun visibility). footprint = world size of a pixel at the hit.
-Vec3 SurfaceRadiance(const ShadingContext& context, const RayHit& hit, const Vec3& point, double footprint);
+// sun * max(0, n . l) * sun visibility), the diffuse part, plus on car paint and glass the
+// specular part, which depends on the unit view direction v (eye to point) and so differs
+// between the two cameras:
+//   specular * F (L_env(r) + sun * visibility * (m + 8) / 8 * max(0, n . h)^m)
+// with n facing the viewer, r = v - 2 (v . n) n the mirror direction, h = unit(l - v),
+// Schlick's F = F0 + (1 - F0) (1 - |v . n|)^5, F0 = 0.04 (clear coat and glass), m = 300
+// (paint) or 2000 (glass), and L_env the sky radiance in direction r (the ground's,
+// 0.15 * (ambient + sun * max(0, l_z)), for r below the horizon). footprint = world size of
+// a pixel at the hit.
+Vec3 SurfaceRadiance(const ShadingContext& context, const RayHit& hit, const Vec3& point, double footprint,
+                     const Vec3& view);
 
 }  // namespace world
 }  // namespace zdepth

@@ -61,6 +61,12 @@ void Validate(const WorldOptions& o) {
   if (o.jpeg_quality < 1 || o.jpeg_quality > 100) fail("--jpeg_quality must be in [1, 100]");
   if (!(o.right_photometric_jitter >= 0.0 && o.right_photometric_jitter <= 5.0))
     fail("--right_photometric_jitter must be in [0, 5]");
+  const CameraEffectsOptions& e = o.effects;
+  if (!(e.auto_exposure >= 0.0 && e.auto_exposure <= 1.0)) fail("--auto_exposure must be in [0, 1]");
+  if (!(e.vignetting >= 0.0 && e.vignetting <= 0.6)) fail("--vignetting must be in [0, 0.6]");
+  if (!(e.response_difference >= 0.0 && e.response_difference <= 1.0))
+    fail("--response_difference must be in [0, 1]");
+  if (!(e.specular >= 0.0 && e.specular <= 2.0)) fail("--specular must be in [0, 2]");
   if (o.val_every < 2) fail("--val_every must be >= 2");
   if (o.stereo_frames < 0) fail("--stereo_frames must be >= 0");
   if (o.velodyne != "test" && o.velodyne != "all") fail("--velodyne must be test or all, not '" + o.velodyne + "'");
@@ -150,7 +156,9 @@ std::string WorldCommand(const WorldOptions& o) {
   std::ostringstream s;
   s << "synthesize_kitti --drives " << o.drives << " --frames " << o.frames << " --width " << o.width
     << " --height " << o.height << " --format " << o.format << " --seed " << o.seed
-    << " --right_photometric_jitter " << o.right_photometric_jitter;
+    << " --right_photometric_jitter " << o.right_photometric_jitter << " --auto_exposure "
+    << o.effects.auto_exposure << " --vignetting " << o.effects.vignetting << " --response_difference "
+    << o.effects.response_difference << " --specular " << o.effects.specular;
   if (!o.textures.empty()) s << " --textures " << o.textures;
   s << " --test_drives " << o.test_drives << " --val_every " << o.val_every << " --stereo_frames "
     << o.stereo_frames << " --velodyne " << o.velodyne << " --velodyne_azimuth_step " << o.velodyne_azimuth_step
@@ -200,6 +208,12 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
   lidar.azimuth_step_deg = o.velodyne_azimuth_step;
   lidar.range_noise = o.velodyne_range_noise;
 
+  // The lenses and tone curves belong to the cameras: the same in every drive.
+  const Vignetting left_lens = CameraVignetting(o.seed, kLeftCamera, o.effects.vignetting, o.width, o.height);
+  const Vignetting right_lens = CameraVignetting(o.seed, kRightCamera, o.effects.vignetting, o.width, o.height);
+  const double left_tone = CameraResponseCurve(o.seed, kLeftCamera, o.effects.response_difference);
+  const double right_tone = CameraResponseCurve(o.seed, kRightCamera, o.effects.response_difference);
+
   WorldSummary summary;
   std::vector<kitti::StereoListEntry> train, val, test;
   std::vector<DriveStatistics> drive_stats;
@@ -217,8 +231,10 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
     auto t0 = std::chrono::steady_clock::now();
     const SunShadowMap shadows(scene.statics, scene.light.to_sun, kShadowTexel, kShadowMargin, kShadowMaxSide);
     summary.seconds_shadow_maps += Since(t0);
-    const CameraResponse left_response;
-    const CameraResponse right_response = RightCameraResponse(o.seed, d, o.right_photometric_jitter);
+    CameraResponse left_response;
+    left_response.tone = left_tone;
+    CameraResponse right_response = RightCameraResponse(o.seed, d, o.right_photometric_jitter);
+    right_response.tone = right_tone;
     drive_stats.push_back(DescribeDrive(scene, DriveName(o, d), is_test, right_response));
 
     const std::string drive = DriveName(o, d);
@@ -242,16 +258,25 @@ WorldSummary GenerateWorld(const WorldOptions& o, const std::function<void(int, 
       ctx.first_moving = first_moving;
       ctx.shadows = &shadows;
       ctx.photos = photos.get();
+      ctx.specular = o.effects.specular;
       t0 = std::chrono::steady_clock::now();
-      const CameraFrame left = RenderCamera(ctx, cam2, world_from_rect0, settings);
-      const CameraFrame right = RenderCamera(ctx, cam3, world_from_rect0, settings);
+      CameraFrame left = RenderCamera(ctx, cam2, world_from_rect0, settings);
+      CameraFrame right = RenderCamera(ctx, cam3, world_from_rect0, settings);
+      ApplyVignetting(left_lens, &left.radiance);
+      ApplyVignetting(right_lens, &right.radiance);
       antialiased += left.antialiased_pixels + right.antialiased_pixels;
       pixels += 2LL * o.width * o.height;
 
-      const double exposure = ExposureGain(scene, f);
+      StereoExposure exposure{ExposureGain(scene, f), ExposureGain(scene, f)};
+      if (o.effects.auto_exposure > 0.0) {
+        exposure = AutoExposure(exposure.left, MeteredLuminance(left.radiance), MeteredLuminance(right.radiance),
+                                o.effects.auto_exposure, AutoExposureError(o.seed, d, f, kLeftCamera),
+                                AutoExposureError(o.seed, d, f, kRightCamera));
+      }
       const std::uint64_t frame_seed = Hash(scene.seed, 0xF7ull, static_cast<std::uint64_t>(f));
-      const cv::Mat left_image = FormImage(left.radiance, exposure, left_response, o.noise, Hash(frame_seed, 2));
-      const cv::Mat right_image = FormImage(right.radiance, exposure, right_response, o.noise, Hash(frame_seed, 3));
+      const cv::Mat left_image = FormImage(left.radiance, exposure.left, left_response, o.noise, Hash(frame_seed, 2));
+      const cv::Mat right_image =
+          FormImage(right.radiance, exposure.right, right_response, o.noise, Hash(frame_seed, 3));
       const Image left_depth = DepthImage(left, o.width, o.height);
       const Image right_depth = DepthImage(right, o.width, o.height);
 

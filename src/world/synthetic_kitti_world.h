@@ -21,6 +21,7 @@
 #include <functional>
 #include <string>
 
+#include "src/world/camera_effects.h"
 #include "src/world/photometric_camera.h"
 
 namespace zdepth {
@@ -36,6 +37,7 @@ struct WorldOptions {
   int jpeg_quality = 92;       // monodepth's conversion quality
   std::uint64_t seed = 1;
   double right_photometric_jitter = 1.0;
+  CameraEffectsOptions effects;  // auto-exposure, vignetting, response, specular: all off
   std::string textures;        // folder of photographs, empty = procedural only
   int test_drives = 2;
   int val_every = 20;

@@ -51,9 +51,15 @@ void WriteWorldReadme(const std::string& path, const WorldOptions& o, const std:
                 "(P_rect_02 vs P_rect_03), non-identity R_rect_00, KITTI's velodyne-to-camera [R|T]\n"
                 "- camera height about 1.65 m (velodyne at 1.73 m, level)\n"
                 "- pixel column i is centred at u = i + 1 in P_rect coordinates (the devkit's 1-based convention)\n"
-                "- right camera photometric jitter strength %.3g (gain, bias, gamma per drive below)\n\n",
+                "- right camera photometric jitter strength %.3g (gain, bias, gamma per drive below)\n",
                 o.width, o.height, o.format.c_str(), o.format == "jpg" ? (" quality " + std::to_string(o.jpeg_quality)).c_str() : "",
                 focal, P2(0, 2), P2(1, 2), baseline, o.right_photometric_jitter);
+  m << buf;
+  const CameraEffectsOptions& e = o.effects;
+  std::snprintf(buf, sizeof buf,
+                "- camera effects (src/world/camera_effects.h; 0 = off): auto-exposure %.3g, vignetting %.3g, "
+                "response difference %.3g, specular %.3g\n\n",
+                e.auto_exposure, e.vignetting, e.response_difference, e.specular);
   m << buf;
   m << "## Contents\n\n";
   std::snprintf(buf, sizeof buf,
