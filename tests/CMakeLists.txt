@@ -19,6 +19,11 @@ foreach(source ${ZDEPTH_TEST_SOURCES})
                        PROPERTIES TIMEOUT 1800 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
 endforeach()
 
+# The study report's library, and the report program its fixture test runs.
+target_link_libraries(study_statistics_test PRIVATE zdepth_study)
+add_dependencies(study_report_test study_report)
+target_compile_definitions(study_report_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
 # Tests that run the programs need them built, and where they are.
 add_dependencies(training_end_to_end_test train predict)
 target_compile_definitions(training_end_to_end_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -1,0 +1,63 @@
+#ifndef ZDEPTH_EXPERIMENTS_STUDY_STUDY_FILES_H_
+#define ZDEPTH_EXPERIMENTS_STUDY_STUDY_FILES_H_
+
+// What the study's stages write, read back for its report (report_main.cpp):
+//   experiments/study/runs.txt               name loss world seed, one run a line
+//   <study>/runs/<run>/log.csv               train's log (step, ..., images_per_s, ...)
+//   <study>/runs/<run>/val.csv               train's validation rows (step, ..., abs_rel, d1_all)
+//   <study>/runs/<run>/provenance.tsv        train_runs.sh: commit, CPU, ... per piece
+//   <study>/runs/<run>/wall_seconds          train_runs.sh: seconds per finished piece
+//   <study>/eval/<run>/<protocol>/per_image.csv   evaluate_kitti: one row per test image
+
+#include <map>
+#include <string>
+#include <vector>
+
+namespace zdepth {
+
+struct StudyRun {
+  std::string name, loss, world;
+  int seed = 0;
+};
+
+// Throws InputError naming the file for a missing file or a malformed line.
+std::vector<StudyRun> ReadRuns(const std::string& path);
+
+// A CSV file with a header row; cells as text.
+struct CsvTable {
+  std::vector<std::string> header;
+  std::vector<std::vector<std::string>> rows;
+  // The column's index; -1 if there is none.
+  int Column(const std::string& name) const;
+  // The cell as a number; NaN if empty or not a number.
+  double Number(int row, int column) const;
+};
+// Tab-separated with separator '\t'. Throws InputError if the file cannot be read.
+CsvTable ReadCsv(const std::string& path, char separator = ',');
+
+// One value per test image of an evaluation: name -> per_image.csv's `column`. Empty if
+// the evaluation does not exist; throws InputError if it has no such column.
+std::map<std::string, double> PerImage(const std::string& study_dir, const std::string& run,
+                                       const std::string& protocol, const std::string& column);
+
+// The validation curve of a run: (step, value of `column`) per val.csv row with a finite
+// value; empty without val.csv.
+std::vector<std::pair<long, double>> ValidationCurve(const std::string& run_dir, const std::string& column);
+
+struct RunRecord {
+  bool started = false, done = false;
+  long last_step = 0;
+  double median_step_seconds = 0.0;  // NaN without logged steps
+  double wall_seconds = 0.0;         // of the finished pieces
+  std::vector<std::string> commits;  // in order, without repeats
+  std::vector<std::string> cpus;
+  int changed_source_files = 0;      // the largest count of any piece
+};
+
+// batch: images per step (the median step is batch / images_per_s over the logged rows
+// after step 1).
+RunRecord ReadRunRecord(const std::string& run_dir, int batch);
+
+}  // namespace zdepth
+
+#endif  // ZDEPTH_EXPERIMENTS_STUDY_STUDY_FILES_H_

@@ -1,0 +1,99 @@
+// The study's report (experiments/study/report_main.cpp) on a fixture study written here:
+// three seeds of two losses with known metrics and per-image values. The report must give
+// the cells as mean ± sample standard deviation over all three seeds, a paired comparison
+// whose interval and verdict follow from the per-image differences, the ranking by budget
+// and the learning-curve figure.
+
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "tests/child_process.h"
+#include "tests/kitti_test_files.h"
+
+namespace zdepth {
+namespace {
+
+using testing::KittiTempDir;
+
+const char* const kImages[] = {"a.jpg", "b.jpg", "c.jpg", "d.jpg"};
+
+// eval/<run>/<protocol>/{metrics.json, per_image.csv} with abs_rel = base + offset[i] per image.
+void WriteEvaluation(const KittiTempDir& dir, const std::string& run, const std::string& protocol, double mean,
+                     double base) {
+  const std::string folder = "eval/" + run + "/" + protocol;
+  std::filesystem::create_directories(dir.File(folder));
+  char json[256];
+  std::snprintf(json, sizeof json, "{\"split\": \"eigen\", \"images\": 4, \"abs_rel\": %.6f, \"d1_all\": null}\n", mean);
+  dir.Write(folder + "/metrics.json", json);
+  std::string csv = "index,name,pixels,abs_rel,sq_rel,rms,log_rms,d1_all,a1,a2,a3\n";
+  const double offsets[] = {0.0, 0.02, -0.01, 0.05};
+  for (int i = 0; i < 4; ++i) {
+    char row[256];
+    std::snprintf(row, sizeof row, "%d,%s,100,%.6f,0,0,0,,0,0,0\n", i, kImages[i], base + offsets[i]);
+    csv += row;
+  }
+  dir.Write(folder + "/per_image.csv", csv);
+}
+
+void WriteValidation(const KittiTempDir& dir, const std::string& run, double at_1000, double at_2000) {
+  std::filesystem::create_directories(dir.File("runs/" + run));
+  char csv[256];
+  std::snprintf(csv, sizeof csv, "step,total,abs_rel,d1_all\n1000,0.1,%.4f,40\n2000,0.1,%.4f,30\n", at_1000, at_2000);
+  dir.Write("runs/" + run + "/val.csv", csv);
+  dir.Write("runs/" + run + "/provenance.tsv",
+            "commit\tchanged_source_files\tcpu\tthreads\tstarted\nabc123\t0\tTest CPU\t1\t2026-01-01T00:00:00Z\n");
+}
+
+TEST(StudyReport, CellsOverThreeSeedsComparisonsAndCurvesFollowFromTheFiles) {
+  KittiTempDir dir;
+  dir.Write("runs.txt",
+            "zncc_s1 zncc default 1\nzncc_s2 zncc default 2\nzncc_s3 zncc default 3\n"
+            "l1_s1 l1 default 1\nl1_s2 l1 default 2\nl1_s3 l1 default 3\n");
+  const double zncc[] = {0.30, 0.10, 0.32};
+  for (int s = 0; s < 3; ++s) {
+    const std::string z = "zncc_s" + std::to_string(s + 1), l = "l1_s" + std::to_string(s + 1);
+    for (const char* protocol : {"eigen80", "dense"}) {
+      // l1 is 0.1 worse on every image of every seed: the difference is exactly -0.1.
+      WriteEvaluation(dir, z, protocol, zncc[s], 0.2 + 0.01 * s);
+      WriteEvaluation(dir, l, protocol, zncc[s] + 0.1, 0.3 + 0.01 * s);
+    }
+    WriteValidation(dir, z, 0.30, 0.20);
+    WriteValidation(dir, l, 0.25 + 0.01 * s, 0.22);
+  }
+  const testing::Outcome o = testing::RunProgram(
+      std::string(ZDEPTH_BINARY_DIR) + "/experiments/study_report",
+      {"--study_dir", dir.path(), "--runs_file", dir.File("runs.txt"), "--aloe_stats", dir.File("none.json"),
+       "--replicates", "500"},
+      dir.File("log.txt"), 120);
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string report = testing::ReadFile(dir.File("report.md"));
+  // The eigen80 cell of zncc: mean 0.24, s 0.12166 (not the two-seed 0.310 ± 0.010).
+  EXPECT_NE(report.find("| `zncc` (3 seeds) | 0.240 ± 0.122 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| `l1` (3 seeds) | 0.340 ± 0.122 |"), std::string::npos) << report;
+  // 3 seeds x 4 images, every difference -0.1: a degenerate interval, zncc better everywhere.
+  EXPECT_NE(report.find("| `zncc` - `l1` | eigen80 abs_rel | 3 x 4 | -0.1000 | [-0.1000, -0.1000] | 100 % | better |"),
+            std::string::npos)
+      << report;
+  // The ranking by budget: at step 1000 l1 (mean 0.26) is ahead, at 2000 zncc (0.20 < 0.22).
+  EXPECT_NE(report.find("| 1000 | 0.300 ± 0.000 (3) | 0.260 ± 0.010 (3) | l1 < zncc |"), std::string::npos) << report;
+  EXPECT_NE(report.find("| 2000 | 0.200 ± 0.000 (3) | 0.220 ± 0.000 (3) | zncc < l1 |"), std::string::npos) << report;
+  EXPECT_NE(report.find("abc123"), std::string::npos);
+  EXPECT_NE(report.find("Test CPU"), std::string::npos);
+  EXPECT_GT(std::filesystem::file_size(dir.File("learning_curves.png")), 1000u);
+}
+
+TEST(StudyReport, AMissingRunsFileIsAClearErrorAndANonZeroExit) {
+  KittiTempDir dir;
+  const testing::Outcome o =
+      testing::RunProgram(std::string(ZDEPTH_BINARY_DIR) + "/experiments/study_report",
+                          {"--study_dir", dir.path(), "--runs_file", dir.File("nothing.txt")}, dir.File("log.txt"), 60);
+  EXPECT_NE(o.code, 0);
+  EXPECT_NE(o.output.find("cannot read"), std::string::npos) << o.output;
+}
+
+}  // namespace
+}  // namespace zdepth
