@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Our CPU trainer against the PyTorch peer (/work/shared/bench/depthnet_torch.py, same
+# Our CPU trainer against the PyTorch peer (../shared/bench/depthnet_torch.py, same
 # architecture, oneDNN AVX-512 kernels), like for like as the peer's README pairs them,
 # measured alternately in one run:
 #   forward_512x256_b1       DepthNet inference, batch 1                 (peer: fwd)
@@ -16,12 +16,13 @@
 #
 #   benchmarks/compare_pytorch.sh [rounds]      (default 5; needs python3-torch:
 #                                                 scripts/setup.sh --bench)
-# PEER=/path/to/depthnet_torch.py overrides the peer's location.
+# The peer is ../shared/bench/depthnet_torch.py relative to the repository root (the shared
+# material beside the clone); PEER=/path/to/depthnet_torch.py points at another copy.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 rounds=${1:-5}
-peer=${PEER:-/work/shared/bench/depthnet_torch.py}
+peer=${PEER:-../shared/bench/depthnet_torch.py}
 ours=build/benchmarks/trainer_benchmark
 python=/usr/bin/python3
 

@@ -3,7 +3,7 @@
 # pass separately (forward, backward-data, backward-weights), against the machine's fp32 FMA
 # peak measured in the same run:
 #   ours  build/benchmarks/layer_passes_benchmark (each layer's passes timed alone)
-#   peer  one `train --loss mean` step of /work/shared/bench/depthnet_torch.py under
+#   peer  one `train --loss mean` step of ../shared/bench/depthnet_torch.py under
 #         ONEDNN_VERBOSE=1, whose log gives every convolution primitive's execution time
 # Both at 512x256, batch 4, 2 threads, under the peer's allocator settings. Writes
 # results/benchmarks/roofline.json and roofline.md.
@@ -12,7 +12,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-peer=${PEER:-/work/shared/bench/depthnet_torch.py}
+peer=${PEER:-../shared/bench/depthnet_torch.py}
 ours=build/benchmarks/layer_passes_benchmark
 python=/usr/bin/python3
 [[ -f "$peer" ]] || { echo "roofline.sh: the PyTorch peer '$peer' is missing (set PEER=...)" >&2; exit 1; }

@@ -1,5 +1,5 @@
 // Times DepthNet inference or a training step of our CPU trainer and prints one JSON line in
-// the shape of the PyTorch peer's (/work/shared/bench/depthnet_torch.py), so that
+// the shape of the PyTorch peer's (../shared/bench/depthnet_torch.py), so that
 // benchmarks/compare_pytorch.sh can put the two side by side.
 //
 //   trainer_benchmark --mode fwd   --height 256 --width 512 --batch 1   (DepthNet; peer: fwd)

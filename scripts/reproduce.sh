@@ -1,24 +1,34 @@
 #!/usr/bin/env bash
-# Fresh Debian 12 -> packages, Release build, the study of issue 13 (experiments/study/):
-#   scripts/reproduce.sh          the quick study: a small world, the tiny net, a few hundred
-#                                 steps per variant; under 30 min on 2 cores -> results/study/quick/
-#   scripts/reproduce.sh --full   the whole study -> results/study/ (hours; resumable: run it
-#                                 again after an interruption)
+# Fresh Debian 12 -> packages, Release build, then:
+#   scripts/reproduce.sh          the paper working end to end (experiments/quick/run.sh): the
+#                                 Aloe landscape and Ceres solve, one zncc training of the half
+#                                 net, its evaluation and confidence figure -> results/quick/
+#   scripts/reproduce.sh --full   the study of issue 25 -> results/study/ (hours; resumable:
+#                                 run it again after an interruption)
+#   scripts/reproduce.sh --smoke  every stage of the study on a small world with the tiny net,
+#                                 a few hundred steps per run (a check, not a result)
+#                                 -> results/study/quick/
 #   scripts/reproduce.sh --experiments   every other experiment (experiments/*/run.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
-mode=${1:-quick}
+mode=${1:-main}
 case $mode in
-  quick | --quick) conf=experiments/study/quick.conf ;;
+  main) conf=main ;;
+  --smoke) conf=experiments/study/quick.conf ;;
   --full) conf=experiments/study/full.conf ;;
   --experiments) conf="" ;;
-  *) echo "usage: scripts/reproduce.sh [--full | --experiments]" >&2; exit 2 ;;
+  *) echo "usage: scripts/reproduce.sh [--full | --smoke | --experiments]" >&2; exit 2 ;;
 esac
 
 scripts/setup.sh
 scripts/build.sh release
 start=$(date +%s)
+if [[ $conf == main ]]; then
+  bash experiments/quick/run.sh
+  echo "reproduce.sh: results/quick/summary.md in $(( $(date +%s) - start )) s"
+  exit 0
+fi
 if [[ -n $conf ]]; then
   bash experiments/study/study.sh "$conf"
   echo "reproduce.sh: study ($conf) in $(( $(date +%s) - start )) s"

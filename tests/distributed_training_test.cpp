@@ -7,7 +7,9 @@
 //   within 10 steps, while the per-step losses still agree to 8 digits);
 // - a rank killed with SIGKILL ends the job with a non-zero exit, not a hang; --resume
 //   under 2 ranks then ends bit-identical to an uninterrupted 2-rank run;
-// - a 2 x 2 checkpoint resumes as 1 x 4 (the same global batch), and 1 x 2 is a clear error.
+// - a 2 x 2 run interrupted at step >= 4 resumes as 1 x 4 (the same global batch), trains
+//   the remaining steps and ends where an uninterrupted 2 x 2 run ends; 1 x 2 is a clear error;
+// - rank 0 alone writes the run's files.
 // Built only with ZDEPTH_MPI. mpirun runs as root in CI: the OMPI_ALLOW_RUN_AS_ROOT variables,
 // oversubscription allowed, one OpenMP thread per rank.
 
@@ -16,6 +18,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -213,19 +216,77 @@ TEST_F(DistributedTraining, AKilledRankEndsTheJobAndTwoRanksResumeBitIdentically
                                                               << RelativeDifference(Weights(out), Weights(root_ + "/reference"));
 }
 
-TEST_F(DistributedTraining, ResumingNeedsTheSameGlobalBatch) {
+// Interrupts an n-rank job of batch b once its checkpoint is at step >= 4 (and < kSteps),
+// killing the whole job; returns the checkpoint's step.
+std::int64_t TrainUntilInterrupted(const std::vector<std::string>& mpirun_args, const std::string& out) {
+  const pid_t job = Spawn(kMpirun, mpirun_args, out + ".log");
+  const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (CheckpointStep(out + "/checkpoints/latest.ckpt") < 4 && std::chrono::steady_clock::now() < give_up)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  kill(-job, SIGKILL);
+  WaitFor(job, 60);
+  // Ranks that left mpirun's process group must not write on into the resumed run.
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  for (;;) {
+    std::vector<pid_t> left = RankProcesses(out, 0);
+    for (pid_t p : RankProcesses(out, 1)) left.push_back(p);
+    if (left.empty() || std::chrono::steady_clock::now() > deadline) break;
+    for (pid_t p : left) kill(p, SIGKILL);
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return CheckpointStep(out + "/checkpoints/latest.ckpt");
+}
+
+TEST_F(DistributedTraining, ResumingNeedsTheSameGlobalBatchAndARegroupedRunTrainsOn) {
+  const Outcome reference = Ranks(2, root_ + "/regroup_reference", 2);
+  ASSERT_EQ(reference.code, 0) << reference.output;
   const std::string out = root_ + "/regroup";
-  const Outcome first = Ranks(2, out, 2, {"--max_steps", "4"});
-  ASSERT_EQ(first.code, 0) << first.output;
+  const std::int64_t at = TrainUntilInterrupted(MpiArgs(2, TrainArgs(out, 2)), out);
+  ASSERT_GE(at, 4) << ReadFile(out + ".log");
+  ASSERT_LT(at, kSteps) << "the job finished before it could be interrupted";
+  const std::vector<float> interrupted = Weights(out);
   // Different global batch: 1 x 2 against the checkpoint's 2 x 2.
-  const Outcome wrong = Single(out, 2, {"--max_steps", "4", "--resume"});
+  const Outcome wrong = Single(out, 2, {"--resume"});
   EXPECT_NE(wrong.code, 0);
   EXPECT_NE(wrong.output.find("global batch of 4"), std::string::npos) << wrong.output;
   EXPECT_NE(wrong.output.find("1 = 2"), std::string::npos) << wrong.output;
-  // The same global batch with one process: accepted, and it trains on.
-  const Outcome regrouped = Single(out, 4, {"--max_steps", "4", "--resume"});
-  EXPECT_EQ(regrouped.code, 0) << regrouped.output;
-  EXPECT_NE(regrouped.output.find("resumed at step 4"), std::string::npos) << regrouped.output;
+  // The same global batch with one process: accepted, it trains the remaining steps, and
+  // ends where the uninterrupted 2 x 2 run ended (to the 1e-5 of 2 x 2 against 1 x 4).
+  const Outcome regrouped = Single(out, 4, {"--resume"});
+  ASSERT_EQ(regrouped.code, 0) << regrouped.output;
+  EXPECT_NE(regrouped.output.find("resumed at step " + std::to_string(at)), std::string::npos) << regrouped.output;
+  EXPECT_EQ(CheckpointStep(out + "/checkpoints/latest.ckpt"), kSteps);
+  const std::vector<float> final_weights = Weights(out), reference_weights = Weights(root_ + "/regroup_reference");
+  EXPECT_GT(RelativeDifference(final_weights, interrupted), 1e-4) << "the regrouped run did not train";
+  std::printf("relative weight difference, 2 x 2 to step %lld then 1 x 4, against 2 x 2 throughout: %.3g\n",
+              static_cast<long long>(at), RelativeDifference(final_weights, reference_weights));
+  EXPECT_LT(RelativeDifference(final_weights, reference_weights), 1e-5);
+}
+
+// Rank 0 alone writes the run's files: a 2-rank run's log.csv has each step once, in order
+// (two writers would duplicate, interleave or truncate rows), and its folder holds only
+// the files of a single-process run.
+TEST_F(DistributedTraining, RankZeroAloneWritesTheRunsFiles) {
+  const Outcome two = Ranks(2, root_ + "/writers_two", 2);
+  ASSERT_EQ(two.code, 0) << two.output;
+  const Outcome one = Single(root_ + "/writers_one", 4);
+  ASSERT_EQ(one.code, 0) << one.output;
+  std::ifstream log(root_ + "/writers_two/log.csv");
+  std::string line;
+  ASSERT_TRUE(std::getline(log, line));
+  EXPECT_EQ(line.rfind("step,", 0), 0u) << line;
+  std::vector<long> steps;
+  while (std::getline(log, line)) steps.push_back(std::stol(line.substr(0, line.find(','))));
+  std::vector<long> expected(kSteps);
+  for (int i = 0; i < kSteps; ++i) expected[i] = i + 1;  // --log_every_steps 1
+  EXPECT_EQ(steps, expected);
+  auto listing = [](const std::string& dir) {
+    std::vector<std::string> names;
+    for (const auto& e : fs::recursive_directory_iterator(dir)) names.push_back(fs::relative(e.path(), dir).string());
+    std::sort(names.begin(), names.end());
+    return names;
+  };
+  EXPECT_EQ(listing(root_ + "/writers_two"), listing(root_ + "/writers_one"));
 }
 
 }  // namespace

@@ -12,7 +12,7 @@
 //                  --pairs 10 --out results/camera_effects
 //   -> OUT/effects.csv   one row per world: the means, the change against the first world
 //      OUT/effects.png   one row per world of pair --figure_pair: left | right warped by the
-//                        GT | 4 |left - warped| (grey, black where the right view is missing)
+//                        GT | 4 |left - warped| per channel (black where the right view is missing)
 //      OUT/summary.md
 //
 // flags -> validate -> measure every world -> report.

@@ -14,10 +14,12 @@ if [[ $# -lt 2 || $# -gt 3 ]]; then
   echo "usage: kitti2015.sh WORLD OUT [PAIRS]" >&2
   exit 2
 fi
-world=$(realpath "$1")
-out=$(realpath -m "$2")
+# Relative to the repository root, so that the summaries record no machine's path.
+root=$(cd "$(dirname "$0")/../.." && pwd)
+world=$(realpath --relative-to="$root" "$1")
+out=$(realpath -m --relative-to="$root" "$2")
 pairs=${3:-20}
-cd "$(dirname "$0")/../.."
+cd "$root"
 
 rm -rf "$out"
 run=(build/experiments/loss_landscape --stats --kitti2015_dir "$world/kitti2015" --pairs "$pairs"

@@ -11,9 +11,10 @@
 #   dense              the world's dense GT, cap 80 m, no crop
 #   kitti              KITTI 2015 disp_noc_0, D1-all with --d1_rule monodepth
 #   conf_{net,pm,random}  dense protocol with a confidence: ConfidenceNet, 1 - L_PM, random
-# Committed: predictions/<run>/test/disparities.npy and kitti2015/disparities.npy of every
-# run, test/{confidences,pm_confidences}.npy of the zncc runs (the confidence table's); the
-# other runs' confidence stacks stay local (.gitignore), the evaluations read them all.
+# Committed (.gitignore): every evaluation (eval/<run>/<protocol>/metrics.json, per_image.csv),
+# and the predictions of seed 1 of each loss on the default world (test/ and kitti2015/
+# disparities.npy; zncc_s1's confidence stacks too); the other runs' predictions stay local,
+# and their per-image evaluations are what the report's comparisons read.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 conf=$1; shift
@@ -67,7 +68,7 @@ evaluate_confidence() {  # name world disp kind conf
 }
 
 names=(untrained)
-while read -r name _; do [[ -z $name || $name == \#* ]] || names+=("$name"); done < "$(dirname "$0")/runs.txt"
+while read -r name _; do [[ -z $name || $name == \#* ]] || names+=("$name"); done < "${RUNS_FILE:-experiments/study/runs.txt}"
 for name in "${names[@]}"; do
   wanted "$name" || continue
   run=$OUT/runs/$name

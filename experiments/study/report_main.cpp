@@ -146,9 +146,16 @@ struct Term {
 // Per seed, the terms whose weighted sum is the per-image difference d[s][i].
 using Contrast = std::vector<std::vector<Term>>;
 
-// d[s][i] over the images every term has a finite value for; empty if a term's evaluation
-// is missing or no image is shared.
-std::vector<std::vector<double>> ContrastValues(Study& study, const Contrast& contrast, const std::string& column) {
+// d[s][i] over the seeds whose every run is evaluated and the images every term has a
+// finite value for; empty if no seed is or no image is shared.
+std::vector<std::vector<double>> ContrastValues(Study& study, const Contrast& all_seeds, const std::string& column) {
+  // A seed takes part when every one of its runs has the evaluation (unfinished runs do not).
+  Contrast contrast;
+  for (const std::vector<Term>& seed : all_seeds) {
+    bool evaluated = true;
+    for (const Term& t : seed) evaluated = evaluated && !study.Images(t.run, t.protocol, column).empty();
+    if (evaluated) contrast.push_back(seed);
+  }
   std::set<std::string> shared;
   bool first = true;
   for (const std::vector<Term>& seed : contrast)
@@ -244,14 +251,6 @@ Contrast ChangeAcrossWorlds(const Group& a_world, const Group& a_default, const 
 
 // --- sections ------------------------------------------------------------------------------
 
-std::string CpuModel() {
-  std::ifstream in("/proc/cpuinfo");
-  std::string line;
-  while (std::getline(in, line))
-    if (line.rfind("model name", 0) == 0) return line.substr(line.find(':') + 2);
-  return "unknown";
-}
-
 std::string Join(const std::vector<std::string>& v, const std::string& sep) {
   std::string out;
   for (const std::string& s : v) out += (out.empty() ? "" : sep) + s;
@@ -294,7 +293,7 @@ void SetupSection(std::ostream& out, const std::vector<StudyRun>& runs, const st
   out << "Every run shares the data, the seed of the world, the network, the input size, the batch, the "
          "schedule and the step budget; only `--loss`, the world and `--seed` change. Two runs trained side by "
          "side, one thread each. CPU: "
-      << (cpus.empty() ? CpuModel() : Join(cpus, "; ")) << ". The commit is the one each piece of a run "
+      << (cpus.empty() ? CpuDescription() : Join(cpus, "; ")) << ". The commit is the one each piece of a run "
       << "started at (`runs/<run>/provenance.tsv`); the median step is over the logged steps after the first.\n\n";
   table.Write(out);
 }

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The study of issue 13, stage by stage, into $OUT of the given .conf:
+# The study of issues 13 and 25, stage by stage, into $OUT of the given .conf:
 #   1. the worlds and the training runs of runs.txt (train_runs.sh), two queues side by side
 #   2. predictions and evaluations of every run and reference point (evaluate_runs.sh)
 #   3. the loss landscape on the world's KITTI 2015 pairs (loss_landscape/kitti2015.sh), and
@@ -50,6 +50,6 @@ build/experiments/confidence_figure --data_path "$WORLD_DEFAULT" --filenames_fil
   --out "$OUT/confidence_figure.png" > /dev/null
 reading=()
 [[ -n ${READING:-} && -f ${READING:-} ]] && reading=(--reading "$READING")
-build/experiments/study_report --study_dir "$OUT" --runs_file experiments/study/runs.txt \
-  --aloe_stats results/loss_landscape/stats.json --conf "$conf" "${reading[@]}"
+build/experiments/study_report --study_dir "$OUT" --runs_file "${RUNS_FILE:-experiments/study/runs.txt}" \
+  --aloe_stats results/loss_landscape/stats.json --conf "$conf" --batch "$BATCH" "${reading[@]}"
 stage "done: $OUT/report.md"

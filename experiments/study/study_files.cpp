@@ -97,6 +97,16 @@ std::vector<std::pair<long, double>> ValidationCurve(const std::string& run_dir,
   return curve;
 }
 
+std::string CpuDescription() {
+  std::ifstream in("/proc/cpuinfo");
+  std::string line, name = "unknown", family;
+  while (std::getline(in, line)) {
+    if (line.rfind("model name", 0) == 0 && name == "unknown") name = line.substr(line.find(':') + 2);
+    if (line.rfind("cpu family", 0) == 0 && family.empty()) family = line.substr(line.find(':') + 2);
+  }
+  return name + (family.empty() ? "" : " (family " + family + ")");
+}
+
 RunRecord ReadRunRecord(const std::string& run_dir, int batch) {
   RunRecord rec;
   rec.median_step_seconds = std::nan("");

@@ -54,6 +54,9 @@ struct RunRecord {
   int changed_source_files = 0;      // the largest count of any piece
 };
 
+// "model name (family F)" of /proc/cpuinfo's first processor; "unknown" where it has none.
+std::string CpuDescription();
+
 // batch: images per step (the median step is batch / images_per_s over the logged rows
 // after step 1).
 RunRecord ReadRunRecord(const std::string& run_dir, int batch);

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# Study stage 1: the worlds and the training runs of runs.txt, each into $OUT/runs/<name>/.
+# Study stage 1: the worlds and the training runs of the .conf's RUNS_FILE (default
+# experiments/study/runs.txt), each into $OUT/runs/<name>/.
 # Resumable: a run with a 'done' marker and a checkpoint is skipped, a run with a checkpoint continues with
 # --resume, so rerunning after an interruption loses at most SAVE_EVERY steps per run.
 #   bash experiments/study/train_runs.sh experiments/study/full.conf [NAME...]
@@ -33,15 +34,23 @@ make_world() {  # folder [generator flags...]; a lock keeps two queues from writ
 
 # One line per (resumed) piece of a run, written as it starts (a piece that a session's end
 # kills keeps its line): the commit, how many files of what the step computes differed from
-# it (0: a clean tree), the CPU and the threads.
+# it (0: a clean tree), the train binary's hash (the same hash: the same code, whatever the
+# commit), the CPU and the threads.
 provenance() {  # run_dir
-  local commit tree cpu
+  local commit tree binary cpu
   commit=$(git rev-parse --short=12 HEAD 2>/dev/null || echo unknown)
-  # The tree is clean for what the step computes, or the run says which files differed.
   tree=$(git status --porcelain -- src cost_functions experiments/train CMakeLists.txt 2>/dev/null | wc -l)
+  binary=$(sha256sum "$bin/train" | cut -c1-16)
   cpu=$(bash benchmarks/cpu_model.sh 2>/dev/null | head -n 1 || echo unknown)
-  [[ -f $1/provenance.tsv ]] || printf 'commit\tchanged_source_files\tcpu\tthreads\tstarted\n' > "$1/provenance.tsv"
-  printf '%s\t%s\t%s\t%s\t%s\n' "$commit" "$tree" "$cpu" "$THREADS" "$(date -u +%FT%TZ)" >> "$1/provenance.tsv"
+  if [[ -f $1/provenance.tsv ]] && ! head -n 1 "$1/provenance.tsv" | grep -q train_sha256; then
+    # A piece recorded before the hash was: its hash is unknown.
+    awk 'BEGIN { FS = OFS = "\t" } { $3 = (NR == 1 ? "train_sha256" : "unknown") OFS $3 } 1' "$1/provenance.tsv" \
+      > "$1/provenance.tsv.new" && mv "$1/provenance.tsv.new" "$1/provenance.tsv"
+  fi
+  [[ -f $1/provenance.tsv ]] ||
+    printf 'commit\tchanged_source_files\ttrain_sha256\tcpu\tthreads\tstarted\n' > "$1/provenance.tsv"
+  printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$commit" "$tree" "$binary" "$cpu" "$THREADS" "$(date -u +%FT%TZ)" \
+    >> "$1/provenance.tsv"
 }
 
 # A run is trained when its done marker and its checkpoint are both there: a fresh clone has
@@ -99,5 +108,5 @@ while read -r name loss world seed; do
     *) echo "runs.txt: unknown world '$world'" >&2; exit 1 ;;
   esac
   train_one "$name" "$loss" "$dir" "$seed"
-done < "$(dirname "$0")/runs.txt"
+done < "${RUNS_FILE:-experiments/study/runs.txt}"
 echo "== training runs complete: $OUT/runs"
