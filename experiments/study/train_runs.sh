@@ -42,11 +42,6 @@ provenance() {  # run_dir
   tree=$(git status --porcelain -- src cost_functions experiments/train CMakeLists.txt 2>/dev/null | wc -l)
   binary=$(sha256sum "$bin/train" | cut -c1-16)
   cpu=$(bash benchmarks/cpu_model.sh 2>/dev/null | head -n 1 || echo unknown)
-  if [[ -f $1/provenance.tsv ]] && ! head -n 1 "$1/provenance.tsv" | grep -q train_sha256; then
-    # A piece recorded before the hash was: its hash is unknown.
-    awk 'BEGIN { FS = OFS = "\t" } { $3 = (NR == 1 ? "train_sha256" : "unknown") OFS $3 } 1' "$1/provenance.tsv" \
-      > "$1/provenance.tsv.new" && mv "$1/provenance.tsv.new" "$1/provenance.tsv"
-  fi
   [[ -f $1/provenance.tsv ]] ||
     printf 'commit\tchanged_source_files\ttrain_sha256\tcpu\tthreads\tstarted\n' > "$1/provenance.tsv"
   printf '%s\t%s\t%s\t%s\t%s\t%s\n' "$commit" "$tree" "$binary" "$cpu" "$THREADS" "$(date -u +%FT%TZ)" \
