@@ -23,6 +23,9 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs calib3d ximgproc)
 find_package(gflags REQUIRED)
 find_package(glog REQUIRED)
+# JSON result files, read and written (src/io/json_reader.h, src/io/json_writer.h):
+# Debian's header-only nlohmann-json3-dev.
+find_package(nlohmann_json 3 REQUIRED)
 find_package(OpenMP REQUIRED COMPONENTS CXX)
 # Data-parallel training under mpirun (issue 14): on when an MPI is found (Debian's
 # libopenmpi-dev); without it the same programs build and train as one process.
@@ -54,8 +57,10 @@ target_include_directories(zdepth_core PUBLIC ${PROJECT_SOURCE_DIR})
 # to its own aligned allocator and free Ceres-allocated matrices (e.g. GradientChecker's
 # ProbeResults) with the wrong deallocator; pinning both keeps the two ABI-compatible.
 target_compile_definitions(zdepth_core PUBLIC EIGEN_MAX_ALIGN_BYTES=16 EIGEN_MALLOC_ALREADY_ALIGNED=1)
+# nlohmann_json is PUBLIC because src/io/json_reader.h and json_writer.h include it: every
+# experiment, test and benchmark linking zdepth_core (through zdepth_costs) gets it too.
 target_link_libraries(zdepth_core PUBLIC
-  Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS} gflags glog::glog OpenMP::OpenMP_CXX)
+  Ceres::ceres Eigen3::Eigen ${OpenCV_LIBS} gflags glog::glog OpenMP::OpenMP_CXX nlohmann_json::nlohmann_json)
 if(ZDEPTH_MPI)
   target_compile_definitions(zdepth_core PUBLIC ZDEPTH_HAVE_MPI=1)
   target_link_libraries(zdepth_core PUBLIC MPI::MPI_CXX)

@@ -12,6 +12,10 @@
 
 #include <cstdio>
 
+#include <nlohmann/json.hpp>
+
+#include "src/io/json_writer.h"
+
 DEFINE_int32(threads, 0, "OpenMP threads (0: all cores)");
 DEFINE_double(seconds, 1.0, "measuring time");
 
@@ -86,7 +90,12 @@ int main(int argc, char** argv) {
   }
   elapsed = omp_get_wtime() - t0;
   const double flop = 2.0 * kLanes * kChains * static_cast<double>(kInner) * bursts;
-  std::printf("{\"threads\": %d, \"lanes\": %d, \"seconds\": %.3f, \"fp32_fma_peak_GFLOPs\": %.1f, \"sink\": %.3g}\n",
-              threads, kLanes, elapsed, flop / elapsed / 1e9, sink);
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["threads"] = threads;
+  j["lanes"] = kLanes;
+  j["seconds"] = elapsed;
+  j["fp32_fma_peak_GFLOPs"] = flop / elapsed / 1e9;
+  j["sink"] = sink;
+  std::printf("%s\n", zdepth::JsonLine(j).c_str());
   return 0;
 }

@@ -22,6 +22,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "src/io/json_writer.h"
 #include "src/nn/conv2d.h"
 #include "src/nn/network_config.h"
 
@@ -117,11 +120,22 @@ void Run() {
     const double weights = MedianMs(FLAGS_reps, [&] { backward(nullptr); });
     const double full = MedianMs(FLAGS_reps, [&] { backward(din.data()); });
     const double copy = MedianMs(FLAGS_reps, [&] { g = g0; });
-    std::printf(
-        "{\"layer\": \"%s\", \"conv_layout\": \"%s\", \"fused_upsample\": %s, \"mb\": %d, \"ic\": %d, \"oc\": %d, \"ih\": %d, \"iw\": %d, \"k\": %d, \"s\": %d, "
-        "\"gmac\": %.6f, \"forward_ms\": %.3f, \"backward_weights_ms\": %.3f, \"backward_data_ms\": %.3f}\n",
-        l.name.c_str(), ConvLayoutName(ActiveConvLayout()), fused ? "true" : "false", s.batch, s.in_channels, s.out_channels, s.in_height, s.in_width, s.kernel, s.stride,
-        s.macs() / 1e9, fwd, std::max(0.0, weights - copy), std::max(0.0, full - weights));
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    j["layer"] = l.name;
+    j["conv_layout"] = ConvLayoutName(ActiveConvLayout());
+    j["fused_upsample"] = fused;
+    j["mb"] = s.batch;
+    j["ic"] = s.in_channels;
+    j["oc"] = s.out_channels;
+    j["ih"] = s.in_height;
+    j["iw"] = s.in_width;
+    j["k"] = s.kernel;
+    j["s"] = s.stride;
+    j["gmac"] = s.macs() / 1e9;
+    j["forward_ms"] = fwd;
+    j["backward_weights_ms"] = std::max(0.0, weights - copy);
+    j["backward_data_ms"] = std::max(0.0, full - weights);
+    std::printf("%s\n", JsonLine(j).c_str());
     std::fflush(stdout);
   }
 }

@@ -23,6 +23,9 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "src/io/json_writer.h"
 #include "src/nn/confidence_net.h"
 #include "src/nn/conv2d.h"
 #include "src/nn/depth_net.h"
@@ -129,15 +132,24 @@ Timing TimeSteps(F&& step, LayerProfiler* a, LayerProfiler* b) {
 }
 
 void PrintJson(const Timing& t, double macs_per_image, double flop) {
-  std::printf("{\"mode\": \"%s\", \"W\": %d, \"H\": %d, \"batch\": %d, \"threads\": %d, \"macs_per_image_G\": %.6f, "
-              "\"median_s\": %.4f, \"min_s\": %.4f, \"times\": [",
-              FLAGS_mode.c_str(), FLAGS_width, FLAGS_height, FLAGS_batch, omp_get_max_threads(), macs_per_image / 1e9,
-              t.median, t.min);
-  for (std::size_t i = 0; i < t.times.size(); ++i) std::printf("%s%.4f", i ? ", " : "", t.times[i]);
-  std::printf("], \"imgs_per_s\": %.3f, \"GFLOPs_per_s\": %.1f, \"peak_rss_MB\": %.1f, \"page_faults_per_step\": %.0f, "
-              "\"self_cores\": %.2f, \"other_cores\": %.2f, \"conv_layout\": \"%s\"}\n",
-              FLAGS_batch / t.median, flop / t.median / 1e9, PeakRssMb(), t.faults_per_step, t.self_cores,
-              t.other_cores, ConvLayoutName(ActiveConvLayout()));
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["mode"] = FLAGS_mode;
+  j["W"] = FLAGS_width;
+  j["H"] = FLAGS_height;
+  j["batch"] = FLAGS_batch;
+  j["threads"] = omp_get_max_threads();
+  j["macs_per_image_G"] = macs_per_image / 1e9;
+  j["median_s"] = t.median;
+  j["min_s"] = t.min;
+  j["times"] = t.times;
+  j["imgs_per_s"] = FLAGS_batch / t.median;
+  j["GFLOPs_per_s"] = flop / t.median / 1e9;
+  j["peak_rss_MB"] = PeakRssMb();
+  j["page_faults_per_step"] = t.faults_per_step;
+  j["self_cores"] = t.self_cores;
+  j["other_cores"] = t.other_cores;
+  j["conv_layout"] = ConvLayoutName(ActiveConvLayout());
+  std::printf("%s\n", JsonLine(j).c_str());
 }
 
 std::vector<float> RandomValues(std::size_t n, std::uint64_t seed) {
@@ -158,10 +170,14 @@ int Run() {
   if (FLAGS_mode == "count") {
     const DepthNet<float> depth;
     const ConfidenceNet<float> conf;
-    std::printf("{\"W\": %d, \"H\": %d, \"depthnet_params\": %zu, \"conf_params\": %zu, \"depthnet_GMACs\": %.9f, "
-                "\"conf_GMACs\": %.9f}\n",
-                w, h, depth.parameter_count(), conf.parameter_count(), depth.MacsPerImage(h, w) / 1e9,
-                conf.MacsPerImage(h, w) / 1e9);
+    nlohmann::ordered_json j = nlohmann::ordered_json::object();
+    j["W"] = w;
+    j["H"] = h;
+    j["depthnet_params"] = depth.parameter_count();
+    j["conf_params"] = conf.parameter_count();
+    j["depthnet_GMACs"] = depth.MacsPerImage(h, w) / 1e9;
+    j["conf_GMACs"] = conf.MacsPerImage(h, w) / 1e9;
+    std::printf("%s\n", JsonLine(j).c_str());
     return 0;
   }
   if (FLAGS_mode == "step") {

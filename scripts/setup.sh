@@ -10,6 +10,7 @@ packages=(
   libceres-dev libeigen3-dev libgflags-dev libgoogle-glog-dev
   libopencv-dev libopencv-contrib-dev
   libgtest-dev googletest libbenchmark-dev
+  nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
 )
 if [[ "${1:-}" == "--bench" ]]; then

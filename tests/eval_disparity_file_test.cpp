@@ -102,10 +102,10 @@ TEST_F(DisparityFileTest, BadFilesNameThemselves) {
   WriteFileBytes(Path("colour.pfm"), "PFM", "PF\n1 1\n-1\n" + std::string(12, '\0'));
   EXPECT_NE(Message([&] { ReadPfm(Path("colour.pfm")); }).find("3-channel"), std::string::npos);
   WriteFileBytes(Path("short.pfm"), "PFM", "Pf\n2 2\n-1\n" + std::string(12, '\0'));
-  EXPECT_NE(Message([&] { ReadPfm(Path("short.pfm")); }).find("PFM '" + Path("short.pfm") + "': 12 data bytes, need 16"),
+  EXPECT_NE(Message([&] { ReadPfm(Path("short.pfm")); }).find("PFM '" + Path("short.pfm") + "': corrupt or truncated"),
             std::string::npos);
   WriteFileBytes(Path("bad.pfm"), "PFM", "Pf\n2 x\n-1\n");
-  EXPECT_NE(Message([&] { ReadPfm(Path("bad.pfm")); }).find("malformed header"), std::string::npos);
+  EXPECT_NE(Message([&] { ReadPfm(Path("bad.pfm")); }).find("corrupt or truncated"), std::string::npos);
   WriteFileBytes(Path("text.pfm"), "PFM", "hello");
   EXPECT_NE(Message([&] { ReadPfm(Path("text.pfm")); }).find("not a PFM file"), std::string::npos);
   EXPECT_NE(Message([&] { ReadDisparityFile(Path("x.tiff"), 0, "estimate"); }).find("unknown extension '.tiff'"),

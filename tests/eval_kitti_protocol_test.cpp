@@ -13,6 +13,8 @@
 
 #include <unistd.h>
 
+#include <nlohmann/json.hpp>
+
 #include "src/eval/kitti_evaluation.h"
 #include "src/eval/kitti_report.h"
 #include "src/eval/kitti_test_set.h"
@@ -261,15 +263,38 @@ TEST(EvalKittiReport, TableInTheScriptsLayout) {
 
 TEST(EvalKittiReport, MetricsJsonKeys) {
   const EvaluationSummary s = SummariseEvaluations(EvaluateAll(EvalSplit::kDense, EvalCrop::kNone, true));
-  const std::string json = MetricsJson(EvaluationRun{}, s);
-  for (const char* key : {"\"abs_rel\": ", "\"sq_rel\": ", "\"rms\": ", "\"log_rms\": ", "\"a1\": ", "\"a2\": ",
-                          "\"a3\": ", "\"d1_all\": 16.6666", "\"confidence\": {", "\"rmse\": {\"ause\": 0, \"aurg\": ",
-                          "\"d1\": {\"auc\": ", "\"optimal_auc\": "}) {
-    EXPECT_NE(json.find(key), std::string::npos) << key << "\n" << json;
+  const std::string text = MetricsJson(EvaluationRun{}, s);
+  const nlohmann::json json = nlohmann::json::parse(text);
+  for (const char* key : {"split", "images", "abs_rel", "sq_rel", "rms", "log_rms", "a1", "a2", "a3", "d1_all",
+                          "confidence", "protocol"}) {
+    EXPECT_TRUE(json.contains(key)) << key << "\n" << text;
+  }
+  for (const char* key : {"abs_rel", "sq_rel", "rms", "log_rms", "a1", "a2", "a3"}) {
+    EXPECT_TRUE(json.at(key).is_number()) << key << "\n" << text;
+  }
+  EXPECT_TRUE(json.at("images").is_number_integer());
+  EXPECT_GE(json.at("d1_all").get<double>(), 16.6666);
+  EXPECT_LT(json.at("d1_all").get<double>(), 16.6667);
+  const nlohmann::json& c = json.at("confidence");
+  for (const char* metric : {"abs_rel", "rmse", "a1"}) {
+    for (const char* figure : {"ause", "aurg", "aurg_sampled"}) {
+      EXPECT_TRUE(c.at(metric).at(figure).is_number()) << metric << "." << figure << "\n" << text;
+    }
+  }
+  EXPECT_EQ(c.at("rmse").at("ause").get<double>(), 0.0);
+  EXPECT_TRUE(c.at("d1").at("auc").is_number());
+  EXPECT_TRUE(c.at("d1").at("optimal_auc").is_number());
+  EXPECT_TRUE(c.at("steps").is_number_integer());
+  EXPECT_TRUE(c.at("seed").is_number_integer());
+  for (const char* key : {"predicted_disp_path", "predicted_conf_path", "gt_path", "test_list", "min_depth",
+                          "max_depth", "crop", "d1_rule", "kitti_focal", "kitti_baseline", "velodyne_depth"}) {
+    EXPECT_TRUE(json.at("protocol").contains(key)) << key << "\n" << text;
   }
   const std::string eigen = MetricsJson(EvaluationRun{}, SummariseEvaluations(EvaluateAll(EvalSplit::kEigen)));
-  EXPECT_NE(eigen.find("\"d1_all\": null"), std::string::npos);
-  EXPECT_EQ(eigen.find("\"confidence\""), std::string::npos);
+  // The text form experiments/evaluate_kitti/synthetic_world_test.sh greps for.
+  EXPECT_NE(eigen.find("\"d1_all\": null"), std::string::npos) << eigen;
+  EXPECT_TRUE(nlohmann::json::parse(eigen).at("d1_all").is_null());
+  EXPECT_FALSE(nlohmann::json::parse(eigen).contains("confidence"));
 }
 
 }  // namespace

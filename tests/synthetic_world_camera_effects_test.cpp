@@ -9,8 +9,6 @@
 
 #include <cmath>
 #include <cstdio>
-#include <fstream>
-#include <iterator>
 #include <string>
 #include <vector>
 
@@ -19,6 +17,7 @@
 #include "src/world/shading.h"
 #include "src/world/street_scene.h"
 #include "src/world/synthetic_kitti_world.h"
+#include "tests/child_process.h"
 #include "tests/synthetic_world_fixture.h"
 
 namespace zdepth::world {
@@ -200,11 +199,6 @@ TEST(CameraEffectsSpecular, PaintAndGlassDifferBetweenTheViewsOnlyWhenSpecularIs
   EXPECT_EQ(Distance(brick.Seen(eye_a), brick.Seen(eye_b)), 0.0);
 }
 
-std::string FileBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
 // Every file of one kind (image_02, image_03 or depth of image_02) of a world, concatenated.
 std::string AllFiles(const std::string& root, const std::string& kind, const WorldOptions& o) {
   std::string bytes;
@@ -212,7 +206,7 @@ std::string AllFiles(const std::string& root, const std::string& kind, const Wor
     for (int f = 0; f < o.frames; ++f) {
       char id[16];
       std::snprintf(id, sizeof id, "%010d.png", f);
-      bytes += FileBytes(root + "/" + o.date + "/" + DriveName(o, d) + "/" + kind + "/" + id);
+      bytes += testing::ReadFile(root + "/" + o.date + "/" + DriveName(o, d) + "/" + kind + "/" + id);
     }
   return bytes;
 }

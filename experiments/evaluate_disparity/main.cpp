@@ -17,9 +17,12 @@
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#include <nlohmann/json.hpp>
 
 #include "src/eval/disparity_metrics.h"
+#include "src/eval/disparity_metrics_json.h"
 #include "src/io/disparity_file.h"
+#include "src/io/json_writer.h"
 #include "src/io/stereo_pair.h"
 
 DEFINE_string(pred, "", "Estimated left disparity: .png (8/16-bit), .pfm or .npy ((H, W) or (1, H, W)).");
@@ -31,20 +34,6 @@ DEFINE_string(out, "", "Optional folder for metrics.json.");
 
 namespace zdepth {
 namespace {
-
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.6g", v);
-  return buf;
-}
-
-std::string MetricsJson(const DisparityMetrics& m) {
-  return "{\"bad0.5\": " + Number(m.bad05) + ", \"bad1\": " + Number(m.bad1) + ", \"bad2\": " + Number(m.bad2) +
-         ", \"bad4\": " + Number(m.bad4) + ", \"avgerr\": " + Number(m.avgerr) + ", \"rms\": " + Number(m.rms) +
-         ", \"a90\": " + Number(m.a90) + ", \"density\": " + Number(m.density) +
-         ", \"pixels\": " + std::to_string(m.evaluated) + "}";
-}
 
 void PrintRow(const char* set, const DisparityMetrics& m) {
   std::printf("%8s %8.2f %8.2f %8.2f %8.2f %8.3f %8.3f %8.3f %8.3f %8zu\n", set, m.bad05, m.bad1, m.bad2, m.bad4,
@@ -74,10 +63,15 @@ int Run() {
   if (!FLAGS_out.empty()) {
     std::filesystem::create_directories(FLAGS_out);
     const std::string path = FLAGS_out + "/metrics.json";
-    std::ofstream out(path);
-    out << "{\"pred\": \"" << FLAGS_pred << "\", \"gt\": \"" << FLAGS_gt << "\", \"all\": " << MetricsJson(e.all)
-        << ", \"nonocc\": " << (e.nonocc.evaluated > 0 ? MetricsJson(e.nonocc) : "null") << "}\n";
-    if (!out) throw std::runtime_error("cannot write '" + path + "'");
+    // "pred", "gt", then "all" and "nonocc" (null without a non-occluded pixel) as every
+    // program writes DisparityMetrics (src/eval/disparity_metrics_json.h).
+    nlohmann::ordered_json metrics = nlohmann::ordered_json::object();
+    metrics["pred"] = FLAGS_pred;
+    metrics["gt"] = FLAGS_gt;
+    const nlohmann::ordered_json evaluation = e;
+    metrics["all"] = evaluation.at("all");
+    metrics["nonocc"] = evaluation.at("nonocc");
+    WriteJsonFile(path, metrics);
     std::printf("wrote %s\n", path.c_str());
   }
   return 0;

@@ -2,7 +2,7 @@
 # Regenerates results/evaluate_kitti/: the three splits and the confidence metrics on a small
 # synthetic world (issue 10's generator: 3 drives x 8 frames, the last drive's 8 frames for
 # testing) with predictions MADE FROM THE GT WITH NOISE (evaluate_kitti_gt_predictions), not
-# by a network, plus a constant prediction; the README's worked example 2. The world lives in
+# by a network, plus a constant prediction; docs/evaluation.md, example 2. The world lives in
 # /tmp/evaluate_kitti_world and is deleted afterwards. Run from the repository root after the
 # Release build.
 set -euo pipefail

@@ -26,9 +26,11 @@
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#include <nlohmann/json.hpp>
 
 #include "src/common/gradient_comparison.h"
 #include "src/gradcheck/loss_gradient_checks.h"
+#include "src/io/json_writer.h"
 #include "src/nn/layer_gradcheck.h"
 
 DEFINE_string(output, "results/gradcheck/summary.json", "JSON summary to write");
@@ -91,54 +93,53 @@ void PrintRow(const GradientCheckRow& row, const std::string& verdict) {
   std::fflush(stdout);
 }
 
-std::string JsonNumber(double v) {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.6e", v);
-  return buffer;
+// One row of "rows". A non-finite error (CompareGradients stores a NaN difference as inf)
+// is written as null.
+nlohmann::ordered_json RowJson(const GradientCheckRow& row, bool expect_fail) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["name"] = row.name;
+  j["compared"] = row.compared;
+  j["max_abs_error"] = row.max_abs_error;
+  j["max_rel_error"] = row.max_rel_error;
+  j["tolerance"] = row.tolerance;
+  j["floor"] = row.floor;
+  j["passed"] = row.passed();
+  j["expected_to_fail"] = expect_fail;
+  return j;
 }
 
-std::string JsonRow(const GradientCheckRow& row, bool expect_fail) {
-  return "{\"name\": \"" + row.name + "\", \"compared\": " + std::to_string(row.compared) +
-         ", \"max_abs_error\": " + JsonNumber(row.max_abs_error) +
-         ", \"max_rel_error\": " + JsonNumber(row.max_rel_error) +
-         ", \"tolerance\": " + JsonNumber(row.tolerance) + ", \"floor\": " + JsonNumber(row.floor) +
-         ", \"passed\": " + (row.passed() ? "true" : "false") +
-         ", \"expected_to_fail\": " + (expect_fail ? "true" : "false") + "}";
-}
-
-std::string Section(const std::vector<Result>& results, const std::string& section) {
-  std::string out = "{";
-  bool first = true;
-  for (const Result& r : results) {
-    if (r.check.section != section) continue;
-    out += std::string(first ? "" : ", ") + "\"" + r.check.key + "\": " + JsonNumber(r.row.max_rel_error);
-    first = false;
-  }
-  return out + "}";
+// {"<key>": max relative error} of the checks in `section`.
+nlohmann::ordered_json Section(const std::vector<Result>& results, const std::string& section) {
+  nlohmann::ordered_json out = nlohmann::ordered_json::object();
+  for (const Result& r : results)
+    if (r.check.section == section) out[r.check.key] = r.row.max_rel_error;
+  return out;
 }
 
 bool WriteSummary(const std::string& path, const std::vector<Result>& results,
                   const GradientCheckRow& control, const std::vector<GradientCheckRow>& layer_controls,
                   bool caught) {
-  std::string rows, layer_section;
-  for (const Result& r : results) rows += "    " + JsonRow(r.row, false) + ",\n";
-  rows += "    " + JsonRow(control, true);
-  for (const GradientCheckRow& c : layer_controls) {
-    rows += ",\n    " + JsonRow(c, true);
-    layer_section += std::string(layer_section.empty() ? "" : ", ") + "\"" + c.name + "\": " + JsonNumber(c.max_rel_error);
-  }
-  rows += "\n";
-  const std::string json = "{\n  \"terms\": " + Section(results, "terms") +
-                           ",\n  \"layers\": " + Section(results, "layers") +
-                           ",\n  \"negative_control_caught\": " + (caught ? "true" : "false") +
-                           ",\n  \"negative_control\": {\"flipped_term\": \"" + FLAGS_negative_control +
-                           "\", \"max_rel_error\": " + JsonNumber(control.max_rel_error) + "}" +
-                           ",\n  \"layer_negative_controls\": {" + layer_section + "}" +
-                           ",\n  \"seed\": " + std::to_string(FLAGS_seed) + ",\n  \"rows\": [\n" + rows + "  ]\n}\n";
+  nlohmann::ordered_json summary = nlohmann::ordered_json::object();
+  summary["terms"] = Section(results, "terms");
+  summary["layers"] = Section(results, "layers");
+  summary["negative_control_caught"] = caught;
+  nlohmann::ordered_json negative = nlohmann::ordered_json::object();
+  negative["flipped_term"] = FLAGS_negative_control;
+  negative["max_rel_error"] = control.max_rel_error;
+  summary["negative_control"] = negative;
+  nlohmann::ordered_json layer_section = nlohmann::ordered_json::object();
+  for (const GradientCheckRow& c : layer_controls) layer_section[c.name] = c.max_rel_error;
+  summary["layer_negative_controls"] = layer_section;
+  summary["seed"] = FLAGS_seed;
+  nlohmann::ordered_json rows = nlohmann::ordered_json::array();
+  for (const Result& r : results) rows.push_back(RowJson(r.row, false));
+  rows.push_back(RowJson(control, true));
+  for (const GradientCheckRow& c : layer_controls) rows.push_back(RowJson(c, true));
+  summary["rows"] = rows;
   const std::string tmp = path + ".tmp";
   {
     std::ofstream out(tmp);
-    if (!(out << json)) return false;
+    if (!(out << JsonText(summary))) return false;
   }
   return std::rename(tmp.c_str(), path.c_str()) == 0;
 }

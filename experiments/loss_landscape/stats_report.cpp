@@ -7,6 +7,9 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
+#include "src/io/json_writer.h"
 #include "src/io/stereo_pair.h"
 
 namespace zdepth {
@@ -45,10 +48,15 @@ struct Subsets {
   }
 };
 
-std::string JsonFigures(const ShapeSummary& s) {
-  return Format("\"argmin_within_1px\": %.4f, \"argmin_within_2px\": %.4f, \"mean_local_minima\": %.4f, "
-                "\"basin_width_px\": %.4f",
-                s.argmin_within_1px, s.argmin_within_2px, s.mean_local_minima, s.basin_width_px);
+// The four figures of stats.json for one subset (null where the subset is empty and a
+// figure is not a number).
+nlohmann::ordered_json FiguresJson(const ShapeSummary& s) {
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["argmin_within_1px"] = s.argmin_within_1px;
+  j["argmin_within_2px"] = s.argmin_within_2px;
+  j["mean_local_minima"] = s.mean_local_minima;
+  j["basin_width_px"] = s.basin_width_px;
+  return j;
 }
 
 // Summaries of every loss over one subset.
@@ -111,20 +119,21 @@ const std::string& Name(int loss) { return LossNames()[loss]; }
 }  // namespace
 
 void WriteStatsJson(const std::string& path, const StatsRun& run, const std::vector<PixelRecord>& records) {
-  std::ofstream out = OpenForWriting(path);
-  out << Format("{\"image\": \"%s\", \"scale\": %g, \"pixels\": %d, \"seed\": %u, \"losses\": {\n",
-                run.image.c_str(), run.scale, run.pixels, run.seed);
+  nlohmann::ordered_json stats = nlohmann::ordered_json::object();
+  stats["image"] = run.image;
+  stats["scale"] = run.scale;
+  stats["pixels"] = run.pixels;
+  stats["seed"] = run.seed;
+  nlohmann::ordered_json losses = nlohmann::ordered_json::object();
   for (int l = 0; l < kNumLosses; ++l) {
-    out << "  \"" << Name(l) << "\": {" << JsonFigures(Summarise(records, l, Subsets().all))
-        << ", \"by_texture\": {";
-    for (int c = 0; c < 3; ++c) {
-      out << (c ? ", " : "") << "\"" << kClassNames[c] << "\": {"
-          << JsonFigures(Summarise(records, l, Subsets::Texture(c))) << "}";
-    }
-    out << "}}" << (l + 1 < kNumLosses ? "," : "") << "\n";
+    nlohmann::ordered_json loss = FiguresJson(Summarise(records, l, Subsets().all));
+    nlohmann::ordered_json by_texture = nlohmann::ordered_json::object();
+    for (int c = 0; c < 3; ++c) by_texture[kClassNames[c]] = FiguresJson(Summarise(records, l, Subsets::Texture(c)));
+    loss["by_texture"] = by_texture;
+    losses[Name(l)] = loss;
   }
-  out << "}}\n";
-  Close(out, path);
+  stats["losses"] = losses;
+  WriteJsonFile(path, stats);
 }
 
 void WritePixelsCsv(const std::string& path, const std::vector<PixelRecord>& records,
@@ -170,7 +179,7 @@ void WriteSummary(const std::string& path, const StatsRun& run, const std::vecto
     for (size_t i = 0; i < run.pair_names.size(); ++i) out << (i ? ", " : " ") << run.pair_names[i];
     out << ".\n\n";
   }
-  out << "Figures per loss (definitions: README, section \"Loss landscape\"): `<=1px`, `<=2px` = fraction of "
+  out << "Figures per loss (definitions: docs/landscape.md, section \"Definitions\"): `<=1px`, `<=2px` = fraction of "
          "pixels whose global minimum over the sweep lies within 1 (2) px of the GT disparity; `minima` = mean "
          "number of strict local minima per curve (plateaus once, sweep ends excluded); `basin` = mean width in "
          "px of the basin holding the GT disparity (0 when none does). The local-minimum count depends on the "
@@ -210,7 +219,7 @@ void WriteSummary(const std::string& path, const StatsRun& run, const std::vecto
                   edge[l].basin_width_px, flat[l].basin_width_px);
   }
 
-  if (!representatives.empty()) out << "\n## Representative curves (chosen by rule, see README)\n\n";
+  if (!representatives.empty()) out << "\n## Representative curves (chosen by rule, see docs/landscape.md)\n\n";
   for (size_t i = 0; i < representatives.size(); ++i) {
     const PixelRecord& r = records[representatives[i].record];
     out << Format("- %s: pixel (%d, %d), GT %.2f px, texture %.4f, GT range %.1f px: [%s](%s)\n",

@@ -6,9 +6,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "src/eval/disparity_metrics_json.h"
 #include "src/io/disparity_png.h"
+#include "src/io/json_writer.h"
 #include "src/viz/colour_maps.h"
 
 namespace zdepth {
@@ -19,14 +22,6 @@ std::string Number(double v, int digits = 4) {
   char buf[64];
   std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
   return buf;
-}
-
-std::string MetricsJson(const DisparityMetrics& m) {
-  std::ostringstream o;
-  o << "{\"bad1\": " << Number(m.bad1) << ", \"bad2\": " << Number(m.bad2) << ", \"bad4\": " << Number(m.bad4)
-    << ", \"avgerr\": " << Number(m.avgerr) << ", \"rms\": " << Number(m.rms) << ", \"a90\": " << Number(m.a90)
-    << ", \"density\": " << Number(m.density) << "}";
-  return o.str();
 }
 
 std::ofstream OpenOut(const std::string& path) {
@@ -55,18 +50,20 @@ const char* kRule = "|---|---|---|---|---|---|---|---|";
 
 void WriteSummaryJson(const std::string& path, const RunDescription& run,
                       const std::vector<MethodResult>& methods) {
-  std::ofstream out = OpenOut(path);
-  out << "{\"image\": \"" << run.image << "\", \"scale\": " << Number(run.scale, 3) << ", \"methods\": {";
-  for (std::size_t i = 0; i < methods.size(); ++i) {
-    const MethodResult& m = methods[i];
-    out << (i ? ", " : "") << "\"" << m.key << "\": {";
-    if (m.evaluation) {
-      out << "\"all\": " << MetricsJson(m.evaluation->all) << ", \"nonocc\": " << MetricsJson(m.evaluation->nonocc)
-          << ", ";
-    }
-    out << "\"seconds\": " << Number(m.seconds, 3) << "}";
+  nlohmann::ordered_json summary = nlohmann::ordered_json::object();
+  summary["image"] = run.image;
+  summary["scale"] = run.scale;
+  nlohmann::ordered_json by_method = nlohmann::ordered_json::object();
+  for (const MethodResult& m : methods) {
+    // With GT: "all" and "nonocc" as every program writes DisparityMetrics
+    // (src/eval/disparity_metrics_json.h); then the method's time.
+    nlohmann::ordered_json method = nlohmann::ordered_json::object();
+    if (m.evaluation) method = *m.evaluation;
+    method["seconds"] = m.seconds;
+    by_method[m.key] = method;
   }
-  out << "}}\n";
+  summary["methods"] = by_method;
+  WriteJsonFile(path, summary);
 }
 
 void WriteSummaryMarkdown(const std::string& path, const RunDescription& run,

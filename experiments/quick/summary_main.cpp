@@ -35,7 +35,7 @@ namespace {
 namespace fs = std::filesystem;
 using Align = MarkdownTable::Align;
 
-JsonValue Read(const std::string& relative) {
+JsonDocument Read(const std::string& relative) {
   const std::string path = FLAGS_dir + "/" + relative;
   if (!fs::exists(path)) throw InputError("'" + path + "' is missing: run experiments/quick/run.sh first");
   return ReadJsonFile(path);
@@ -54,7 +54,7 @@ std::string FirstFile(const std::string& relative_dir, const std::string& prefix
 }
 
 void Landscape(std::ostream& out) {
-  const JsonValue s = Read("landscape/stats.json");
+  const JsonDocument s = Read("landscape/stats.json");
   out << "## 1. The loss landscape of Aloe\n\n"
       << "`loss_landscape --stats` on the shipped Middlebury Aloe pair at half size, "
       << Fixed(s.NumberAt("pixels"), 0) << " pixels with GT ([stats](landscape/summary.md)): the share of pixels whose "
@@ -71,7 +71,7 @@ void Landscape(std::ostream& out) {
 }
 
 void Solve(std::ostream& out) {
-  const JsonValue s = Read("optimize_disparity/summary.json");
+  const JsonDocument s = Read("optimize_disparity/summary.json");
   out << "## 2. Eq. 2 minimised per image with Ceres on Aloe\n\n"
       << "`optimize_disparity` (coarse to fine, L-BFGS; [summary](optimize_disparity/summary.md)) against OpenCV's "
          "matchers on the same pair, all GT-valid pixels:\n\n";
@@ -105,7 +105,7 @@ void Network(std::ostream& out) {
                    {"KITTI 2015 D1-all %", Align::kRight}});
   for (const auto& [run, label] : std::vector<std::pair<std::string, std::string>>{
            {"untrained", "untrained"}, {"train", "zncc, " + std::to_string(FLAGS_steps) + " steps"}}) {
-    const JsonValue e = Read("eval/" + run + "/eigen80/metrics.json"), k = Read("eval/" + run + "/kitti/metrics.json");
+    const JsonDocument e = Read("eval/" + run + "/eigen80/metrics.json"), k = Read("eval/" + run + "/kitti/metrics.json");
     t.AddRow({label, Fixed(e.NumberAt("abs_rel"), 3), Fixed(e.NumberAt("sq_rel"), 3), Fixed(e.NumberAt("rms"), 3),
               Fixed(e.NumberAt("a1"), 3), Fixed(k.NumberAt("d1_all"), 2)});
   }
@@ -120,7 +120,7 @@ void Network(std::ostream& out) {
                    {"optimal D1 AUC", Align::kRight}});
   for (const auto& [protocol, label] : std::vector<std::pair<std::string, std::string>>{
            {"conf_net", "ConfidenceNet (monocular, Eq. 9)"}, {"conf_pm", "1 - L_PM with the right image (its target)"}}) {
-    const JsonValue m = Read("eval/train/" + protocol + "/metrics.json");
+    const JsonDocument m = Read("eval/train/" + protocol + "/metrics.json");
     c.AddRow({label, Fixed(m.NumberAt("confidence.abs_rel.ause"), 4), Fixed(m.NumberAt("confidence.abs_rel.aurg"), 4),
               Fixed(m.NumberAt("confidence.d1.auc"), 4), Fixed(m.NumberAt("confidence.d1.optimal_auc"), 4)});
   }

@@ -62,13 +62,16 @@ int Main(int argc, char** argv) {
       !(FLAGS_bucket_mb > 0))
     throw InputError("need --latency_us >= 0, 0 < --backward_fraction < 1, --bucket_mb > 0");
   const std::vector<int> speedups = ParseIntegerList(FLAGS_speedups, "--speedups");
-  const JsonValue m = ReadJsonFile(FLAGS_measured);
-  const double measured_step = m.NumberAt("one_process_two_threads.step_s");
-  const JsonValue* net_name = m.Find("net");
-  const JsonValue* cpu = m.Find("cpu");
+  const JsonDocument m = ReadJsonFile(FLAGS_measured);
+  const double measured_step = m.RequireNumber("one_process_two_threads.step_s");
+  const std::string net_name = m.RequireString("net");
+  const nlohmann::json* cpu = m.Find("cpu");
+  const std::string cpu_name = cpu != nullptr && cpu->is_string() ? cpu->get<std::string>() : std::string("?");
   NetworkSize measured_net;
-  if (!std::isfinite(measured_step) || net_name == nullptr || !ParseNetworkSize(net_name->text, &measured_net))
-    throw InputError("'" + FLAGS_measured + "' lacks one_process_two_threads.step_s or a known net");
+  if (!ParseNetworkSize(net_name, &measured_net))
+    throw InputError("'" + FLAGS_measured + "': net '" + net_name + "' is not paper, half, quarter or tiny");
+  if (!(measured_step > 0))
+    throw InputError("'" + FLAGS_measured + "': one_process_two_threads.step_s must be > 0");
   const double base_macs = MacsPerImage(measured_net, 128, 256);
   const std::vector<NetCase> cases = {
       {NetworkSizeName(measured_net) + " 256x128 (measured)", Parameters(measured_net), measured_step},
@@ -86,7 +89,7 @@ int Main(int argc, char** argv) {
   md << "# Modelled: data-parallel efficiency on N nodes\n\n"
      << "Made by `build/experiments/scaling_model --measured " << FLAGS_measured << "` (latency "
      << FLAGS_latency_us << " us per message, backward " << FLAGS_backward_fraction << " of a step, buckets of "
-     << FLAGS_bucket_mb << " MB) from the step time measured on " << (cpu ? cpu->text : std::string("?"))
+     << FLAGS_bucket_mb << " MB) from the step time measured on " << cpu_name
      << " (`measured.md`). Model: src/distributed/scaling_model.h. Each node trains a batch of 4 with both "
         "networks and Adam; the global batch is 4 N.\n\n"
      << "- **Bytes per step and rank** (ring allreduce): 2 (N - 1) / N x 4 B x P, P = DepthNet + ConfidenceNet "

@@ -27,8 +27,10 @@
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#include <nlohmann/json.hpp>
 
 #include "src/data/stereo_dataset.h"
+#include "src/io/json_writer.h"
 #include "src/io/stereo_pair.h"
 #include "src/kitti/npy.h"
 #include "src/losses/paper_loss.h"
@@ -90,27 +92,33 @@ void WriteFlat(const std::string& path, const float* data, std::size_t count) {
   WriteStack(path, data, 1, 1, static_cast<int>(count));
 }
 
-std::string Number(double v) {
-  if (!std::isfinite(v)) return "null";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, "%.17g", v);
-  return buf;
-}
-
+// The loss terms at full precision (null if not finite), the options and the sizes; the
+// PyTorch twin (python/tests/test_twin.py) reads batch, input_height and input_width.
 void WriteSummary(const std::string& path, const StepReport& r, Trainer& t, int n) {
-  std::ofstream f(path);
   const LossTerms& d = r.depth;
-  f << "{\n  \"net\": \"" << FLAGS_net << "\", \"loss\": \"" << FLAGS_loss << "\", \"flipped_backward\": \""
-    << FLAGS_flipped_backward << "\",\n  \"batch\": " << n << ", \"input_width\": " << FLAGS_input_width
-    << ", \"input_height\": " << FLAGS_input_height << ",\n  \"checkpoint\": \"" << FLAGS_checkpoint
-    << "\", \"seed\": " << FLAGS_seed << ",\n  \"terms\": {\"pm\": " << Number(d.pm) << ", \"vr\": " << Number(d.vr)
-    << ", \"ds\": " << Number(d.ds) << ", \"dc\": " << Number(d.dc) << ", \"ssim\": " << Number(d.ssim)
-    << ", \"total\": " << Number(d.total) << ", \"confidence\": " << Number(r.confidence) << "},\n"
-    << "  \"depth_parameters\": " << t.depth_net().parameter_count()
-    << ", \"confidence_parameters\": " << t.confidence_net().parameter_count() << ",\n  \"depth_net\": \""
-    << t.options().depth.Describe() << "\",\n  \"confidence_net\": \"" << t.options().confidence.Describe()
-    << "\"\n}\n";
-  if (!f) throw InputError("cannot write " + path);
+  nlohmann::ordered_json summary = nlohmann::ordered_json::object();
+  summary["net"] = FLAGS_net;
+  summary["loss"] = FLAGS_loss;
+  summary["flipped_backward"] = FLAGS_flipped_backward;
+  summary["batch"] = n;
+  summary["input_width"] = FLAGS_input_width;
+  summary["input_height"] = FLAGS_input_height;
+  summary["checkpoint"] = FLAGS_checkpoint;
+  summary["seed"] = FLAGS_seed;
+  nlohmann::ordered_json terms = nlohmann::ordered_json::object();
+  terms["pm"] = d.pm;
+  terms["vr"] = d.vr;
+  terms["ds"] = d.ds;
+  terms["dc"] = d.dc;
+  terms["ssim"] = d.ssim;
+  terms["total"] = d.total;
+  terms["confidence"] = r.confidence;
+  summary["terms"] = terms;
+  summary["depth_parameters"] = t.depth_net().parameter_count();
+  summary["confidence_parameters"] = t.confidence_net().parameter_count();
+  summary["depth_net"] = t.options().depth.Describe();
+  summary["confidence_net"] = t.options().confidence.Describe();
+  WriteJsonFile(path, summary);
 }
 
 int Run(int argc, char** argv) {

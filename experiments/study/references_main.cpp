@@ -25,9 +25,11 @@
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
+#include <nlohmann/json.hpp>
 
 #include "src/eval/median_depth.h"
 #include "src/io/disparity_png.h"
+#include "src/io/json_writer.h"
 #include "src/io/stereo_pair.h"
 #include "src/kitti/calibration.h"
 #include "src/kitti/file_list.h"
@@ -77,12 +79,16 @@ kitti::NpyFloatStack MedianDepthPrediction() {
                         .width;
   const double fraction = fb.focal * fb.baseline / (median.metres * width);
   for (float& v : out.data) v = static_cast<float>(fraction);
-  std::ofstream json(FLAGS_out + ".json");
-  json << "{\"median_depth_m\": " << median.metres << ", \"pixels\": " << median.pixels
-       << ", \"frames\": " << median.frames << ", \"focal_px\": " << fb.focal << ", \"baseline_m\": " << fb.baseline
-       << ", \"image_width\": " << width << ", \"disparity_fraction\": " << fraction << ", \"list\": \""
-       << FLAGS_filenames_file << "\"}\n";
-  if (!json) throw InputError("cannot write '" + FLAGS_out + ".json'");
+  nlohmann::ordered_json json = nlohmann::ordered_json::object();
+  json["median_depth_m"] = median.metres;
+  json["pixels"] = median.pixels;
+  json["frames"] = median.frames;
+  json["focal_px"] = fb.focal;
+  json["baseline_m"] = fb.baseline;
+  json["image_width"] = width;
+  json["disparity_fraction"] = fraction;
+  json["list"] = FLAGS_filenames_file;
+  WriteJsonFile(FLAGS_out + ".json", json);
   std::printf("study_references: median GT depth %.3f m over %lld pixels of %d frames -> disparity %.6f of the "
               "width (f %.2f px, B %.4f m, W %d)\n",
               median.metres, static_cast<long long>(median.pixels), median.frames, fraction, fb.focal, fb.baseline,

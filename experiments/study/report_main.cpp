@@ -95,17 +95,17 @@ class Study {
   }
 
   // metrics.json of run/protocol, or null when that evaluation does not exist.
-  const JsonValue* Metrics(const std::string& run, const std::string& protocol) {
+  const JsonDocument* Metrics(const std::string& run, const std::string& protocol) {
     const std::string key = run + "/" + protocol;
     auto it = metrics_.find(key);
     if (it == metrics_.end()) {
       const std::string path = dir_ + "/eval/" + key + "/metrics.json";
-      it = metrics_.emplace(key, fs::exists(path) ? ReadJsonFile(path) : JsonValue()).first;
+      it = metrics_.emplace(key, fs::exists(path) ? ReadJsonFile(path) : JsonDocument()).first;
     }
-    return it->second.type == JsonValue::Type::kObject ? &it->second : nullptr;
+    return it->second.is_object() ? &it->second : nullptr;
   }
   double Value(const std::string& run, const std::string& protocol, const std::string& key) {
-    const JsonValue* m = Metrics(run, protocol);
+    const JsonDocument* m = Metrics(run, protocol);
     return m != nullptr ? m->NumberAt(key) : std::nan("");
   }
   std::string Cell(const std::vector<std::string>& runs, const std::string& protocol, const std::string& key,
@@ -132,7 +132,7 @@ class Study {
  private:
   std::string dir_;
   std::vector<Group> groups_;
-  std::map<std::string, JsonValue> metrics_;
+  std::map<std::string, JsonDocument> metrics_;
   std::map<std::string, std::map<std::string, double>> images_;
 };
 
@@ -594,7 +594,7 @@ void ConfidenceSection(std::ostream& out, Study& study) {
 }
 
 void StereoSection(std::ostream& out, Study& study) {
-  const JsonValue* opt = study.Metrics("optimizer", "kitti");
+  const JsonDocument* opt = study.Metrics("optimizer", "kitti");
   out << "## Stereo reference: the per-image Ceres optimiser of Eq. 2\n\n";
   if (opt == nullptr) {
     out << "Not run yet.\n\n";
@@ -616,10 +616,10 @@ void LandscapeSection(std::ostream& out, const std::string& dir) {
     out << "Not run yet.\n\n";
     return;
   }
-  const JsonValue world = ReadJsonFile(kitti), aloe = ReadJsonFile(FLAGS_aloe_stats);
-  const JsonValue world1 = fs::exists(kitti1) ? ReadJsonFile(kitti1) : JsonValue();
+  const JsonDocument world = ReadJsonFile(kitti), aloe = ReadJsonFile(FLAGS_aloe_stats);
+  const JsonDocument world1 = fs::exists(kitti1) ? ReadJsonFile(kitti1) : JsonDocument();
   const std::string aloe1_path = fs::path(FLAGS_aloe_stats).parent_path().string() + "/step_1px/stats.json";
-  const JsonValue aloe1 = fs::exists(aloe1_path) ? ReadJsonFile(aloe1_path) : JsonValue();
+  const JsonDocument aloe1 = fs::exists(aloe1_path) ? ReadJsonFile(aloe1_path) : JsonDocument();
   out << "`loss_landscape --stats` ([summary](landscape/summary.md)): share of pixels whose global minimum over "
          "the sweep lies within 1 px of the GT (`<=1px`), by texture tertile, and the mean number of local "
          "minima per curve at sweep steps 0.25 and 1 px. Aloe: results/loss_landscape/.\n\n";
@@ -632,7 +632,7 @@ void LandscapeSection(std::ostream& out, const std::string& dir) {
                        {"minima 1 px Aloe / world", Align::kRight}});
   for (const std::string loss : {"l1", "zncc5", "zncc7", "zncc9", "zncc11", "zncc_ms"}) {
     const std::string p = "losses." + loss + ".";
-    auto tert = [&](const JsonValue& v) {
+    auto tert = [&](const JsonDocument& v) {
       return Fixed(v.NumberAt(p + "by_texture.low.argmin_within_1px"), 3) + " / " +
              Fixed(v.NumberAt(p + "by_texture.mid.argmin_within_1px"), 3) + " / " +
              Fixed(v.NumberAt(p + "by_texture.high.argmin_within_1px"), 3);

@@ -128,7 +128,7 @@ int Generate() {
 }  // namespace zdepth
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("synthetic street world in KITTI's raw layout (see README)");
+  gflags::SetUsageMessage("synthetic street world in KITTI's raw layout (see docs/world.md)");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   google::InitGoogleLogging(argv[0]);
   if (argc > 1) {

@@ -143,7 +143,7 @@ int Run(int argc) {
 }  // namespace zdepth
 
 int main(int argc, char** argv) {
-  gflags::SetUsageMessage("Trains DepthNet + ConfidenceNet on a stereo file list (see README, Training and inference).");
+  gflags::SetUsageMessage("Trains DepthNet + ConfidenceNet on a stereo file list (see docs/training.md).");
   gflags::ParseCommandLineFlags(&argc, &argv, true);
   google::InitGoogleLogging(argv[0]);
   try {

@@ -4,7 +4,9 @@
   architecture configs of the four sizes (paper, half, quarter, tiny).
 - zdepth.checkpoint: the C++ checkpoint format read and written directly (numpy only), and
   load_into / state_dicts_from / checkpoint_from between checkpoints and the modules.
-- python3 -m zdepth.export / python3 -m zdepth.import_checkpoint: the command-line tools.
+- zdepth.loss: Eq. 2 (zncc, l1, ssim_l1) at 4 scales and both views, and Eq. 9, for autograd.
+- python3 -m zdepth.export / python3 -m zdepth.import (= zdepth.import_checkpoint) /
+  python3 -m zdepth.predict: the command-line tools (docs/pytorch.md).
 
 The checkpoint functions are imported here eagerly (they need only numpy); the torch
 modules on first use (`zdepth.DepthNet` imports torch then), so that reading and writing
@@ -18,6 +20,7 @@ from .checkpoint import (  # noqa: F401
     TensorInfo,
     checkpoint_bytes,
     checkpoint_from,
+    check_run_record,
     check_trainer_layout,
     fnv1a64,
     load_into,
@@ -57,6 +60,7 @@ __all__ = [
     "TensorInfo",
     "checkpoint_bytes",
     "checkpoint_from",
+    "check_run_record",
     "check_trainer_layout",
     "fnv1a64",
     "load_into",

@@ -30,6 +30,7 @@ from __future__ import annotations
 import copy
 import math
 import os
+import re
 import struct
 import warnings
 from collections import OrderedDict
@@ -52,6 +53,7 @@ __all__ = [
     "checkpoint_bytes",
     "write_checkpoint",
     "network_size_of",
+    "check_run_record",
     "check_trainer_layout",
     "load_into",
     "state_dicts_from",
@@ -599,6 +601,35 @@ def network_size_of(ckpt: Checkpoint) -> Optional[str]:
     return by_arch if by_arch is not None else by_record
 
 
+_RECORD_INTEGERS = ("state.step", "state.epoch", "state.batch", "state.skipped_steps",
+                    "state.consecutive_skipped", "state.best_step")
+
+
+def check_run_record(record: Dict[str, str], where: str) -> None:
+    """The checks of C++ DecodeRunRecord (src/training/run_state.cpp:38-81) after the format:
+    the integer state keys present and integers (strtoll, the whole text), best_val_loss a
+    number (strtod: 'inf' is one, which a run without validation stores)."""
+    for key in _RECORD_INTEGERS:
+        if key not in record:
+            raise CheckpointError(f"checkpoint '{where}': metadata key '{key}' is missing")
+        text = record[key]
+        # strtoll base 10 over the whole text: leading white space, a sign, digits, in range.
+        match = re.fullmatch(r"[ \t\n\v\f\r]*([+-]?[0-9]+)", text)
+        if match is None or not _I64_MIN <= int(match.group(1)) <= _I64_MAX:
+            raise CheckpointError(f"checkpoint '{where}': metadata key '{key}' = '{text}' is not an integer")
+    best = record.get("state.best_val_loss", "")
+    try:
+        # strtod over the whole text (the C++ writes %.17g, or inf before any validation);
+        # Python's float() also takes '_' separators and trailing white space, strtod not.
+        float(best)
+        ok = best != "" and "_" not in best and best.rstrip() == best
+    except ValueError:
+        ok = False
+    if not ok:
+        raise CheckpointError(f"checkpoint '{where}': metadata key 'state.best_val_loss' = '{best}' "
+                              "is not a number")
+
+
 def check_trainer_layout(ckpt: Checkpoint, need_adam: bool = True) -> str:
     """Checks what the C++ Trainer::Load (src/trainer/trainer.cpp:192-196 with
     checkpoint.cpp:181-217) and `train --resume` (src/training/training_run.cpp:98-121, which
@@ -608,9 +639,11 @@ def check_trainer_layout(ckpt: Checkpoint, need_adam: bool = True) -> str:
     from . import model
 
     where = ckpt.source
-    if ckpt.run_record is None:
+    record = ckpt.run_record
+    if record is None:
         raise CheckpointError(f"checkpoint '{where}' holds no training-run record "
                               f"(metadata format must be '{RUN_RECORD_FORMAT}')")
+    check_run_record(record, where)
     names = list(ckpt.sections)
     expected = [model.DEPTH_SECTION, model.CONFIDENCE_SECTION]
     if len(names) != len(expected):

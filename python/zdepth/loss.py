@@ -2,55 +2,71 @@
 
 A twin of the C++ definition, written from ``src/losses/paper_loss.h`` (the one definition
 of Eq. 2) and the layers it names, so that autograd's gradient of this loss can be compared
-with the trainer's analytic backward. Conventions, all as in the C++:
+with the trainer's analytic backward (``src/losses/stereo_loss.cpp``). Conventions, all as in
+the C++:
 
 * Disparity ``d`` of scale ``s`` and view ``v`` is a fraction of the width (DepthNet's
   output, channel 0 left, 1 right); every per-pixel term samples at ``p = W_s d`` pixels.
 * The left view reads the right image at ``x - p``, the right view the left image at
   ``x + p`` (``src/image/stereo_view.h``).
 * The one sampler (``src/image/horizontal_sampler.h``) interpolates linearly along the row
-  and clamps to the edge pixel; a clamped position (``u <= 0`` or ``u >= W - 1``) has no
-  derivative. Rows outside the image read the edge row.
-* ``L_PM`` (Eq. 3-4): regularised ZNCC of the n x n target patch (integer columns clamped)
-  against the source patch with every sample shifted by the centre disparity;
-  ``C = (cov - eps) / (sqrt(var_l var_r + 1e-30) + eps)``, ``l = 1 - (1 + C) / 2``.
+  between taps ``i0 = clamp(floor(u), 0, W - 2)`` and ``i0 + 1`` and clamps to the edge
+  pixel; a clamped position (``u <= 0`` or ``u >= W - 1``) has no derivative, an interior
+  integer position the right-hand slope. Rows outside the image read the edge row.
+* ``L_PM`` (Eq. 3-4, ``src/image/patch_statistics.h``): regularised ZNCC of the n x n grey
+  target patch (integer columns and rows clamped) against the grey source patch with every
+  sample shifted by the centre disparity (fronto-parallel);
+  ``C = (cov - eps) / (sqrt(var_l var_r + 1e-30) + eps)`` with eps = 1e-6 and the moments
+  over n^2, ``l = 1 - (1 + C) / 2``; n = 5, 5, 7, 9 from full scale to 1/8.
 * ``L_VR`` (Eq. 5): mean over channels of ``|T - S(x -+ p)|``.
 * ``L_DS`` (Eq. 6): forward differences of ``p`` weighted by ``exp(-mean_c |dI|)`` of the
-  view's own image; the last column (row) has no x (y) term; the mean divides by ``H W``;
-  then times ``1 / W_s`` (width units).
+  view's own colour image; the last column (row) has no x (y) term; the mean divides by
+  ``H W``; then times ``1 / W_s`` (width units).
 * ``L_DC`` (Eq. 7): ``|p - o(x -+ p)|`` with the other view's disparity ``o`` (pixels)
-  sampled on the row; times ``1 / W_s``.
-* ``L_SSIM`` (Godard et al.): monodepth's 3x3 SSIM of the target against the warped source
-  (each sample at its own disparity), ``clip((1 - SSIM) / 2, 0, 1)``, mean over channels
-  and the ``(H - 2)(W - 2)`` interior (VALID pooling).
-* Per scale and view the per-pixel mean, then the mean over the 2 views and 4 scales, then
-  Eq. 2's weights (0.5, 1, 0.1, 1), or ``0.85 L_SSIM + 0.15 L_VR + w_d L_DS + w_c L_DC``.
+  sampled on the row; the gradient reaches both views (no detach); times ``1 / W_s``.
+* ``L_SSIM`` (Godard et al.): monodepth's 3x3 SSIM (plain means, C1 = 0.01^2, C2 = 0.03^2)
+  of the target against the warped source (each sample at its own disparity),
+  ``clip((1 - SSIM) / 2, 0, 1)``, mean over channels and the ``(H - 2)(W - 2)`` interior
+  (VALID pooling).
+* Per scale and view the per-pixel mean, then the mean over the 2 views and 4 scales (every
+  scale weighs the same), then Eq. 2's weights (0.5, 1, 0.1, 1), or
+  ``0.85 L_SSIM + 0.15 L_VR + w_d L_DS + w_c L_DC`` (``--loss ssim_l1``; ``--loss l1`` is
+  Eq. 2 with w_p = 0). L_PM is computed under every loss (the ConfidenceNet target).
 * The batch loss is the mean over the items; ``L_conf`` (Eq. 9) is the mean of
-  ``|(1 - L_PM) - P|`` over the full-resolution pixels, ``L_PM`` of the left view taken as a
-  constant ("static copy").
+  ``|(1 - L_PM) - P|`` over the items and full-resolution pixels, ``L_PM`` the per-pixel
+  patch cost of the left view at scale 0, detached ("static copy": no gradient reaches
+  DepthNet through the confidence loss).
 
-The pyramid of an image is the 2 x 2 area mean (OpenCV's INTER_AREA at an exact halving, as
-``src/image/pyramid.cpp``), the grey image the mean of the channels. ``torch.abs`` and
-``torch.sign`` have derivative 0 at 0, as the C++ ``SignOf``; ``torch.clamp`` passes the
+The images are constants (no gradient). The pyramid of an image is the 2 x 2 area mean
+(OpenCV's INTER_AREA at an exact halving, ``src/image/pyramid.cpp``), the grey image the
+mean of the channels, the edge weights those of ``src/losses/disparity_smoothness_loss.cpp``.
+``torch.abs`` has derivative 0 at 0, as the C++ ``SignOf``; ``torch.clamp`` passes the
 derivative on its closed interval, as ``SsimWithSlopes``.
+
+Precision: the C++ evaluates every loss layer in double from float images and disparities.
+In float32 the moments of ZNCC and SSIM (E[v^2] - mu^2 of nearly constant windows) lose
+digits to cancellation, so compare gradients with the loss (and the networks) in float64:
+``model.double()`` and double images; the module works in the dtype it is given.
 """
 
 from dataclasses import dataclass, field
-from typing import Dict, List, Tuple
+from typing import Dict, List, Mapping, Optional, Tuple
 
 import torch
 import torch.nn.functional as F
 
 SCALES = 4
-ZNCC_EPSILON = 1e-6
-ZNCC_SQRT_FLOOR = 1e-30
-SSIM_C1 = 0.01 ** 2
+ZNCC_EPSILON = 1e-6       # src/image/patch_statistics.h kZnccEpsilon
+ZNCC_SQRT_FLOOR = 1e-30   # kZnccSqrtFloor
+SSIM_C1 = 0.01 ** 2       # src/image/ssim_window.h
 SSIM_C2 = 0.03 ** 2
+TERMS = ("pm", "vr", "ds", "dc", "ssim")
 
 
 @dataclass
 class LossOptions:
-    """``--loss zncc|l1|ssim_l1`` and the weights of Eq. 2 (``src/training/training_options.h``)."""
+    """``--loss zncc|l1|ssim_l1``, the weights of Eq. 2 and the patch sizes
+    (``src/losses/paper_loss.h`` StereoLossOptions, ``experiments/train/main.cpp`` flags)."""
 
     loss: str = "zncc"
     w_p: float = 0.5
@@ -60,22 +76,42 @@ class LossOptions:
     patch_sizes: Tuple[int, int, int, int] = (5, 5, 7, 9)
     zncc_epsilon: float = ZNCC_EPSILON
     ssim_alpha: float = 0.85
-    # The negative control of the C++ checks: the named term's contribution enters with
-    # its sign flipped ("pm", "vr", "ds", "dc", "ssim"; "" = none). Here it flips the
-    # term in the total itself, so that autograd's gradient is the flipped one.
+    # Negative control: the named term ("pm", "vr", "ds", "dc", "ssim"; "" = none) enters the
+    # total with its sign flipped, so that autograd's gradient is the one the C++ computes
+    # under --flipped_backward <term> (experiments/step_gradients; StereoLossOptions::
+    # flipped_backward, which flips only that term's backward: the C++ values and total stay
+    # the unflipped ones, while here the returned total is the flipped sum).
     flipped_term: str = ""
 
     def __post_init__(self):
         if self.loss not in ("zncc", "l1", "ssim_l1"):
             raise ValueError(f"loss must be zncc, l1 or ssim_l1, not '{self.loss}'")
         if self.loss == "l1":
-            self.w_p = 0.0
-        for n in self.patch_sizes:
-            if n < 1 or n % 2 == 0 or n > 15:
-                raise ValueError(f"patch sizes must be odd in 1..15, got {self.patch_sizes}")
+            self.w_p = 0.0  # experiments/train/main.cpp: --loss l1 is Eq. 2 with w_p = 0
+        self.patch_sizes = tuple(int(n) for n in self.patch_sizes)
+        if len(self.patch_sizes) != SCALES or any(n < 1 or n % 2 == 0 or n > 15 for n in self.patch_sizes):
+            raise ValueError(f"patch sizes must be 4 odd numbers in 1..15, got {self.patch_sizes}")
+        if self.flipped_term not in ("",) + TERMS:
+            raise ValueError(f"flipped_term must be one of {TERMS} or '', not '{self.flipped_term}'")
+        if not 0.0 <= self.ssim_alpha <= 1.0 or not self.zncc_epsilon > 0.0:
+            raise ValueError("ssim_alpha must be in [0, 1] and zncc_epsilon > 0")
+
+    @classmethod
+    def from_run_options(cls, options: Mapping[str, str]) -> "LossOptions":
+        """The loss of a training run from its record's options (Checkpoint.run_options():
+        loss, w_p, w_v, w_d, w_c, patch_sizes; src/training/training_options.cpp
+        RunDefiningOptions). Missing keys take the defaults."""
+        kwargs = {"loss": options.get("loss", "zncc")}
+        for key in ("w_p", "w_v", "w_d", "w_c"):
+            if key in options:
+                kwargs[key] = float(options[key])
+        if "patch_sizes" in options:
+            kwargs["patch_sizes"] = tuple(int(n) for n in options["patch_sizes"].split(","))
+        return cls(**kwargs)
 
     def weight(self, term: str) -> float:
-        """d L_total / d L_X (``TotalWeight`` of ``src/losses/paper_loss.cpp``)."""
+        """d L_total / d L_X (``TotalWeight`` of ``src/losses/paper_loss.cpp``), times -1 for
+        the flipped term."""
         sign = -1.0 if term == self.flipped_term else 1.0
         if self.loss == "ssim_l1":
             w = {"pm": 0.0, "vr": 1.0 - self.ssim_alpha, "ds": self.w_d, "dc": self.w_c,
@@ -96,7 +132,8 @@ class StereoPyramid:
 
 
 def _edge_weights(image: torch.Tensor) -> Tuple[torch.Tensor, torch.Tensor]:
-    """exp(-mean_c |I(x+1) - I(x)|), 0 in the last column; the same along y, 0 in the last row."""
+    """exp(-mean_c |I(x+1) - I(x)|), 0 in the last column; the same along y, 0 in the last row
+    (ComputeEdgeWeightMaps, src/image/edge_weight.h)."""
     wx = torch.zeros_like(image[:, :1])
     wy = torch.zeros_like(image[:, :1])
     wx[..., :, :-1] = torch.exp(-(image[..., :, 1:] - image[..., :, :-1]).abs().mean(1, keepdim=True))
@@ -105,7 +142,8 @@ def _edge_weights(image: torch.Tensor) -> Tuple[torch.Tensor, torch.Tensor]:
 
 
 def build_pyramid(left: torch.Tensor, right: torch.Tensor) -> StereoPyramid:
-    """left, right: (N, C, H, W) in [0, 1], H and W divisible by 8 (4 exact halvings)."""
+    """left, right: (N, C, H, W) in [0, 1], H and W divisible by 8 (4 exact halvings, as the
+    network's inputs, multiples of 128, always are); the pyramid has their dtype."""
     if left.shape != right.shape or left.dim() != 4:
         raise ValueError(f"the views differ or are not (N, C, H, W): {tuple(left.shape)}, {tuple(right.shape)}")
     h, w = left.shape[-2:]
@@ -125,10 +163,11 @@ def build_pyramid(left: torch.Tensor, right: torch.Tensor) -> StereoPyramid:
 
 
 def sample_rows(image: torch.Tensor, u: torch.Tensor) -> torch.Tensor:
-    """The shared sampler: image (N, C, H, W) read on each row at positions u (N, 1, H, W') px.
+    """The shared sampler: image (N, C, H, W) read on each row at positions u (N, 1, H, W) px.
 
     Linear between taps i0 = clamp(floor(u), 0, W - 2) and i0 + 1; u clamped to [0, W - 1],
-    where the sample carries no derivative with respect to u.
+    where the sample carries no derivative with respect to u (TapsAt / SampleSlope). The
+    gradient with respect to image (the other view's disparity in L_DC) goes to both taps.
     """
     width = image.shape[-1]
     inside = (u > 0) & (u < width - 1)
@@ -153,11 +192,12 @@ def _direction(view: str) -> float:
 
 
 def patch_matching_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor, direction: float,
-                       n: int, eps: float) -> torch.Tensor:
-    """Per-pixel L_PM (N, 1, H, W) of grey target, source for disparity p (N, 1, H, W) pixels."""
+                       n: int, eps: float = ZNCC_EPSILON) -> torch.Tensor:
+    """Per-pixel L_PM (N, 1, H, W) of grey target, source for disparity p (N, 1, H, W) pixels
+    (PatchMatchingRow / ShiftedPatchZnccBlock)."""
     _, _, height, width = target.shape
     r = n // 2
-    x = _pixel_grid(target)
+    x = _pixel_grid(p)
     target_rows = F.pad(target, (0, 0, r, r), mode="replicate")  # rows beyond the image: the edge row
     source_rows = F.pad(source, (0, 0, r, r), mode="replicate")
     target_cols = F.pad(target_rows, (r, r, 0, 0), mode="replicate")  # integer columns clamped
@@ -166,6 +206,7 @@ def patch_matching_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tens
         s_row = source_rows[:, :, j:j + height, :]
         for i in range(n):
             samples_l.append(target_cols[:, :, j:j + height, i:i + width])
+            # Source columns are not clamped before sampling: the sampler clamps x + i - r + s p.
             samples_s.append(sample_rows(s_row, x + (i - r) + direction * p))
     l = torch.stack(samples_l, 0)
     s = torch.stack(samples_s, 0)
@@ -182,11 +223,13 @@ def patch_matching_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tens
 
 def view_reconstruction_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor,
                             direction: float) -> torch.Tensor:
-    warped = sample_rows(source, _pixel_grid(target) + direction * p)
+    """Per-pixel L_VR (N, 1, H, W) (ViewReconstructionRow)."""
+    warped = sample_rows(source, _pixel_grid(p) + direction * p)
     return (target - warped).abs().mean(1, keepdim=True)
 
 
 def smoothness_map(p: torch.Tensor, wx: torch.Tensor, wy: torch.Tensor) -> torch.Tensor:
+    """Per-pixel L_DS in pixels (N, 1, H, W) (DisparitySmoothnessRow)."""
     l = torch.zeros_like(p)
     l = l + F.pad((p[..., :, 1:] - p[..., :, :-1]).abs() * wx[..., :, :-1], (0, 1, 0, 0))
     l = l + F.pad((p[..., 1:, :] - p[..., :-1, :]).abs() * wy[..., :-1, :], (0, 0, 0, 1))
@@ -194,12 +237,13 @@ def smoothness_map(p: torch.Tensor, wx: torch.Tensor, wy: torch.Tensor) -> torch
 
 
 def consistency_map(p: torch.Tensor, p_other: torch.Tensor, direction: float) -> torch.Tensor:
+    """Per-pixel L_DC in pixels (N, 1, H, W) (LrConsistencyRow)."""
     return (p - sample_rows(p_other, _pixel_grid(p) + direction * p)).abs()
 
 
 def ssim_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor, direction: float) -> torch.Tensor:
-    """Per-window l (N, 1, H - 2, W - 2), mean over channels, of monodepth's 3x3 SSIM."""
-    warped = sample_rows(source, _pixel_grid(target) + direction * p)
+    """Per-window l (N, 1, H - 2, W - 2), mean over channels, of monodepth's 3x3 SSIM (SsimRow)."""
+    warped = sample_rows(source, _pixel_grid(p) + direction * p)
     mu_x = F.avg_pool2d(target, 3, 1)
     mu_y = F.avg_pool2d(warped, 3, 1)
     e_xx = F.avg_pool2d(target * target, 3, 1)
@@ -213,23 +257,26 @@ def ssim_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor, direct
     return torch.clamp((1.0 - ssim) / 2.0, 0.0, 1.0).mean(1, keepdim=True)
 
 
-TERMS = ("pm", "vr", "ds", "dc", "ssim")
-
-
 def stereo_loss(pyramid: StereoPyramid, disparities: List[torch.Tensor], options: LossOptions):
     """L_total of a batch (the mean over its items) and its terms.
 
     disparities: DepthNet's 4 outputs, scale 0..3, each (N, 2, H_s, W_s) width fractions.
     Returns (total, terms, lpm_left_full): total a 0-dim tensor; terms a dict of the
-    term means L_X (0-dim tensors, over views, scales and items); lpm_left_full the
-    per-pixel L_PM of the left view at full resolution (N, 1, H, W), detached.
+    term means L_X (0-dim tensors, over views, scales and items; "ssim" 0 unless ssim_l1)
+    in the units of StereoLossForwardBackward's LossTerms; lpm_left_full the per-pixel L_PM
+    of the left view at full resolution (N, 1, H, W), detached (the ConfidenceNet target).
     """
+    if len(disparities) != SCALES:
+        raise ValueError(f"need the {SCALES} disparity scales, got {len(disparities)}")
     batch = disparities[0].shape[0]
-    sums = {t: 0.0 for t in TERMS}
-    lpm_left_full = None
+    sums: Dict[str, object] = {t: 0.0 for t in TERMS}
+    lpm_left_full: Optional[torch.Tensor] = None
     for s in range(SCALES):
         d = disparities[s]
         width = d.shape[-1]
+        if tuple(pyramid.grey["left"][s].shape[-2:]) != tuple(d.shape[-2:]) or d.shape[1] != 2:
+            raise ValueError(f"scale {s}: disparity {tuple(d.shape)} does not fit the pyramid "
+                             f"{tuple(pyramid.colour['left'][s].shape)}")
         for v, (view, other) in enumerate((("left", "right"), ("right", "left"))):
             direction = _direction(view)
             p = d[:, v:v + 1] * width
@@ -250,13 +297,37 @@ def stereo_loss(pyramid: StereoPyramid, disparities: List[torch.Tensor], options
                                          direction).mean(dim=(1, 2, 3))
             for t, m in means.items():
                 sums[t] = sums[t] + m.sum() / batch  # the batch mean of the items' values
-    terms = {t: (sums[t] / (2 * SCALES) if torch.is_tensor(sums[t]) else torch.zeros((), dtype=disparities[0].dtype))
+    dtype, device = disparities[0].dtype, disparities[0].device
+    terms = {t: (sums[t] / (2 * SCALES) if torch.is_tensor(sums[t]) else torch.zeros((), dtype=dtype, device=device))
              for t in TERMS}
     total = sum(options.weight(t) * terms[t] for t in TERMS)
     return total, terms, lpm_left_full
 
 
 def confidence_loss(confidence: torch.Tensor, lpm_left_full: torch.Tensor, flipped: bool = False) -> torch.Tensor:
-    """Eq. 9: mean over items and full-resolution pixels of |(1 - L_PM) - P|; L_PM a constant."""
+    """Eq. 9: mean over items and full-resolution pixels of |(1 - L_PM) - P|; L_PM a constant
+    (src/losses/confidence_loss.h). flipped: the sign of the C++ Trainer's negative control
+    (TrainerOptions::flipped_confidence_backward)."""
     loss = (confidence - (1.0 - lpm_left_full.detach())).abs().mean()
     return -loss if flipped else loss
+
+
+def training_step_loss(depth_net, confidence_net, left: torch.Tensor, right: torch.Tensor,
+                       options: LossOptions, train_confidence: bool = True):
+    """The losses of one C++ Trainer step (src/trainer/trainer.cpp Losses): DepthNet and
+    ConfidenceNet on the left images, Eq. 2 at 4 scales and both views, Eq. 9 against the
+    detached full-scale left L_PM. left, right: (N, 3, H, W) in [0, 1] in the networks'
+    dtype. Returns a dict: total (L_total + L_conf, what to call backward() on), depth
+    (L_total), confidence (L_conf, or None), terms, disparities, confidence_map, lpm.
+    DepthNet's parameters get dL_total only, ConfidenceNet's dL_conf only, as in the C++."""
+    disparities = depth_net(left)
+    pyramid = build_pyramid(left, right)
+    depth_total, terms, lpm = stereo_loss(pyramid, list(disparities), options)
+    confidence_map = l_conf = None
+    total = depth_total
+    if train_confidence:
+        confidence_map = confidence_net(left)
+        l_conf = confidence_loss(confidence_map, lpm)
+        total = depth_total + l_conf
+    return {"total": total, "depth": depth_total, "confidence": l_conf, "terms": terms,
+            "disparities": disparities, "confidence_map": confidence_map, "lpm": lpm}

@@ -13,14 +13,6 @@
 
 namespace zdepth::dist {
 
-bool BuiltWithMpi() {
-#ifdef ZDEPTH_HAVE_MPI
-  return true;
-#else
-  return false;
-#endif
-}
-
 namespace {
 bool LaunchedByMpi() {
   for (const char* v : {"OMPI_COMM_WORLD_SIZE", "PMI_SIZE", "PMIX_RANK"})

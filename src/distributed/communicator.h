@@ -67,9 +67,6 @@ class Communicator {
   double timeout_seconds_ = 600.0;
 };
 
-// Whether this build can run under mpirun (ZDEPTH_HAVE_MPI).
-bool BuiltWithMpi();
-
 }  // namespace zdepth::dist
 
 #endif  // ZDEPTH_SRC_DISTRIBUTED_COMMUNICATOR_H_

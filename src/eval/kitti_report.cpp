@@ -2,7 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
-#include <sstream>
+
+#include <nlohmann/json.hpp>
+
+#include "src/io/json_writer.h"
 
 namespace zdepth {
 namespace {
@@ -11,22 +14,6 @@ std::string Printf(const char* format, double v) {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
-}
-
-// Full precision for files; null for what is not a number.
-std::string JsonNumber(double v) { return std::isfinite(v) ? Printf("%.10g", v) : "null"; }
-
-std::string JsonString(const std::string& s) {
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"' || c == '\\') out += '\\';
-    if (static_cast<unsigned char>(c) < 0x20) {
-      out += Printf("\\u%04x", static_cast<unsigned char>(c));
-      continue;
-    }
-    out += c;
-  }
-  return out + "\"";
 }
 
 std::string CsvField(const std::string& s) {
@@ -77,35 +64,56 @@ std::string FormatConfidenceTable(const EvaluationSummary& s) {
 }
 
 std::string MetricsJson(const EvaluationRun& run, const EvaluationSummary& s) {
-  std::ostringstream o;
   const DepthErrors& e = s.errors;
-  o << "{\n  \"split\": " << JsonString(run.split) << ",\n  \"images\": " << s.images
-    << ",\n  \"abs_rel\": " << JsonNumber(e.abs_rel) << ",\n  \"sq_rel\": " << JsonNumber(e.sq_rel)
-    << ",\n  \"rms\": " << JsonNumber(e.rms) << ",\n  \"log_rms\": " << JsonNumber(e.log_rms)
-    << ",\n  \"a1\": " << JsonNumber(e.a1) << ",\n  \"a2\": " << JsonNumber(e.a2) << ",\n  \"a3\": " << JsonNumber(e.a3)
-    << ",\n  \"d1_all\": " << (s.has_d1 ? JsonNumber(s.d1_all) : "null");
+  nlohmann::ordered_json j = nlohmann::ordered_json::object();
+  j["split"] = run.split;
+  j["images"] = s.images;
+  j["abs_rel"] = e.abs_rel;
+  j["sq_rel"] = e.sq_rel;
+  j["rms"] = e.rms;
+  j["log_rms"] = e.log_rms;
+  j["a1"] = e.a1;
+  j["a2"] = e.a2;
+  j["a3"] = e.a3;
+  if (s.has_d1) {
+    j["d1_all"] = s.d1_all;
+  } else {
+    j["d1_all"] = nullptr;
+  }
   if (s.has_confidence) {
-    o << ",\n  \"confidence\": {";
+    nlohmann::ordered_json c = nlohmann::ordered_json::object();
     for (int m = 0; m < kSparsificationMetricCount; ++m) {
       const MetricSparsification& r = s.sparsification.metric[m];
-      o << (m ? "," : "") << "\n    " << JsonString(SparsificationMetricName(static_cast<SparsificationMetric>(m)))
-        << ": {\"ause\": " << JsonNumber(r.ause) << ", \"aurg\": " << JsonNumber(r.aurg)
-        << ", \"aurg_sampled\": " << JsonNumber(r.aurg_sampled) << "}";
+      nlohmann::ordered_json figures = nlohmann::ordered_json::object();
+      figures["ause"] = r.ause;
+      figures["aurg"] = r.aurg;
+      figures["aurg_sampled"] = r.aurg_sampled;
+      c[SparsificationMetricName(static_cast<SparsificationMetric>(m))] = figures;
     }
     if (s.has_d1) {
-      o << ",\n    \"d1\": {\"auc\": " << JsonNumber(s.d1_auc) << ", \"optimal_auc\": " << JsonNumber(s.d1_optimal_auc)
-        << "}";
+      nlohmann::ordered_json d1 = nlohmann::ordered_json::object();
+      d1["auc"] = s.d1_auc;
+      d1["optimal_auc"] = s.d1_optimal_auc;
+      c["d1"] = d1;
     }
-    o << ",\n    \"steps\": " << run.steps << ",\n    \"seed\": " << run.seed << "\n  }";
+    c["steps"] = run.steps;
+    c["seed"] = run.seed;
+    j["confidence"] = c;
   }
-  o << ",\n  \"protocol\": {\"predicted_disp_path\": " << JsonString(run.predictions)
-    << ", \"predicted_conf_path\": " << JsonString(run.confidence) << ", \"gt_path\": " << JsonString(run.gt_path)
-    << ", \"test_list\": " << JsonString(run.list) << ", \"min_depth\": " << JsonNumber(run.min_depth)
-    << ", \"max_depth\": " << JsonNumber(run.max_depth) << ", \"crop\": " << JsonString(run.crop)
-    << ", \"d1_rule\": " << JsonString(run.d1_rule) << ", \"kitti_focal\": " << JsonNumber(run.kitti_focal)
-    << ", \"kitti_baseline\": " << JsonNumber(run.kitti_baseline)
-    << ", \"velodyne_depth\": " << JsonString(run.velodyne_depth) << "}\n}\n";
-  return o.str();
+  nlohmann::ordered_json protocol = nlohmann::ordered_json::object();
+  protocol["predicted_disp_path"] = run.predictions;
+  protocol["predicted_conf_path"] = run.confidence;
+  protocol["gt_path"] = run.gt_path;
+  protocol["test_list"] = run.list;
+  protocol["min_depth"] = run.min_depth;
+  protocol["max_depth"] = run.max_depth;
+  protocol["crop"] = run.crop;
+  protocol["d1_rule"] = run.d1_rule;
+  protocol["kitti_focal"] = run.kitti_focal;
+  protocol["kitti_baseline"] = run.kitti_baseline;
+  protocol["velodyne_depth"] = run.velodyne_depth;
+  j["protocol"] = protocol;
+  return JsonText(j);
 }
 
 std::string PerImageCsvHeader(bool with_confidence, bool with_d1) {

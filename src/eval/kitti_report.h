@@ -9,9 +9,11 @@
 //    never computes it);
 //  - the confidence table (AUSE / AURG per metric, D1 AUC and its optimum), the same style
 //    in 12 characters (the names are longer), %12.4f;
-//  - metrics.json: every figure under the keys abs_rel, sq_rel, rms, log_rms, a1, a2, a3,
-//    d1_all (null where none), and with a confidence
-//    confidence.{abs_rel,rmse,a1}.{ause,aurg,aurg_sampled} and confidence.d1.{auc,optimal_auc};
+//  - metrics.json (the one writer of an evaluation's summary, src/io/json_writer.h: keys in
+//    this order, round-trip precision, null for a non-finite figure): split, images, every
+//    figure under the keys abs_rel, sq_rel, rms, log_rms, a1, a2, a3, d1_all (null where
+//    none), and with a confidence confidence.{abs_rel,rmse,a1}.{ause,aurg,aurg_sampled},
+//    confidence.d1.{auc,optimal_auc}, confidence.steps and confidence.seed; then protocol;
 //  - per_image.csv: one row per test image.
 
 #include <string>
@@ -41,6 +43,7 @@ struct EvaluationRun {
 
 std::string FormatResultsTable(const EvaluationSummary& summary);
 std::string FormatConfidenceTable(const EvaluationSummary& summary);
+// metrics.json's text (JsonText: two-space indentation, a final newline).
 std::string MetricsJson(const EvaluationRun& run, const EvaluationSummary& summary);
 
 std::string PerImageCsvHeader(bool with_confidence, bool with_d1);

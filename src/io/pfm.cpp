@@ -1,79 +1,74 @@
 #include "src/io/pfm.h"
 
-#include <cctype>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <stdexcept>
-#include <utility>
+#include <vector>
 
-#include "src/io/stereo_pair.h"
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+
 #include "src/io/file_bytes.h"
-#include "src/kitti/little_endian.h"
+#include "src/io/stereo_pair.h"
 
 namespace zdepth {
-namespace {
-
-// One whitespace-delimited header token starting at *pos; the header ends with a single
-// whitespace byte after the scale.
-bool NextToken(const std::string& bytes, std::size_t* pos, std::string* token) {
-  while (*pos < bytes.size() && std::isspace(static_cast<unsigned char>(bytes[*pos]))) ++*pos;
-  const std::size_t start = *pos;
-  while (*pos < bytes.size() && !std::isspace(static_cast<unsigned char>(bytes[*pos]))) ++*pos;
-  *token = bytes.substr(start, *pos - start);
-  return !token->empty() && *pos < bytes.size();
-}
-
-}  // namespace
 
 Image ReadPfm(const std::string& path) {
-  const std::string bytes = ReadFileBytes(path, "PFM");
-  const auto fail = [&](const std::string& why) { return InputError("PFM '" + path + "': " + why); };
-  std::size_t pos = 0;
-  std::string magic, w_text, h_text, scale_text;
-  if (!NextToken(bytes, &pos, &magic) || (magic != "Pf" && magic != "PF")) throw fail("not a PFM file (no 'Pf' header)");
-  if (magic == "PF") throw fail("3-channel PFM ('PF'); a disparity map is 1-channel ('Pf')");
-  if (!NextToken(bytes, &pos, &w_text) || !NextToken(bytes, &pos, &h_text) || !NextToken(bytes, &pos, &scale_text)) {
-    throw fail("truncated header");
-  }
-  int width = 0, height = 0;
-  double scale = 0.0;
-  try {
-    std::size_t used_w = 0, used_h = 0, used_s = 0;
-    width = std::stoi(w_text, &used_w);
-    height = std::stoi(h_text, &used_h);
-    scale = std::stod(scale_text, &used_s);
-    if (used_w != w_text.size() || used_h != h_text.size() || used_s != scale_text.size()) throw std::invalid_argument("");
-  } catch (const std::exception&) {
-    throw fail("malformed header '" + w_text + " " + h_text + " " + scale_text + "'");
-  }
-  if (width <= 0 || height <= 0 || width > (1 << 16) || height > (1 << 16)) {
-    throw fail("size " + w_text + "x" + h_text + " is not in 1..65536");
-  }
-  if (scale == 0.0) throw fail("scale 0 (its sign gives the byte order)");
-  ++pos;  // the single whitespace byte that ends the header
-  const std::size_t needed = static_cast<std::size_t>(width) * height * 4;
-  if (bytes.size() - pos < needed) {
-    throw fail(std::to_string(bytes.size() - pos) + " data bytes, need " + std::to_string(needed) + " for " + w_text +
-               "x" + h_text);
-  }
-  const bool little = scale < 0.0;
-  Image map(width, height, 1);
-  for (int y = 0; y < height; ++y) {
-    float* row = map.row(0, height - 1 - y);  // stored bottom row first
-    for (int x = 0; x < width; ++x) {
-      const char* p = bytes.data() + pos + (static_cast<std::size_t>(y) * width + x) * 4;
-      char le[4] = {p[0], p[1], p[2], p[3]};
-      if (!little) std::swap(le[0], le[3]), std::swap(le[1], le[2]);
-      row[x] = kitti::LoadLeFloat(le);
+  const std::string name = "PFM '" + path + "': ";
+  std::error_code ec;
+  if (!std::filesystem::exists(path, ec)) throw InputError(name + "no such file");
+  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(name + "not a regular file");
+  // The magic only (the header and raster are OpenCV's): imread picks its codec by the file's
+  // signature, so a PNG or TIFF named .pfm would otherwise be decoded as one; and a 3-channel
+  // "PF" gets its own message.
+  {
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw InputError(name + "cannot open the file");
+    char magic[2] = {0, 0};
+    in.read(magic, 2);
+    if (in.gcount() != 2 || magic[0] != 'P' || (magic[1] != 'f' && magic[1] != 'F')) {
+      throw InputError(name + "not a PFM file (no 'Pf' header)");
     }
+    if (magic[1] == 'F') throw InputError(name + "3-channel PFM ('PF'); a disparity map is 1-channel ('Pf')");
+  }
+  cv::Mat raw;
+  try {
+    raw = cv::imread(path, cv::IMREAD_UNCHANGED);  // any other flag converts the floats to 8-bit
+  } catch (const cv::Exception& e) {
+    throw InputError(name + "corrupt or truncated (OpenCV: " + e.err + ")");
+  }
+  if (raw.empty()) {
+    throw InputError(name + "corrupt or truncated (OpenCV's PFM decoder rejected the header or ran out of data)");
+  }
+  if (raw.type() != CV_32FC1) {
+    throw InputError(name + "decoded as " + std::to_string(raw.channels()) + " channel(s) of OpenCV depth " +
+                     std::to_string(raw.depth()) + ", not a 1-channel float map");
+  }
+  Image map(raw.cols, raw.rows, 1);
+  for (int y = 0; y < raw.rows; ++y) {
+    std::memcpy(map.row(0, y), raw.ptr<float>(y), sizeof(float) * static_cast<std::size_t>(raw.cols));
   }
   return map;
 }
 
 void WritePfm(const std::string& path, const Image& map) {
   if (map.channels != 1) throw std::runtime_error("WritePfm '" + path + "': need a 1-channel map");
-  std::string bytes = "Pf\n" + std::to_string(map.width) + " " + std::to_string(map.height) + "\n-1\n";
-  for (int y = map.height - 1; y >= 0; --y)
-    for (int x = 0; x < map.width; ++x) kitti::AppendLeFloat(map.at(0, y, x), &bytes);
-  WriteFileBytes(path, "PFM", bytes);
+  if (map.width <= 0 || map.height <= 0 || map.data.size() != map.plane_size()) {
+    throw std::runtime_error("WritePfm '" + path + "': empty map");
+  }
+  // A header over the map's own storage (1 channel: rows of width floats); imencode only reads it.
+  const cv::Mat view(map.height, map.width, CV_32FC1, const_cast<float*>(map.data.data()));
+  std::vector<unsigned char> encoded;
+  bool encoded_ok = false;
+  std::string why = "imencode returned false";
+  try {
+    encoded_ok = cv::imencode(".pfm", view, encoded);
+  } catch (const cv::Exception& e) {
+    why = e.err;
+  }
+  if (!encoded_ok || encoded.empty()) throw std::runtime_error("WritePfm '" + path + "': OpenCV could not encode it (" + why + ")");
+  WriteFileBytes(path, "PFM", std::string(encoded.begin(), encoded.end()));
 }
 
 }  // namespace zdepth

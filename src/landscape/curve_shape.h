@@ -5,7 +5,7 @@
 // the loss-landscape experiment uses to test the paper's claim (Fig. "l1_zncc") that the
 // patch-based ZNCC loss is smoother, with fewer local minima, than the pixel-wise L1 loss.
 //
-// Definitions (the README's "Loss landscape" section repeats them):
+// Definitions (docs/landscape.md, section "Definitions", repeats them):
 //
 // * Flat step: consecutive samples with |f_{i+1} - f_i| <= kFlatTolerance. A plateau is a
 //   maximal run of samples joined by flat steps; it is one "level" of the curve. The

@@ -142,42 +142,87 @@ using kernels::RowSource;
 using kernels::RowTarget;
 using kernels::TapGrid;
 
-// Wide layers read the tensor rows in place; below two 16-lane vectors per row the rows are
-// gathered into an im2col matrix with all images' pixels side by side.
-bool UseDirectRows(const Conv2dShape& s) { return s.out_width() >= 64; }
+// ---- Kernel routing: which implementation runs a float pass ------------------------------
+//
+// The layout (ConvLayout, conv2d.h; ActiveConvLayout above): the last SetConvLayout (tests,
+// benchmarks), else ZDEPTH_CONV_LAYOUT=rows|blocked, else DefaultConvLayout (kBlocked on AVX2
+// builds and on AVX-512 CPUs that split a 512-bit FMA, Zen 4; kRows on the other AVX-512
+// CPUs), the last two looked up once, by the first pass. Each pass reads the layout once, as it
+// routes. Builds without ZDEPTH_SIMD_KERNELS do not route: every float pass there is im2col +
+// the portable GEMM (Conv2dForwardGemm / Conv2dBackwardGemm), whatever the layout; double
+// runs the reference loops (conv2d_reference.h) in every build.
+//
+// Per pass, ChooseKernel below: the first row that applies wins (Wo = s.out_width(), Ci / Co
+// = input / output channels, "odd k" = BlockedConvAvailable; the kBlocked rows are skipped in
+// kRows; '.': the row does not apply to that pass):
+//
+//   layout    condition                              forward     dW          dL/din
+//   kBlocked  odd k, Ci >= 32, Co >= 16, Wo >= 16    kBlocked    kBlocked    kBlocked
+//   kBlocked  odd k, Co >= 16, Wo > 128              kBlocked    .           .
+//   kBlocked  Co >= 16, 32 <= Wo <= 64               kGemm       kGemm       kGemm
+//   kBlocked  Co >= 16, 64 < Wo <= 128               .           kGemm       kGemm
+//   both      Wo >= 64                               kRowsDirect kRowsDirect kRowsDirect
+//   both      Wo >= 32, Co < 16                      .           kRowsDirect .
+//   both      otherwise                              kRowsIm2col kRowsIm2col kRowsIm2col
+//
+// Within a kernel the shape alone decides the variant:
+// - kBlocked (conv_blocked.h): Winograd where BlockedConvUsesWinograd (3x3, 5x5, 7x7 stride 1,
+//   even sizes, >= 32 channels on both sides, enough 2 x 2 tiles; the dW from more tiles),
+//   direct blocked convolution otherwise; the stride-2 dL/din by parity phases
+//   (BlockedConvInputGradientStride2); dW and dL/din in one call (BlockedConvBackward, g
+//   blocked once) where both are kBlocked at stride 1;
+// - kGemm: im2col + GEMM (conv2d_gemm.h);
+// - kRowsDirect: the row kernels (conv_kernels.h) on the tensor rows in place (even / odd
+//   column planes for the stride-2 forward and dW; the stride-2 dL/din per input parity);
+// - kRowsIm2col: the same row kernels on an im2col matrix, all images' pixels side by side.
+// The decoder's fusion of the upsampling into its conv (Conv2dUpsampledFused) is decided per
+// layer, before any pass: FuseUpsampling below.
+//
+// Why (each rule measured per pass and layer of the network at 512 x 256, batch 4, with
+// layer_passes_benchmark; the figures per CPU are in docs/performance.md and results/benchmarks/):
+// - the channel-blocked layout for the forward, dW and dL/din (stride 1 or 2) of layers with
+//   >= 32 input and >= 16 output channels (the 8-channel blocks full or nearly so) and rows of
+//   >= 16 columns; the forward also for fewer input channels on rows of > 128 columns (enc1a:
+//   3, iconv1: 18), the kernel skipping the last block's zero channels (their dW and dL/din
+//   measured no faster blocked);
+// - im2col + GEMM for dW of the mid-sized layers (32 to 128 output columns, >= 16 output
+//   channels), whose rows are too short for the row kernels' 16-register tiles and border
+//   masks, and for their other passes where the blocked layout does not apply (the forward up
+//   to 64 columns);
+// - the row kernels for the rest: the backward of the first layer (3 input channels) and
+//   iconv1 (18), the 2-channel heads and the 4- and 8-column scales. Wide layers read the
+//   tensor rows in place; below two 16-lane vectors per row (64 columns) the rows are gathered
+//   into an im2col matrix. The dW reads the rows in place (16-lane dot products along the rows)
+//   for rows of >= 4 chunks, or >= 2 with few output channels (heads), where the im2col copy
+//   would cost more than the product; narrower layers use the row kernels' im2col product
+//   (WeightGradientIm2col; measured on the DepthNet shapes).
+enum class ConvPass { kForward, kWeightGradient, kInputGradient };
+enum class ConvKernel { kBlocked, kGemm, kRowsDirect, kRowsIm2col };
 
-// The routing of the blocked layout (ConvLayout::kBlocked), measured per pass and layer in the
-// network (512 x 256, batch 4) on AVX2 (Zen 1; README, "Speed"); on Zen 4 (AVX-512 split into
-// 256-bit halves) it took 1567 ms for the three passes of every layer against 2114 ms for
-// the 16-lane row kernels (kRows), before the wide tiles of conv_blocked.cpp:
-// - the channel-blocked layout (conv_blocked.h) for the forward, dW and dL/din (stride 1 or 2)
-//   of layers with >= 32 input and >= 16 output channels (the 8-channel
-//   blocks full or nearly so) and rows of >= 16 columns (dL/din of stride 2 by parity phases);
-//   the forward also for fewer input channels on rows of > 128 columns (enc1a: 3, iconv1: 18),
-//   the kernel skipping the last block's zero channels (batch 4 forward: enc1a 44 -> 36 ms,
-//   iconv1 142 -> 88 ms against the row kernels; their dW and dL/din measured no faster blocked);
-// - im2col + GEMM (conv2d_gemm.h) for dW of the mid-sized layers (32 to 128 output columns,
-//   >= 16 output channels), whose rows are too short for the row kernels' 16-register tiles
-//   and border masks, and for their other passes where the blocked layout does not apply;
-// - the row kernels (conv_kernels.h) for the rest: the backward of the first layer (3 input
-//   channels) and iconv1 (18), the 2-channel heads and the 4- and 8-column scales.
-bool Blocked() { return ActiveConvLayout() == ConvLayout::kBlocked; }
-bool MidSizedLayer(const Conv2dShape& s) {
-  return Blocked() && s.out_width() >= 32 && s.out_width() <= 128 && s.out_channels >= 16;
+ConvKernel ChooseKernel(const Conv2dShape& s, ConvPass pass, ConvLayout layout) {
+  const int wo = s.out_width(), ci = s.in_channels, co = s.out_channels;
+  const bool forward = pass == ConvPass::kForward;
+  if (layout == ConvLayout::kBlocked) {
+    const bool blockable = BlockedConvAvailable(s) && co >= 16;
+    if (blockable && ci >= 32 && wo >= 16) return ConvKernel::kBlocked;
+    if (blockable && wo > 128 && forward) return ConvKernel::kBlocked;
+    if (co >= 16 && wo >= 32 && wo <= 64) return ConvKernel::kGemm;
+    if (co >= 16 && wo > 64 && wo <= 128 && !forward) return ConvKernel::kGemm;
+  }
+  if (wo >= 64) return ConvKernel::kRowsDirect;
+  if (wo >= 32 && co < 16 && pass == ConvPass::kWeightGradient) return ConvKernel::kRowsDirect;
+  return ConvKernel::kRowsIm2col;
 }
-bool GemmForward(const Conv2dShape& s) { return MidSizedLayer(s) && s.out_width() <= 64; }
-bool GemmWeights(const Conv2dShape& s) { return MidSizedLayer(s); }
-bool GemmInput(const Conv2dShape& s) { return MidSizedLayer(s); }
-bool BlockedBase(const Conv2dShape& s) {
-  return Blocked() && BlockedConvAvailable(s) && s.in_channels >= 32 && s.out_channels >= 16;
+
+// Whether UpConv runs s (the conv of the upsampled input) as the fused pass of conv_blocked.h:
+// in the blocked layout only (kRows keeps upsample + conv), for inputs x of >= 32 columns
+// (s.in_width >= 64: upconv1..4 at 512 x 256), measured per layer with layer_passes_benchmark
+// at batch 1 and 4: there the three passes take 0.5 to 0.8 of upsample + conv (Winograd for
+// >= 32 channels); for x of 16 columns and fewer (upconv5..7, 256 to 512 channels) summing the
+// 4 parities' 2 x 2 weights costs more than the multiplies it saves.
+bool FuseUpsampling(const Conv2dShape& s, ConvLayout layout) {
+  return layout == ConvLayout::kBlocked && BlockedUpsampledConvAvailable(s) && s.in_width >= 64;
 }
-bool BlockedForward(const Conv2dShape& s) {
-  // Fewer input channels: on the wide rows only, where the row kernels ran (measured there).
-  return (BlockedBase(s) && s.out_width() >= 16) ||
-         (Blocked() && BlockedConvAvailable(s) && s.out_channels >= 16 && s.out_width() > 128);
-}
-bool BlockedInput(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
-bool BlockedWeights(const Conv2dShape& s) { return BlockedBase(s) && s.out_width() >= 16; }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
 int EvenColumns(int width) { return (width + 1) / 2; }
@@ -443,21 +488,23 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
   const int Ho = s.out_height(), Wo = s.out_width();
   const float scale = static_cast<float>(s.activation_scale);
-  if (BlockedForward(s)) {
+  const ConvKernel kernel = ChooseKernel(s, ConvPass::kForward, ActiveConvLayout());
+  if (kernel == ConvKernel::kBlocked) {
     BlockedConvForward(s, in, weight, bias, out, ws);
     return;
   }
-  if (GemmForward(s)) {
+  if (kernel == ConvKernel::kGemm) {
     Conv2dForwardGemm(s, in, weight, bias, out, ws);
     return;
   }
-  if (UseDirectRows(s)) {
+  if (kernel == ConvKernel::kRowsDirect) {
     const kernels::TileShape tile = kernels::ChooseTile(Co, Wo);
     const TapGrid taps = ForwardTaps(s);
     kernels::RowConvolution(InputRows(s, in, ws), taps, kernels::AOperand::Strided(weight, Ci * T, 1), tile, bias,
                             s.activation, scale, false, ImageTarget(out, Co, Ho, Wo));
     return;
   }
+  // ConvKernel::kRowsIm2col
   const int K = Ci * T;
   const int P = s.batch * Ho * Wo;
   const kernels::TileShape tile = kernels::ChooseTile(Co, P);
@@ -469,13 +516,7 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   RowsToBatch(ws->staging.data(), s.batch, Co, static_cast<std::size_t>(Ho) * Wo, out);
 }
 
-// dW from rows read in place (16-lane dot products along the rows) for rows of >= 4 chunks,
-// or >= 2 with few output channels (heads), where the im2col copy would cost more than the
-// product; narrower layers use the im2col GEMM below (measured on the DepthNet shapes).
-bool UseDirectWeightRows(const Conv2dShape& s) {
-  return s.out_width() >= 64 || (s.out_width() >= 32 && s.out_channels < 16);
-}
-
+// dW from rows read in place (16-lane dot products along the rows; ChooseKernel, kRowsDirect).
 void WeightGradientDirect(const Conv2dShape& s, const float* in, const float* g, float* dweight, ConvWorkspace* ws) {
   kernels::RowWeightGradient(InputRows(s, in, ws), ForwardTaps(s), g, s.out_channels, s.out_height(), s.out_width(),
                              dweight);
@@ -585,27 +626,29 @@ void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float*
 
 void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
                   bool accumulate_din, float* dweight, ConvWorkspace* ws) {
-  const bool blocked_dw = BlockedWeights(s), blocked_din = din != nullptr && BlockedInput(s);
-  const bool gemm_dw = !blocked_dw && GemmWeights(s), gemm_din = din != nullptr && !blocked_din && GemmInput(s);
-  const bool direct_dw = UseDirectWeightRows(s), direct_din = UseDirectRows(s);
+  const ConvLayout layout = ActiveConvLayout();
+  const ConvKernel dw_kernel = ChooseKernel(s, ConvPass::kWeightGradient, layout);
+  const ConvKernel din_kernel = ChooseKernel(s, ConvPass::kInputGradient, layout);  // read where din != nullptr
+  const bool blocked_din = din != nullptr && din_kernel == ConvKernel::kBlocked;
   const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
   const float* g_rows = nullptr;
-  if ((!blocked_dw && !gemm_dw && !direct_dw) || (din != nullptr && !blocked_din && !gemm_din && !direct_din)) {
+  // The im2col passes of the row kernels read g as (Co, N Ho Wo) rows.
+  if (dw_kernel == ConvKernel::kRowsIm2col || (din != nullptr && din_kernel == ConvKernel::kRowsIm2col)) {
     ws->gradient.Resize(static_cast<std::size_t>(s.out_channels) * s.batch * out_plane);
     BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
     g_rows = ws->gradient.data();
   }
-  if (blocked_dw && blocked_din && s.stride == 1) {
+  if (dw_kernel == ConvKernel::kBlocked && blocked_din && s.stride == 1) {
     BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
     return;
   }
-  if (blocked_dw) {
+  if (dw_kernel == ConvKernel::kBlocked) {
     BlockedConvWeightGradient(s, in, g, dweight, ws);
-  } else if (gemm_dw) {
+  } else if (dw_kernel == ConvKernel::kGemm) {
     Conv2dWeightGradientGemm(s, in, g, dweight, nullptr, ws);
-  } else if (direct_dw) {
+  } else if (dw_kernel == ConvKernel::kRowsDirect) {
     WeightGradientDirect(s, in, g, dweight, ws);
-  } else {
+  } else {  // ConvKernel::kRowsIm2col
     WeightGradientIm2col(s, in, g_rows, dweight, ws);
   }
   if (din == nullptr) return;
@@ -613,9 +656,9 @@ void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, co
     BlockedConvInputGradient(s, weight, g, din, accumulate_din, ws);
   } else if (blocked_din) {
     BlockedConvInputGradientStride2(s, weight, g, din, accumulate_din, ws);
-  } else if (gemm_din) {
+  } else if (din_kernel == ConvKernel::kGemm) {
     Conv2dInputGradientGemm(s, weight, g, din, accumulate_din, ws);
-  } else if (!direct_din) {
+  } else if (din_kernel == ConvKernel::kRowsIm2col) {
     InputGradientIm2col(s, weight, g_rows, din, accumulate_din, ws);
   } else if (s.stride == 1) {
     InputGradientStride1(s, weight, g, din, accumulate_din, ws);
@@ -643,14 +686,8 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
 
 bool Conv2dUpsampledAvailable(const Conv2dShape& s) { return BlockedUpsampledConvAvailable(s); }
 
-// Taken on AVX2 only, as the blocked layout it runs in (above; AVX-512 keeps upsample + conv),
-// for inputs x of >= 32 columns (upconv1..4 at 512 x 256), measured per layer with
-// layer_passes_benchmark at batch 1 and 4: there the three passes take 0.5 to 0.8 of upsample +
-// conv (Winograd for >= 32 channels); for x of 16 columns and fewer (upconv5..7, 256 to 512
-// channels) summing the 4 parities' 2 x 2 weights costs more than the multiplies it saves.
-bool Conv2dUpsampledFused(const Conv2dShape& s) {
-  return Blocked() && BlockedUpsampledConvAvailable(s) && s.in_width >= 64;
-}
+// The routing above (FuseUpsampling).
+bool Conv2dUpsampledFused(const Conv2dShape& s) { return FuseUpsampling(s, ActiveConvLayout()); }
 
 void Conv2dUpsampledForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias, float* out,
                             ConvWorkspace* ws) {

@@ -299,9 +299,4 @@ std::vector<GradientCheckRow> RunLayerNegativeControls(const LayerCheckOptions& 
   return rows;
 }
 
-std::vector<GradientCheckRow> RunLayerGradientChecks(const LayerCheckOptions& options) {
-  return {CheckConvStride1(options), CheckConvStride2(options), CheckUpsample(options), CheckConcat(options),
-          CheckElu(options),         CheckSigmoid(options),     CheckScale(options),    CheckDepthNet(options)};
-}
-
 }  // namespace zdepth::nn

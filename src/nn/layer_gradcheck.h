@@ -56,9 +56,6 @@ GradientCheckRow CheckDepthNet(const LayerCheckOptions& options);
 // Every row's passed() must be false.
 std::vector<GradientCheckRow> RunLayerNegativeControls(const LayerCheckOptions& options = LayerCheckOptions());
 
-// All rows above except the negative control, in summary.json order.
-std::vector<GradientCheckRow> RunLayerGradientChecks(const LayerCheckOptions& options = LayerCheckOptions());
-
 }  // namespace zdepth::nn
 
 #endif  // ZDEPTH_SRC_NN_LAYER_GRADCHECK_H_

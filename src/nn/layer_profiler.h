@@ -28,7 +28,6 @@ class LayerProfiler {
   // the time the layer actually ran (for tuning kernels, not for speed figures).
   void UseCpuClock(bool on) { cpu_clock_ = on; }
   bool enabled() const { return enabled_; }
-  void Reset() { timings_.clear(); }
   const std::vector<LayerTiming>& timings() const { return timings_; }
 
   template <typename F>

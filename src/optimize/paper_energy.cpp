@@ -63,11 +63,6 @@ void AddTerm(const F& f, const std::array<int, N>& index, const double* x, doubl
 
 }  // namespace
 
-const char* TermName(int kind) {
-  static const char* const kNames[kTermKinds] = {"L_PM", "L_VR", "L_DS", "L_DC"};
-  return kNames[kind];
-}
-
 PaperEnergy::PaperEnergy(const StereoLevel& level, int patch_size, const LossWeights& weights,
                          const SurrogateOptions& surrogate, DisparityUnit unit,
                          const DisparityFields& fields)

@@ -49,7 +49,6 @@ struct SurrogateOptions {
 enum class DisparityUnit { kWidth, kPixel };
 
 enum TermKind { kPatchTerm = 0, kReconstructionTerm, kSmoothnessTerm, kConsistencyTerm, kTermKinds };
-const char* TermName(int kind);  // "L_PM", "L_VR", "L_DS", "L_DC"
 
 // One level's L_X (per-pixel means of each term, both axes of L_DS summed, Eq. 6,
 // averaged over the two views; the definition's ScaleLossTerms), L_DS and L_DC in the

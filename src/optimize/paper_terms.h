@@ -38,11 +38,8 @@ inline EdgeAwareSmoothnessCost SmoothnessTerm(const StereoLevel& level, View v, 
   return EdgeAwareSmoothnessCost(EdgeWeight(v == View::kLeft ? *level.left : *level.right, x, y, axis));
 }
 
-// L_DC at (x, y) with the taps of the other view picked for disparity d_at.
-inline LrConsistencyCost ConsistencyTerm(View v, int x, int width, double d_at) {
-  const double direction = v == View::kLeft ? -1.0 : 1.0;
-  return LrConsistencyCost(x, width, LrConsistencyCost::TapFor(x, width, d_at, direction), direction);
-}
+// L_DC: an LrConsistencyCost whose taps depend on the current disparities; PaperEnergy
+// makes and re-picks them (paper_energy.h, RebuildConsistencyTaps).
 
 }  // namespace zdepth
 

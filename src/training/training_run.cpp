@@ -57,18 +57,65 @@ struct SampleSet {
   StereoBatch batch;
 };
 
+// Wall times of this process's steps: the sums since the loop began (for the result's means)
+// and those of the window since the last progress line (img/s, load_wait_s, comm).
+struct StepTimes {
+  double step_seconds = 0.0, wait_seconds = 0.0, comm_seconds = 0.0;
+  Clock::time_point window_start = Clock::now();
+  std::int64_t window_steps = 0;
+  double window_wait = 0.0, window_comm = 0.0;
+
+  void Add(double seconds, double wait, double comm) {
+    step_seconds += seconds;
+    wait_seconds += wait;
+    comm_seconds += comm;
+    ++window_steps;
+    window_wait += wait;
+    window_comm += comm;
+  }
+  double WindowSeconds() const { return std::chrono::duration<double>(Clock::now() - window_start).count(); }
+  void StartWindow() {
+    window_start = Clock::now();
+    window_steps = 0;
+    window_wait = 0.0;
+    window_comm = 0.0;
+  }
+};
+
+// One training step: its report and the loader position its batch came from.
+struct TrainedStep {
+  StepReport report;
+  LoaderState from;
+};
+
 class Run {
  public:
   Run(const TrainingOptions& o, const volatile std::sig_atomic_t* stop, std::FILE* progress)
       : o_(o), stop_(stop), progress_(progress), comm_(&dist::Communicator::World()), root_(comm_->root()) {}
 
+  // The outline of a run: the private steps below, in the order it takes them.
   TrainingRunResult Execute();
 
  private:
   void Open();
+  void AnnounceRun();
+  BatchLoaderOptions LoaderOptions() const;
+  TrainedStep TrainStep(BatchPrefetcher* loader, StepTimes* times);
+  void ApplySkipPolicy(const StepReport& r);
+  bool ProgressDue() const {
+    return state_.step % o_.log_every_steps == 0 || state_.step == first_step_ + 1 || state_.step == 1;
+  }
+  void ReportProgress(const TrainedStep& step, StepTimes* times);
+  bool ValidationDue() const { return val_ && state_.step % o_.val_every_steps == 0; }
+  bool CheckpointDue() const { return state_.step % o_.save_every_steps == 0 && state_.step < total_steps_; }
+  void SaveLatest();  // latest.ckpt and the pictures
+  void NoteInterruption(bool stopped, TrainingRunResult* result) const;
+  void FillResult(const StepTimes& times, TrainingRunResult* result) const;
+  void ReportEnd(const TrainingRunResult& result);
+
   void Save(const std::string& path);
   void WritePictures();
-  void LogStep(const StepReport& r, const LoadedBatch& batch, double images_per_s, double wait);
+  void LogStep(const StepReport& r, const LoaderState& from, double images_per_s, double wait);
   void ValidateAndKeepBest();
   void Say(const std::string& line) {  // rank 0 alone reports
     if (!root_) return;
@@ -91,6 +138,8 @@ class Run {
   std::map<std::string, std::string> defining_;
   std::unique_ptr<Trainer> trainer_;
   RunState state_;
+  std::int64_t first_step_ = 0;  // state_.step when the loop began (the checkpoint's, resumed)
+  StereoBatch train_batch_;      // the step's batch; Set() reuses its storage
   std::unique_ptr<CsvLog> log_, val_log_;
   SampleSet samples_;
 };
@@ -193,9 +242,9 @@ void Run::WritePictures() {
   if (!cv::imwrite(o_.out + "/samples.png", picture)) throw std::runtime_error("cannot write " + o_.out + "/samples.png");
 }
 
-void Run::LogStep(const StepReport& r, const LoadedBatch& batch, double images_per_s, double wait) {
+void Run::LogStep(const StepReport& r, const LoaderState& from, double images_per_s, double wait) {
   if (!root_) return;
-  const double epoch = static_cast<double>(batch.state.epoch + 1);
+  const double epoch = static_cast<double>(from.epoch + 1);
   log_->Append({static_cast<double>(state_.step), epoch, r.depth.total, r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
                 r.depth.ssim, r.confidence, r.learning_rate, images_per_s, wait, static_cast<double>(state_.skipped_steps)});
 }
@@ -222,11 +271,7 @@ void Run::ValidateAndKeepBest() {
   }
 }
 
-TrainingRunResult Run::Execute() {
-  comm_->set_timeout_seconds(o_.mpi_timeout_seconds);
-  Open();
-  omp_set_num_threads(o_.threads);
-  TrainingRunResult result;
+void Run::AnnounceRun() {
   char line[400];
   std::snprintf(line, sizeof(line),
                 "train: %d pairs (%lld batches of %d per epoch), %s net, %dx%d, %lld steps (%s), loss %s, lr %.1e (%s)%s",
@@ -244,97 +289,106 @@ TrainingRunResult Run::Execute() {
                   comm_->size(), o_.batch_size, o_.batch_size * comm_->size(), o_.bucket_bytes / 1048576.0);
     Say(line);
   }
+}
 
+BatchLoaderOptions Run::LoaderOptions() const {
   BatchLoaderOptions loader_options{o_.batch_size, o_.input_width, o_.input_height, o_.seed, true, o_.augment, {}};
   loader_options.ranks = comm_->size();
   loader_options.rank = comm_->rank();
-  BatchPrefetcher loader(&*train_, loader_options, state_.loader, o_.prefetch_batches);
-  StereoBatch batch;
-  const std::int64_t first_step = state_.step;
-  double step_seconds = 0.0, wait_seconds = 0.0, comm_seconds = 0.0, window_comm = 0.0;
-  bool stopped = false;
-  auto window_start = Clock::now();
-  std::int64_t window_steps = 0;
-  double window_wait = 0.0;
-  while (state_.step < total_steps_ && !(stopped = StopRequested())) {
-    const auto start = Clock::now();
-    const double waited_before = loader.wait_seconds();
-    LoadedBatch loaded = loader.Next();
-    const double wait = loader.wait_seconds() - waited_before;
-    std::vector<const Image*> lefts, rights;
-    for (std::size_t b = 0; b < loaded.left.size(); ++b) {
-      lefts.push_back(&loaded.left[b]);
-      rights.push_back(&loaded.right[b]);
-    }
-    batch.Set(lefts, rights);
-    const StepReport r = trainer_->Step(batch);
-    comm_seconds += r.comm_seconds;
-    window_comm += r.comm_seconds;
-    ++state_.step;
-    state_.loader = NextLoaderState(loaded.state, batches_per_epoch_);
-    const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
-    step_seconds += seconds;
-    wait_seconds += wait;
-    ++window_steps;
-    window_wait += wait;
-    if (r.skipped) {
-      ++state_.skipped_steps;
-      ++state_.consecutive_skipped;
-      Say("  step " + std::to_string(state_.step) + " skipped: " + r.skip_reason + " is not finite (" +
-          std::to_string(state_.skipped_steps) + " skipped so far, " + std::to_string(state_.consecutive_skipped) +
-          " in a row)");
-      if (state_.consecutive_skipped >= o_.max_nonfinite_steps)
-        throw std::runtime_error(std::to_string(state_.consecutive_skipped) +
-                                 " non-finite steps in a row (--max_nonfinite_steps " +
-                                 std::to_string(o_.max_nonfinite_steps) + "), the last at step " +
-                                 std::to_string(state_.step) + " (" + r.skip_reason +
-                                 "); the run stops, the last checkpoint '" + LatestCheckpointPath(o_.out) +
-                                 "' is kept as it was");
-    } else {
-      state_.consecutive_skipped = 0;
-    }
-    if (state_.step % o_.log_every_steps == 0 || state_.step == first_step + 1 || state_.step == 1) {
-      const double window = std::chrono::duration<double>(Clock::now() - window_start).count();
-      const double images_per_s = window_steps * o_.batch_size * comm_->size() / std::max(window, 1e-9);
-      const double mean_step = step_seconds / static_cast<double>(state_.step - first_step);
-      LogStep(r, loaded, images_per_s, window_wait / window_steps);
-      std::snprintf(line, sizeof(line),
-                    "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f%s  conf %.5f  lr %.1e  "
-                    "%.2f img/s%s  ETA %s",
-                    static_cast<long long>(loaded.state.epoch + 1),
-                    static_cast<long long>((total_steps_ + batches_per_epoch_ - 1) / batches_per_epoch_),
-                    static_cast<long long>(state_.step), static_cast<long long>(total_steps_), r.depth.total,
-                    r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
-                    o_.loss == AppearanceChoice::kSsimL1 ? (" ssim " + std::to_string(r.depth.ssim)).c_str() : "",
-                    r.confidence, r.learning_rate, images_per_s,
-                    comm_->distributed()
-                        ? ("  comm " + std::to_string(window_comm / window_steps).substr(0, 5) + " s/step").c_str()
-                        : "",
-                    Duration(mean_step * static_cast<double>(total_steps_ - state_.step)).c_str());
-      Say(line);
-      window_start = Clock::now();
-      window_steps = 0;
-      window_wait = 0.0;
-      window_comm = 0.0;
-    }
-    if (val_ && state_.step % o_.val_every_steps == 0) ValidateAndKeepBest();
-    if (state_.step % o_.save_every_steps == 0 && state_.step < total_steps_) {
-      Save(LatestCheckpointPath(o_.out));
-      WritePictures();
-    }
+  return loader_options;
+}
+
+// Loads the next batch, trains on it and advances the run state past it.
+TrainedStep Run::TrainStep(BatchPrefetcher* loader, StepTimes* times) {
+  const auto start = Clock::now();
+  const double waited_before = loader->wait_seconds();
+  LoadedBatch loaded = loader->Next();
+  const double wait = loader->wait_seconds() - waited_before;
+  std::vector<const Image*> lefts, rights;
+  for (std::size_t b = 0; b < loaded.left.size(); ++b) {
+    lefts.push_back(&loaded.left[b]);
+    rights.push_back(&loaded.right[b]);
   }
-  if (stopped || (stop_ != nullptr && *stop_ != 0)) {
-    result.interrupted = true;
-    result.signal = stop_ != nullptr && *stop_ != 0 ? *stop_ : SIGTERM;  // another rank's signal
+  train_batch_.Set(lefts, rights);
+  TrainedStep step{trainer_->Step(train_batch_), loaded.state};
+  ++state_.step;
+  state_.loader = NextLoaderState(loaded.state, batches_per_epoch_);
+  times->Add(std::chrono::duration<double>(Clock::now() - start).count(), wait, step.report.comm_seconds);
+  return step;
+}
+
+// A step with a non-finite output, loss or gradient (which made no update) is counted and
+// reported; --max_nonfinite_steps of them in a row end the run, the last checkpoint kept as it was.
+void Run::ApplySkipPolicy(const StepReport& r) {
+  if (!r.skipped) {
+    state_.consecutive_skipped = 0;
+    return;
   }
-  if (val_ && !result.interrupted && state_.best_step < 0) ValidateAndKeepBest();  // a run shorter than one interval
+  ++state_.skipped_steps;
+  ++state_.consecutive_skipped;
+  Say("  step " + std::to_string(state_.step) + " skipped: " + r.skip_reason + " is not finite (" +
+      std::to_string(state_.skipped_steps) + " skipped so far, " + std::to_string(state_.consecutive_skipped) +
+      " in a row)");
+  if (state_.consecutive_skipped >= o_.max_nonfinite_steps)
+    throw std::runtime_error(std::to_string(state_.consecutive_skipped) +
+                             " non-finite steps in a row (--max_nonfinite_steps " +
+                             std::to_string(o_.max_nonfinite_steps) + "), the last at step " +
+                             std::to_string(state_.step) + " (" + r.skip_reason +
+                             "); the run stops, the last checkpoint '" + LatestCheckpointPath(o_.out) +
+                             "' is kept as it was");
+}
+
+// A log.csv row and a progress line over the window since the previous one; starts the next window.
+void Run::ReportProgress(const TrainedStep& step, StepTimes* times) {
+  const StepReport& r = step.report;
+  const double window = times->WindowSeconds();
+  const double images_per_s = times->window_steps * o_.batch_size * comm_->size() / std::max(window, 1e-9);
+  const double mean_step = times->step_seconds / static_cast<double>(state_.step - first_step_);
+  LogStep(r, step.from, images_per_s, times->window_wait / times->window_steps);
+  char line[400];
+  std::snprintf(line, sizeof(line),
+                "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f%s  conf %.5f  lr %.1e  "
+                "%.2f img/s%s  ETA %s",
+                static_cast<long long>(step.from.epoch + 1),
+                static_cast<long long>((total_steps_ + batches_per_epoch_ - 1) / batches_per_epoch_),
+                static_cast<long long>(state_.step), static_cast<long long>(total_steps_), r.depth.total,
+                r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
+                o_.loss == AppearanceChoice::kSsimL1 ? (" ssim " + std::to_string(r.depth.ssim)).c_str() : "",
+                r.confidence, r.learning_rate, images_per_s,
+                comm_->distributed()
+                    ? ("  comm " + std::to_string(times->window_comm / times->window_steps).substr(0, 5) + " s/step")
+                          .c_str()
+                    : "",
+                Duration(mean_step * static_cast<double>(total_steps_ - state_.step)).c_str());
+  Say(line);
+  times->StartWindow();
+}
+
+void Run::SaveLatest() {
   Save(LatestCheckpointPath(o_.out));
   WritePictures();
-  const std::int64_t done = state_.step - first_step;
-  result.state = state_;
-  result.step_seconds = done > 0 ? step_seconds / done : 0.0;
-  result.load_wait_seconds = done > 0 ? wait_seconds / done : 0.0;
-  result.comm_seconds = done > 0 ? comm_seconds / done : 0.0;
+}
+
+// Stopped by a signal: this process's, or another rank's (seen in the stop flags' allreduce).
+void Run::NoteInterruption(bool stopped, TrainingRunResult* result) const {
+  if (stopped || (stop_ != nullptr && *stop_ != 0)) {
+    result->interrupted = true;
+    result->signal = stop_ != nullptr && *stop_ != 0 ? *stop_ : SIGTERM;  // another rank's signal
+  }
+}
+
+// The final state and this process's mean times per step.
+void Run::FillResult(const StepTimes& times, TrainingRunResult* result) const {
+  const std::int64_t done = state_.step - first_step_;
+  result->state = state_;
+  result->step_seconds = done > 0 ? times.step_seconds / done : 0.0;
+  result->load_wait_seconds = done > 0 ? times.wait_seconds / done : 0.0;
+  result->comm_seconds = done > 0 ? times.comm_seconds / done : 0.0;
+}
+
+void Run::ReportEnd(const TrainingRunResult& result) {
+  const std::int64_t done = state_.step - first_step_;
+  char line[400];
   std::snprintf(line, sizeof(line), "%s at step %lld/%lld; %lld skipped; wrote %s%s",
                 result.interrupted ? (std::string("stopped by signal ") + std::to_string(result.signal)).c_str()
                                    : "done",
@@ -353,6 +407,30 @@ TrainingRunResult Run::Execute() {
                       : "");
     Say(line);
   }
+}
+
+TrainingRunResult Run::Execute() {
+  comm_->set_timeout_seconds(o_.mpi_timeout_seconds);
+  Open();
+  omp_set_num_threads(o_.threads);
+  AnnounceRun();
+  BatchPrefetcher loader(&*train_, LoaderOptions(), state_.loader, o_.prefetch_batches);
+  first_step_ = state_.step;
+  StepTimes times;
+  bool stopped = false;
+  while (state_.step < total_steps_ && !(stopped = StopRequested())) {
+    const TrainedStep step = TrainStep(&loader, &times);
+    ApplySkipPolicy(step.report);
+    if (ProgressDue()) ReportProgress(step, &times);
+    if (ValidationDue()) ValidateAndKeepBest();
+    if (CheckpointDue()) SaveLatest();
+  }
+  TrainingRunResult result;
+  NoteInterruption(stopped, &result);
+  if (val_ && !result.interrupted && state_.best_step < 0) ValidateAndKeepBest();  // a run shorter than one interval
+  SaveLatest();
+  FillResult(times, &result);
+  ReportEnd(result);
   return result;
 }
 
