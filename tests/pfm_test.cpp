@@ -27,6 +27,7 @@
 #include "src/image/image.h"
 #include "src/io/file_bytes.h"
 #include "src/io/stereo_pair.h"
+#include "tests/kitti_test_files.h"
 
 namespace zdepth {
 namespace {
@@ -81,12 +82,7 @@ std::string Message(const std::function<void()>& f) {
 
 class PfmTest : public ::testing::Test {
  protected:
-  void SetUp() override {
-    dir_ = (std::filesystem::temp_directory_path() / ("zdepth_pfm_" + std::to_string(::getpid()))).string();
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Path(const std::string& name) const { return dir_ + "/" + name; }
+  std::string Path(const std::string& name) const { return dir_.File(name); }
 
   // Checks that ReadPfm and cv::imread both read path to expected (width x height, top row first).
   void ExpectBothRead(const std::string& path, const std::vector<float>& expected, int width, int height) const {
@@ -102,7 +98,7 @@ class PfmTest : public ::testing::Test {
     EXPECT_EQ(MatValues(theirs), expected);
   }
 
-  std::string dir_;
+  testing::KittiTempDir dir_;
 };
 
 TEST_F(PfmTest, HandBuiltLittleEndianBytesReadTheSameByUsAndByOpenCv) {
