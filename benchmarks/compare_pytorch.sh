@@ -1,37 +1,43 @@
 #!/usr/bin/env bash
-# Our CPU trainer against the PyTorch peer (../shared/bench/depthnet_torch.py, same
-# architecture, oneDNN AVX-512 kernels), like for like as the peer's README pairs them,
-# measured alternately in one run:
+# Our CPU trainer against PyTorch, like for like, measured alternately in one run. The peer is
+# the project's PyTorch twin (python/zdepth/bench.py: zdepth.model and zdepth.loss, the step
+# whose gradient python/tests checks against ours); a second peer with the same command line,
+# by default the earlier one (../shared/bench/depthnet_torch.py relative to the repository
+# root, same architecture, its own loss code), is measured beside it when its file is there,
+# so that the change of reference is visible in one table. The rows:
 #   forward_512x256_b1       DepthNet inference, batch 1                 (peer: fwd)
 #   forward_conf_512x256_b1  DepthNet + ConfidenceNet inference, batch 1 (peer: fwdc)
 #   network_512x256_b4       DepthNet fwd + bwd of the mean + Adam       (peer: train --loss mean)
 #   step_512x256_b4          full training step: both networks, Eq. 2 at 4 scales and both
 #                            views, Eq. 9, Adam on both                  (peer: train --loss paper --with-conf)
 #   step_256x128_b4          the same at 256 x 128
-# Both sides run under the same allocator environment, the peer's best (its README).
-# Each round runs every configuration once for us and once for the peer, one process per
-# measurement (so peak RSS belongs to it), each reporting the median of its timed steps; the
-# figures are the medians over the rounds. Prints the ratios ours / peer and writes
+# Every program runs under the same allocator environment, the earlier peer's best (its
+# README). Each round runs every configuration once per program, one process per measurement
+# (so peak RSS belongs to it), each reporting the median of its timed steps; the figures are
+# the medians over the rounds. Prints the ratios ours / twin (and ours / other peer) and writes
 # results/benchmarks/trainer.json (and trainer_runs.json with every run and the load).
 #
-#   benchmarks/compare_pytorch.sh [rounds]      (default 5; needs python3-torch:
-#                                                 scripts/setup.sh --bench)
-# The peer is ../shared/bench/depthnet_torch.py relative to the repository root (the shared
-# material beside the clone); PEER=/path/to/depthnet_torch.py points at another copy.
+#   benchmarks/compare_pytorch.sh [rounds]      (default 5; needs python3-torch: scripts/setup.sh)
+#   PEER=/path/to/peer.py benchmarks/compare_pytorch.sh    another second peer
+#   PEER=none benchmarks/compare_pytorch.sh                the twin alone
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
 rounds=${1:-5}
-peer=${PEER:-../shared/bench/depthnet_torch.py}
 ours=build/benchmarks/trainer_benchmark
 python=/usr/bin/python3
-
-if [[ ! -f "$peer" ]]; then
-  echo "compare_pytorch.sh: the PyTorch peer '$peer' is missing (set PEER=/path/to/depthnet_torch.py)" >&2
-  exit 1
+twin=("$python" -m zdepth.bench)
+export PYTHONPATH=python${PYTHONPATH:+:$PYTHONPATH}
+other=${PEER:-../shared/bench/depthnet_torch.py}
+if [[ $other == none ]]; then
+  other=""
+elif [[ ! -f $other ]]; then
+  [[ -n ${PEER:-} ]] && { echo "compare_pytorch.sh: PEER '$other' does not exist" >&2; exit 1; }
+  echo "compare_pytorch.sh: no second peer ($other is not there): the twin alone"
+  other=""
 fi
 if ! "$python" -c "import torch" 2>/dev/null; then
-  echo "compare_pytorch.sh: $python cannot import torch; install it with scripts/setup.sh --bench" >&2
+  echo "compare_pytorch.sh: $python cannot import torch; install it with scripts/setup.sh" >&2
   exit 1
 fi
 if [[ ! -x "$ours" ]]; then
@@ -73,38 +79,52 @@ for ((r = 1; r <= rounds; ++r)); do
     echo "  round $r $name ours: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
     load=$(cut -d' ' -f1 /proc/loadavg)
     # shellcheck disable=SC2086
-    line=$(env "${alloc_env[@]}" "$python" "$peer" $peer_args --threads 2 | tail -n 1)
-    echo "{\"round\": $r, \"config\": \"$name\", \"who\": \"peer\", \"load1\": $load, \"result\": $line}" >>"$runs"
-    echo "  round $r $name peer: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
+    line=$(env "${alloc_env[@]}" "${twin[@]}" $peer_args --threads 2 | tail -n 1)
+    echo "{\"round\": $r, \"config\": \"$name\", \"who\": \"twin\", \"load1\": $load, \"result\": $line}" >>"$runs"
+    echo "  round $r $name twin: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
+    [[ -n $other ]] || continue
+    load=$(cut -d' ' -f1 /proc/loadavg)
+    # shellcheck disable=SC2086
+    line=$(env "${alloc_env[@]}" "$python" "$other" $peer_args --threads 2 | tail -n 1)
+    echo "{\"round\": $r, \"config\": \"$name\", \"who\": \"other\", \"load1\": $load, \"result\": $line}" >>"$runs"
+    echo "  round $r $name other peer: $(echo "$line" | "$python" -c 'import json,sys; d=json.load(sys.stdin); print(d["median_s"], "s, other cores busy", d["other_cores"])')"
   done
 done
 echo "compare_pytorch.sh: load after: $(cut -d' ' -f1-3 /proc/loadavg)"
 
 mkdir -p results/benchmarks
-"$python" - "$runs" "$names" "$cpu_model" "$peak" <<'PY'
+"$python" - "$runs" "$names" "$cpu_model" "$peak" "$other" <<'PY'
 import json, statistics, sys
 runs = [json.loads(l) for l in open(sys.argv[1])]
-names = sys.argv[2].split()
-out, table = {"cpu_model": sys.argv[3], "fma_peak": json.loads(sys.argv[4]),
-              "allocator_env_both_sides": "MALLOC_MMAP_THRESHOLD_=4294967296 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824",
-              "rounds": max(r["round"] for r in runs)}, []
+names, other = sys.argv[2].split(), sys.argv[5]
+peers = ["twin"] + (["other"] if other else [])
+out = {"cpu_model": sys.argv[3], "fma_peak": json.loads(sys.argv[4]),
+       "peers": {"twin": "python3 -m zdepth.bench (python/zdepth)", **({"other": other} if other else {})},
+       "allocator_env_all_programs": "MALLOC_MMAP_THRESHOLD_=4294967296 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824",
+       "rounds": max(r["round"] for r in runs)}
+def medians(name, who):
+    return [r["result"]["median_s"] for r in runs if r["config"] == name and r["who"] == who]
+table = []
 for name in names:
-    ours = [r["result"]["median_s"] for r in runs if r["config"] == name and r["who"] == "ours"]
-    peer = [r["result"]["median_s"] for r in runs if r["config"] == name and r["who"] == "peer"]
-    o, p = statistics.median(ours), statistics.median(peer)
-    per_round = [round(a / b, 3) for a, b in zip(ours, peer)]
-    out[name] = {"ours_s": round(o, 4), "peer_s": round(p, 4), "ratio": round(o / p, 3), "ratio_per_round": per_round}
-    table.append((name, o, p, o / p))
+    ours = medians(name, "ours")
+    row = {"ours_s": round(statistics.median(ours), 4)}
+    for who in peers:
+        theirs = medians(name, who)
+        row[who + "_s"] = round(statistics.median(theirs), 4)
+        row["ratio_" + who] = round(statistics.median(ours) / statistics.median(theirs), 3)
+        row["ratio_" + who + "_per_round"] = [round(a / b, 3) for a, b in zip(ours, theirs)]
+    out[name] = row
+    table.append((name, row))
 big = "step_512x256_b4"
-out["peak_rss_mb"] = {
-    "ours": max(r["result"]["peak_rss_MB"] for r in runs if r["config"] == big and r["who"] == "ours"),
-    "peer": max(r["result"]["peak_rss_MB"] for r in runs if r["config"] == big and r["who"] == "peer"),
-}
+out["peak_rss_mb"] = {who: max(r["result"]["peak_rss_MB"] for r in runs if r["config"] == big and r["who"] == who)
+                      for who in ["ours"] + peers}
 json.dump(out, open("results/benchmarks/trainer.json", "w"), indent=2)
 json.dump(runs, open("results/benchmarks/trainer_runs.json", "w"), indent=1)
-print("%-20s %10s %10s %8s" % ("config", "ours_s", "peer_s", "ratio"))
-for name, o, p, q in table:
-    print("%-20s %10.4f %10.4f %8.3f" % (name, o, p, q))
-print("peak RSS (512x256 b4 step): ours %.0f MB, peer %.0f MB" % (out["peak_rss_mb"]["ours"], out["peak_rss_mb"]["peer"]))
+header = "%-24s %9s" % ("config", "ours_s") + "".join(" %9s %12s" % (w + "_s", "ours/" + w) for w in peers)
+print(header)
+for name, row in table:
+    print("%-24s %9.4f" % (name, row["ours_s"]) +
+          "".join(" %9.4f %12.3f" % (row[w + "_s"], row["ratio_" + w]) for w in peers))
+print("peak RSS (512x256 b4 step), MB: " + ", ".join("%s %.0f" % kv for kv in out["peak_rss_mb"].items()))
 print("wrote results/benchmarks/trainer.json, results/benchmarks/trainer_runs.json")
 PY

@@ -8,7 +8,7 @@
 # Both at 512x256, batch 4, 2 threads, under the peer's allocator settings. Writes
 # results/benchmarks/roofline.json and roofline.md.
 #
-#   benchmarks/roofline.sh        (needs python3-torch: scripts/setup.sh --bench)
+#   benchmarks/roofline.sh        (needs python3-torch: scripts/setup.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -16,7 +16,7 @@ peer=${PEER:-../shared/bench/depthnet_torch.py}
 ours=build/benchmarks/layer_passes_benchmark
 python=/usr/bin/python3
 [[ -f "$peer" ]] || { echo "roofline.sh: the PyTorch peer '$peer' is missing (set PEER=...)" >&2; exit 1; }
-"$python" -c "import torch" 2>/dev/null || { echo "roofline.sh: $python cannot import torch (scripts/setup.sh --bench)" >&2; exit 1; }
+"$python" -c "import torch" 2>/dev/null || { echo "roofline.sh: $python cannot import torch (scripts/setup.sh)" >&2; exit 1; }
 [[ -x "$ours" ]] || { echo "roofline.sh: $ours not built; run scripts/build.sh" >&2; exit 1; }
 
 alloc_env=(MALLOC_MMAP_THRESHOLD_=4294967296 MALLOC_TRIM_THRESHOLD_=68719476736 MALLOC_TOP_PAD_=1073741824)

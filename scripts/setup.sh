@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Installs the Debian 12 packages this project needs, and only those; skips what is
 # present, so running it again is a no-op. No download from anywhere but apt.
-#   scripts/setup.sh          build + test + experiment dependencies
-#   scripts/setup.sh --bench  also python3-torch, the speed peer of benchmarks/
+#   scripts/setup.sh   build, test and experiment dependencies, with the PyTorch twin's
+#                      (python/: its tests are in the suite, it is the speed peer of benchmarks/)
 set -euo pipefail
 
 packages=(
@@ -12,10 +12,8 @@ packages=(
   libgtest-dev googletest libbenchmark-dev
   nlohmann-json3-dev
   libopenmpi-dev openmpi-bin
+  python3 python3-torch python3-numpy python3-opencv python3-onnx python3-pytest
 )
-if [[ "${1:-}" == "--bench" ]]; then
-  packages+=(python3-torch)
-fi
 
 missing=()
 for p in "${packages[@]}"; do

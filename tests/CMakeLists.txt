@@ -32,3 +32,21 @@ if(ZDEPTH_MPI)
   target_compile_definitions(distributed_training_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}"
                              ZDEPTH_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
+
+# The PyTorch twin against these programs (python/tests, issue 27): Debian's python3 with
+# python3-torch, -numpy, -opencv, -onnx and -pytest (scripts/setup.sh). /usr/bin first, so
+# that another python3 on PATH (a pyenv without Debian's packages) is not taken. Release
+# only: the sanitizer tree's programs are the same code, ~10x slower.
+if(NOT ZDEPTH_SANITIZE)
+  find_program(ZDEPTH_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+  find_program(ZDEPTH_PYTHON3 NAMES python3)
+  if(ZDEPTH_PYTHON3)
+    add_test(NAME python_twin
+             COMMAND ${ZDEPTH_PYTHON3} -m pytest ${PROJECT_SOURCE_DIR}/python/tests -q -p no:cacheprovider)
+    set_tests_properties(python_twin PROPERTIES TIMEOUT 1800
+                         ENVIRONMENT "ZDEPTH_BINARY_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+  else()
+    # A test that fails, not one that is missing: setup.sh installs python3.
+    add_test(NAME python_twin COMMAND sh -c "echo 'python_twin: no python3 found: run scripts/setup.sh' >&2; exit 1")
+  endif()
+endif()

@@ -1,8 +1,9 @@
 #!/usr/bin/env bash
 # Study stage 1: the worlds and the training runs of the .conf's RUNS_FILE (default
 # experiments/study/runs.txt), each into $OUT/runs/<name>/.
-# Resumable: a run with a 'done' marker and a checkpoint is skipped, a run with a checkpoint continues with
-# --resume, so rerunning after an interruption loses at most SAVE_EVERY steps per run.
+# Resumable: a run with a 'done' marker of the .conf's STEPS and a checkpoint is skipped, a
+# run with a checkpoint of the same budget continues with --resume, so rerunning after an
+# interruption loses at most SAVE_EVERY steps per run.
 #   bash experiments/study/train_runs.sh experiments/study/full.conf [NAME...]
 # With NAMEs only those runs. Several queues may run side by side (study.sh starts two, one
 # training thread each: on 2 cores that is as fast as one run on 2 threads and, unlike
@@ -48,9 +49,14 @@ provenance() {  # run_dir
     >> "$1/provenance.tsv"
 }
 
-# A run is trained when its done marker and its checkpoint are both there: a fresh clone has
-# the committed markers and logs of the study but no checkpoints, and trains again.
-trained() { [[ -f $1/done && -f $1/checkpoints/latest.ckpt ]]; }
+# A run is trained when its done marker holds the .conf's STEPS and its checkpoint is there: a
+# fresh clone has the committed markers and logs of the study but no checkpoints, and trains
+# again. The budget a run was started with is in its 'budget' file; a run started with
+# another budget (or before the file existed) is trained again from step 0, because the
+# paper's schedule decays the learning rate at half of the steps: resuming it with a larger
+# --max_steps would not be the schedule of a run of that budget.
+trained() { [[ -f $1/done && $(cat "$1/done") == "$STEPS" && -f $1/checkpoints/latest.ckpt ]]; }
+same_budget() { [[ -f $1/budget && $(cat "$1/budget") == "$STEPS" ]]; }
 
 train_one() {  # name loss world seed
   local name=$1 loss=$2 world=$3 seed=$4 out=$OUT/runs/$1
@@ -63,17 +69,19 @@ train_one() {  # name loss world seed
               --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH"
               --seed "$seed" --threads "$THREADS" --learning_rate "$LEARNING_RATE" --max_steps "$STEPS" --save_every_steps "$SAVE_EVERY"
               --val_every_steps "$VAL_EVERY" --log_every_steps "$LOG_EVERY" --out "$out")
-  if [[ -f $out/checkpoints/latest.ckpt ]]; then
+  if [[ -f $out/checkpoints/latest.ckpt ]] && same_budget "$out"; then
     echo "== $name: resuming"; args+=(--resume)
   else
+    [[ -d $out ]] && echo "== $name: was started with $(cat "$out/budget" 2>/dev/null || echo another number of) steps, not $STEPS: training again from step 0"
     rm -rf "$out"; mkdir -p "$out"
+    echo "$STEPS" > "$out/budget"
   fi
   local start=$(date +%s) status=0
   provenance "$out"
   "$bin/train" "${args[@]}" || status=$?
   echo "$(( $(date +%s) - start ))" >> "$out/wall_seconds"   # one line per (resumed) piece
   [[ $status -eq 0 ]] || { echo "== $name: train failed ($status)" >&2; exit "$status"; }
-  touch "$out/done"
+  echo "$STEPS" > "$out/done"
   flock -u "$claim"
 }
 
@@ -82,7 +90,7 @@ untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
   mkdir -p "$OUT/runs"
   exec {lock}> "$OUT/runs/untrained.lock"
   flock "$lock"
-  if trained "$out"; then flock -u "$lock"; return; fi
+  if [[ -f $out/done && -f $out/checkpoints/latest.ckpt ]]; then flock -u "$lock"; return; fi
   rm -rf "$out"
   "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
     --net "$NET" --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH" \

@@ -168,7 +168,11 @@ def twin_step(cpp, loss, flipped_term=""):
     depth, conf = twin_networks(cpp, torch.float64)
     left = torch.from_numpy(cpp.left).double()
     right = torch.from_numpy(cpp.right).double()
-    result = zl.training_step_loss(depth, conf, left, right, zl.LossOptions(loss=loss, flipped_term=flipped_term))
+    # The taps from the C++ disparities: the sampler's one-sided derivative at integer
+    # positions then takes the C++'s side (stereo_loss, branch_disparities).
+    branch = [torch.from_numpy(d) for d in cpp.disparities]
+    result = zl.training_step_loss(depth, conf, left, right, zl.LossOptions(loss=loss, flipped_term=flipped_term),
+                                   branch_disparities=branch)
     result["total"].backward()
     return depth, conf, result
 

@@ -78,7 +78,9 @@ class CheckpointError(ValueError):
 
 # --------------------------------------------------------------------------- FNV-1a
 
-_FNV_OFFSET = 0xCBF29CE484222325  # 1469598103934665603, checkpoint.cpp:19
+# checkpoint.cpp:19 writes 1469598103934665603, one digit short of the standard FNV-1a offset
+# 14695981039346656037; the format is defined by what the C++ writes, so that value it is.
+_FNV_OFFSET = 1469598103934665603
 _FNV_PRIME = 0x100000001B3  # 1099511628211, checkpoint.cpp:22
 _MASK64 = (1 << 64) - 1
 _CHUNK = 1 << 20

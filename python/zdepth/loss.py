@@ -162,16 +162,19 @@ def build_pyramid(left: torch.Tensor, right: torch.Tensor) -> StereoPyramid:
     return p
 
 
-def sample_rows(image: torch.Tensor, u: torch.Tensor) -> torch.Tensor:
+def sample_rows(image: torch.Tensor, u: torch.Tensor, u_taps: Optional[torch.Tensor] = None) -> torch.Tensor:
     """The shared sampler: image (N, C, H, W) read on each row at positions u (N, 1, H, W) px.
 
     Linear between taps i0 = clamp(floor(u), 0, W - 2) and i0 + 1; u clamped to [0, W - 1],
     where the sample carries no derivative with respect to u (TapsAt / SampleSlope). The
     gradient with respect to image (the other view's disparity in L_DC) goes to both taps.
+    u_taps (default u): the positions that choose the taps and the clamp, see
+    LossOptions.taps_from_float32.
     """
     width = image.shape[-1]
-    inside = (u > 0) & (u < width - 1)
-    clamped = u.detach().clamp(0.0, width - 1.0)
+    branch = (u if u_taps is None else u_taps).detach()
+    inside = (branch > 0) & (branch < width - 1)
+    clamped = branch.clamp(0.0, width - 1.0)
     position = torch.where(inside, u, clamped)
     i0 = clamped.floor().clamp(0, width - 2).long()
     t = position - i0.to(position.dtype)
@@ -192,9 +195,11 @@ def _direction(view: str) -> float:
 
 
 def patch_matching_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor, direction: float,
-                       n: int, eps: float = ZNCC_EPSILON) -> torch.Tensor:
+                       n: int, eps: float = ZNCC_EPSILON, p_taps: Optional[torch.Tensor] = None) -> torch.Tensor:
     """Per-pixel L_PM (N, 1, H, W) of grey target, source for disparity p (N, 1, H, W) pixels
-    (PatchMatchingRow / ShiftedPatchZnccBlock)."""
+    (PatchMatchingRow / ShiftedPatchZnccBlock). p_taps (default p): the disparity that
+    chooses the sampler's taps (LossOptions.taps_from_float32), as in every map below."""
+    p_taps = p if p_taps is None else p_taps
     _, _, height, width = target.shape
     r = n // 2
     x = _pixel_grid(p)
@@ -207,7 +212,7 @@ def patch_matching_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tens
         for i in range(n):
             samples_l.append(target_cols[:, :, j:j + height, i:i + width])
             # Source columns are not clamped before sampling: the sampler clamps x + i - r + s p.
-            samples_s.append(sample_rows(s_row, x + (i - r) + direction * p))
+            samples_s.append(sample_rows(s_row, x + (i - r) + direction * p, x + (i - r) + direction * p_taps))
     l = torch.stack(samples_l, 0)
     s = torch.stack(samples_s, 0)
     count = n * n
@@ -222,9 +227,10 @@ def patch_matching_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tens
 
 
 def view_reconstruction_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor,
-                            direction: float) -> torch.Tensor:
+                            direction: float, p_taps: Optional[torch.Tensor] = None) -> torch.Tensor:
     """Per-pixel L_VR (N, 1, H, W) (ViewReconstructionRow)."""
-    warped = sample_rows(source, _pixel_grid(p) + direction * p)
+    p_taps = p if p_taps is None else p_taps
+    warped = sample_rows(source, _pixel_grid(p) + direction * p, _pixel_grid(p) + direction * p_taps)
     return (target - warped).abs().mean(1, keepdim=True)
 
 
@@ -236,14 +242,18 @@ def smoothness_map(p: torch.Tensor, wx: torch.Tensor, wy: torch.Tensor) -> torch
     return l
 
 
-def consistency_map(p: torch.Tensor, p_other: torch.Tensor, direction: float) -> torch.Tensor:
+def consistency_map(p: torch.Tensor, p_other: torch.Tensor, direction: float,
+                    p_taps: Optional[torch.Tensor] = None) -> torch.Tensor:
     """Per-pixel L_DC in pixels (N, 1, H, W) (LrConsistencyRow)."""
-    return (p - sample_rows(p_other, _pixel_grid(p) + direction * p)).abs()
+    p_taps = p if p_taps is None else p_taps
+    return (p - sample_rows(p_other, _pixel_grid(p) + direction * p, _pixel_grid(p) + direction * p_taps)).abs()
 
 
-def ssim_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor, direction: float) -> torch.Tensor:
+def ssim_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor, direction: float,
+             p_taps: Optional[torch.Tensor] = None) -> torch.Tensor:
     """Per-window l (N, 1, H - 2, W - 2), mean over channels, of monodepth's 3x3 SSIM (SsimRow)."""
-    warped = sample_rows(source, _pixel_grid(p) + direction * p)
+    p_taps = p if p_taps is None else p_taps
+    warped = sample_rows(source, _pixel_grid(p) + direction * p, _pixel_grid(p) + direction * p_taps)
     mu_x = F.avg_pool2d(target, 3, 1)
     mu_y = F.avg_pool2d(warped, 3, 1)
     e_xx = F.avg_pool2d(target * target, 3, 1)
@@ -257,10 +267,18 @@ def ssim_map(target: torch.Tensor, source: torch.Tensor, p: torch.Tensor, direct
     return torch.clamp((1.0 - ssim) / 2.0, 0.0, 1.0).mean(1, keepdim=True)
 
 
-def stereo_loss(pyramid: StereoPyramid, disparities: List[torch.Tensor], options: LossOptions):
+def stereo_loss(pyramid: StereoPyramid, disparities: List[torch.Tensor], options: LossOptions,
+                branch_disparities: Optional[List[torch.Tensor]] = None):
     """L_total of a batch (the mean over its items) and its terms.
 
     disparities: DepthNet's 4 outputs, scale 0..3, each (N, 2, H_s, W_s) width fractions.
+    branch_disparities (default: disparities): the disparities, of the same shapes, whose
+    positions choose the sampler's taps. The sampler's derivative is one-sided at integer
+    positions; a check against another implementation passes that implementation's own
+    disparities here, so that both take the same side. (The C++ float32 DepthNet's outputs
+    differ from a float64 twin's by ~1e-6 relative; where a position lies that close to an
+    integer, the two take the slopes of different neighbour pairs, and one such pixel moved
+    a full-scale layer's gradient by 8e-4 relative. The values still use `disparities`.)
     Returns (total, terms, lpm_left_full): total a 0-dim tensor; terms a dict of the
     term means L_X (0-dim tensors, over views, scales and items; "ssim" 0 unless ssim_l1)
     in the units of StereoLossForwardBackward's LossTerms; lpm_left_full the per-pixel L_PM
@@ -281,20 +299,22 @@ def stereo_loss(pyramid: StereoPyramid, disparities: List[torch.Tensor], options
             direction = _direction(view)
             p = d[:, v:v + 1] * width
             p_other = d[:, 1 - v:2 - v] * width
+            branch = d if branch_disparities is None else branch_disparities[s].to(d.dtype)
+            p_taps = branch[:, v:v + 1].detach() * width
             pm = patch_matching_map(pyramid.grey[view][s], pyramid.grey[other][s], p, direction,
-                                    options.patch_sizes[s], options.zncc_epsilon)
+                                    options.patch_sizes[s], options.zncc_epsilon, p_taps)
             if s == 0 and view == "left":
                 lpm_left_full = pm.detach()
             means = {
                 "pm": pm.mean(dim=(1, 2, 3)),
                 "vr": view_reconstruction_map(pyramid.colour[view][s], pyramid.colour[other][s], p,
-                                              direction).mean(dim=(1, 2, 3)),
+                                              direction, p_taps).mean(dim=(1, 2, 3)),
                 "ds": smoothness_map(p, pyramid.edge_x[view][s], pyramid.edge_y[view][s]).mean(dim=(1, 2, 3)) / width,
-                "dc": consistency_map(p, p_other, direction).mean(dim=(1, 2, 3)) / width,
+                "dc": consistency_map(p, p_other, direction, p_taps).mean(dim=(1, 2, 3)) / width,
             }
             if options.loss == "ssim_l1":
                 means["ssim"] = ssim_map(pyramid.colour[view][s], pyramid.colour[other][s], p,
-                                         direction).mean(dim=(1, 2, 3))
+                                         direction, p_taps).mean(dim=(1, 2, 3))
             for t, m in means.items():
                 sums[t] = sums[t] + m.sum() / batch  # the batch mean of the items' values
     dtype, device = disparities[0].dtype, disparities[0].device
@@ -313,16 +333,18 @@ def confidence_loss(confidence: torch.Tensor, lpm_left_full: torch.Tensor, flipp
 
 
 def training_step_loss(depth_net, confidence_net, left: torch.Tensor, right: torch.Tensor,
-                       options: LossOptions, train_confidence: bool = True):
+                       options: LossOptions, train_confidence: bool = True,
+                       branch_disparities: Optional[List[torch.Tensor]] = None):
     """The losses of one C++ Trainer step (src/trainer/trainer.cpp Losses): DepthNet and
     ConfidenceNet on the left images, Eq. 2 at 4 scales and both views, Eq. 9 against the
     detached full-scale left L_PM. left, right: (N, 3, H, W) in [0, 1] in the networks'
     dtype. Returns a dict: total (L_total + L_conf, what to call backward() on), depth
     (L_total), confidence (L_conf, or None), terms, disparities, confidence_map, lpm.
-    DepthNet's parameters get dL_total only, ConfidenceNet's dL_conf only, as in the C++."""
+    DepthNet's parameters get dL_total only, ConfidenceNet's dL_conf only, as in the C++.
+    branch_disparities: see stereo_loss."""
     disparities = depth_net(left)
     pyramid = build_pyramid(left, right)
-    depth_total, terms, lpm = stereo_loss(pyramid, list(disparities), options)
+    depth_total, terms, lpm = stereo_loss(pyramid, list(disparities), options, branch_disparities)
     confidence_map = l_conf = None
     total = depth_total
     if train_confidence:

@@ -22,7 +22,9 @@ constexpr double kTitleFont = 0.6;
 constexpr int kLeftMargin = 78;
 constexpr int kRightMargin = 22;
 constexpr int kTopMargin = 54;
-constexpr int kBottomMargin = 112;  // tick labels, x label, two legend rows
+constexpr int kAxisLabelsHeight = 72;  // below the axes: tick labels and the x label, then the legend
+constexpr int kLegendRowHeight = 24;
+constexpr int kLegendEntryGap = 22;
 
 struct Range {
   double lo = std::numeric_limits<double>::infinity();
@@ -49,6 +51,31 @@ struct Axes {
 cv::Size TextSize(const std::string& text, double scale, int thickness = 1) {
   int baseline = 0;
   return cv::getTextSize(text, kFont, scale, thickness, &baseline);
+}
+
+// The legend's entries [line sample] label, wrapped into rows as wide as the panel's area
+// minus the left margin; MakeAxes reserves their height, DrawLegend draws them there.
+struct LegendSlot {
+  int x = 0;    // from the left end of a row
+  int row = 0;
+};
+std::vector<LegendSlot> LayOutLegend(const PlotPanel& panel, int row_width) {
+  std::vector<LegendSlot> slots;
+  int x = 0, row = 0;
+  for (const PlotSeries& s : panel.series) {
+    const int width = 34 + TextSize(s.label, kLabelFont).width + kLegendEntryGap;
+    if (x + width > row_width && x > 0) {
+      x = 0;
+      ++row;
+    }
+    slots.push_back({x, row});
+    x += width;
+  }
+  return slots;
+}
+int LegendRows(const PlotPanel& panel, int row_width) {
+  const std::vector<LegendSlot> slots = LayOutLegend(panel, row_width);
+  return slots.empty() ? 0 : slots.back().row + 1;
 }
 
 void PutText(cv::Mat& canvas, const std::string& text, cv::Point origin, double scale,
@@ -78,8 +105,11 @@ void DashedVerticalLine(cv::Mat& canvas, int x, int y0, int y1, const cv::Scalar
 
 Axes MakeAxes(const cv::Rect& area, const PlotPanel& panel) {
   Axes axes;
+  // Two rows' room at least, so panels with one or two rows keep the same axes.
+  const int legend_rows = std::max(2, LegendRows(panel, area.width - kLeftMargin));
+  const int bottom_margin = kAxisLabelsHeight + legend_rows * kLegendRowHeight - 8;
   axes.box = cv::Rect(area.x + kLeftMargin, area.y + kTopMargin, area.width - kLeftMargin - kRightMargin,
-                      area.height - kTopMargin - kBottomMargin);
+                      std::max(1, area.height - kTopMargin - bottom_margin));
   for (const PlotSeries& s : panel.series) {
     for (double v : s.x) axes.x.Add(v);
     for (double v : s.y) axes.y.Add(v);
@@ -141,18 +171,15 @@ void DrawMarkers(cv::Mat& canvas, const Axes& axes, const PlotPanel& panel) {
   }
 }
 
-// One row (or more, wrapping) of [line sample] label entries below the x label.
+// The legend below the x label, in the rows MakeAxes reserved for it.
 void DrawLegend(cv::Mat& canvas, const cv::Rect& area, const Axes& axes, const PlotPanel& panel) {
-  int x = axes.box.x, y = axes.box.y + axes.box.height + 72;
-  for (const PlotSeries& s : panel.series) {
-    const int width = 34 + TextSize(s.label, kLabelFont).width + 22;
-    if (x + width > area.x + area.width && x > axes.box.x) {
-      x = axes.box.x;
-      y += 24;
-    }
+  const std::vector<LegendSlot> slots = LayOutLegend(panel, area.width - kLeftMargin);
+  for (size_t i = 0; i < slots.size(); ++i) {
+    const PlotSeries& s = panel.series[i];
+    const int x = axes.box.x + slots[i].x;
+    const int y = axes.box.y + axes.box.height + kAxisLabelsHeight + slots[i].row * kLegendRowHeight;
     cv::line(canvas, {x, y - 5}, {x + 26, y - 5}, s.colour, std::max(s.thickness, 2) + 1, cv::LINE_AA);
     PutText(canvas, s.label, {x + 34, y}, kLabelFont);
-    x += width;
   }
 }
 
