@@ -28,6 +28,7 @@
 #include "src/io/json_writer.h"
 #include "src/nn/confidence_net.h"
 #include "src/nn/conv2d.h"
+#include "src/nn/conv_kernel_choice.h"
 #include "src/nn/depth_net.h"
 #include "src/trainer/trainer.h"
 
@@ -149,6 +150,11 @@ void PrintJson(const Timing& t, double macs_per_image, double flop) {
   j["self_cores"] = t.self_cores;
   j["other_cores"] = t.other_cores;
   j["conv_layout"] = ConvLayoutName(ActiveConvLayout());
+  // The kernels the timed steps ran (measured in the warm-up steps, or read from the cache).
+  const KernelChoices& kernels = KernelChoices::Global();
+  j["kernel_policy"] = ActiveKernelPolicy() == KernelPolicy::kMeasured ? "measured" : "rules";
+  j["kernel_tuning_s"] = kernels.tuning_seconds();
+  j["kernels"] = kernels.Snapshot();
   std::printf("%s\n", JsonLine(j).c_str());
 }
 

@@ -15,8 +15,12 @@ foreach(source ${ZDEPTH_TEST_SOURCES})
   # own count (the thread-count determinism tests do). With the OpenMP default (all cores)
   # per test, the two cores were oversubscribed and libgomp's spin-waiting made the learning
   # tests ~10x slower on a 2-core machine (591 s against 57 s for TrainerLearning.EveryTerm*).
+  # The kernels by the fixed rules (ZDEPTH_CONV_KERNELS=rules, src/nn/conv_kernel_choice.h) and
+  # no kernel cache: a test's float results do not depend on timings or on another test's
+  # choices (conv_kernel_choice_test sets the measured policy itself).
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 120
-                       PROPERTIES TIMEOUT 1800 ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+                       PROPERTIES TIMEOUT 1800
+                       ENVIRONMENT "OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;ZDEPTH_CONV_KERNELS=rules;ZDEPTH_KERNEL_CACHE=none")
 endforeach()
 
 # The study report's library, and the report program its fixture test runs.
@@ -44,7 +48,7 @@ if(NOT ZDEPTH_SANITIZE)
     add_test(NAME python_twin
              COMMAND ${ZDEPTH_PYTHON3} -m pytest ${PROJECT_SOURCE_DIR}/python/tests -q -p no:cacheprovider)
     set_tests_properties(python_twin PROPERTIES TIMEOUT 1800
-                         ENVIRONMENT "ZDEPTH_BINARY_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE")
+                         ENVIRONMENT "ZDEPTH_BINARY_DIR=${CMAKE_BINARY_DIR};OMP_NUM_THREADS=1;OMP_WAIT_POLICY=PASSIVE;ZDEPTH_CONV_KERNELS=rules;ZDEPTH_KERNEL_CACHE=none")
   else()
     # A test that fails, not one that is missing: setup.sh installs python3.
     add_test(NAME python_twin COMMAND sh -c "echo 'python_twin: no python3 found: run scripts/setup.sh' >&2; exit 1")

@@ -5,6 +5,8 @@
 // - a run killed with SIGKILL and resumed with --resume ends with a checkpoint that is
 //   byte-identical to an uninterrupted run's (weights, Adam moments, run state), and so does
 //   a run stopped with SIGTERM (which saves before it exits);
+// - a run resumed under the measured kernel choice computes with the kernels its checkpoint
+//   records, whatever the kernel cache says by then;
 // - --max_steps 0 saves the initial weights; non-finite steps stop the run with an error;
 // - predict writes valid .npy files: the shapes, DepthNet's range, monodepth's post-processing
 //   recomputed from a separate prediction on the mirrored images, depth = f B / (d W);
@@ -22,7 +24,9 @@
 #include <fstream>
 #include <iterator>
 #include <sstream>
+#include <string>
 #include <thread>
+#include <vector>
 
 #include "src/data/augmentation.h"
 #include "src/image/cv_convert.h"
@@ -202,6 +206,58 @@ TEST_F(TrainingEndToEnd, SigtermSavesAndTheRunResumesBitIdentically) {
   const Outcome resumed = RunProgram(kTrain, Args(out, {"--resume"}), out + ".resume.log");
   ASSERT_EQ(resumed.code, 0) << resumed.output;
   EXPECT_TRUE(ReadFile(Latest(out)) == ReadFile(Latest(root_ + "/reference")));
+}
+
+// The measured kernel choice (src/nn/conv_kernel_choice.h): a run resumes with the kernels
+// its checkpoint records, whatever the cache says by then. The reference and the first leg
+// share a cache; the resumed leg's cache names another kernel (gemm, or no fusion) for every
+// pass the checkpoint records, so only the record can make it bit-identical.
+TEST_F(TrainingEndToEnd, AResumedRunComputesWithTheKernelsItsCheckpointRecords) {
+  struct Environment {  // the suite's rules policy and no cache again at the end
+    ~Environment() {
+      setenv("ZDEPTH_CONV_KERNELS", "rules", 1);
+      setenv("ZDEPTH_KERNEL_CACHE", "none", 1);
+    }
+  } restore;
+  const std::string cache = root_ + "/measured_cache.tsv", other_cache = root_ + "/other_cache.tsv";
+  setenv("ZDEPTH_CONV_KERNELS", "measured", 1);
+  setenv("ZDEPTH_KERNEL_CACHE", cache.c_str(), 1);
+  const std::string reference = root_ + "/measured_reference", out = root_ + "/measured_killed";
+  const Outcome uninterrupted = RunProgram(kTrain, Args(reference), reference + ".log");
+  ASSERT_EQ(uninterrupted.code, 0) << uninterrupted.output;
+  EXPECT_NE(uninterrupted.output.find("convolution kernels: "), std::string::npos) << uninterrupted.output;
+  InterruptAfterFirstCheckpoint(out, SIGKILL);
+  ASSERT_LT(CheckpointStep(Latest(out)), kSteps) << "the run ended before the kill; nothing was resumed";
+  const RunRecord record = DecodeRunRecord(nn::ReadCheckpointMetadata(Latest(out)), Latest(out));
+  ASSERT_FALSE(record.kernels.empty()) << "the checkpoint records no kernel";
+
+  // The other cache: every line of the first, the recorded passes switched to another kernel.
+  std::istringstream lines(ReadFile(cache));
+  std::string line, rewritten;
+  int switched = 0;
+  while (std::getline(lines, line)) {
+    std::vector<std::string> f;
+    std::stringstream fields(line);
+    for (std::string cell; std::getline(fields, cell, '\t');) f.push_back(cell);
+    ASSERT_EQ(f.size(), 5u) << line;
+    const auto recorded = record.kernels.find(f[1] + " " + f[2]);
+    if (recorded != record.kernels.end()) {
+      const std::string other = f[1] == "upsampled" ? (f[3] == "fused" ? "unfused" : "fused") : "gemm";
+      if (f[3] != other && recorded->second == f[3]) {
+        f[3] = other;
+        ++switched;
+      }
+    }
+    rewritten += f[0] + "\t" + f[1] + "\t" + f[2] + "\t" + f[3] + "\t" + f[4] + "\n";
+  }
+  ASSERT_GT(switched, 0) << "every recorded pass already runs gemm: the check could not fail";
+  std::ofstream(other_cache) << rewritten;
+  setenv("ZDEPTH_KERNEL_CACHE", other_cache.c_str(), 1);
+  const Outcome resumed = RunProgram(kTrain, Args(out, {"--resume"}), out + ".resume.log");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_TRUE(ReadFile(Latest(out)) == ReadFile(Latest(reference)))
+      << "the resumed run's latest.ckpt differs from the uninterrupted run's (" << switched
+      << " recorded passes have another kernel in the resumed run's cache)";
 }
 
 TEST_F(TrainingEndToEnd, MaxStepsZeroSavesTheInitialWeights) {

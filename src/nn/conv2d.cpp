@@ -7,18 +7,23 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "src/nn/backward_fault.h"
 #include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv_blocked.h"
 #include "src/nn/conv2d_reference.h"
+#include "src/nn/conv_kernel_choice.h"
 #include "src/nn/conv_kernels.h"
 #include "src/nn/simd.h"
+#include "src/nn/upsample.h"
 
 namespace zdepth::nn {
 
@@ -75,6 +80,7 @@ ConvLayout DefaultConvLayout() {
 }
 
 std::atomic<int> g_conv_layout{-1};  // -1: not chosen yet
+std::atomic<bool> g_conv_layout_set{false};  // SetConvLayout was called
 
 }  // namespace
 
@@ -87,7 +93,16 @@ ConvLayout ActiveConvLayout() {
   return static_cast<ConvLayout>(layout);
 }
 
-void SetConvLayout(ConvLayout layout) { g_conv_layout.store(static_cast<int>(layout), std::memory_order_relaxed); }
+void SetConvLayout(ConvLayout layout) {
+  g_conv_layout.store(static_cast<int>(layout), std::memory_order_relaxed);
+  g_conv_layout_set.store(true, std::memory_order_relaxed);
+}
+
+bool ConvLayoutIsExplicit() {
+  if (g_conv_layout_set.load(std::memory_order_relaxed)) return true;
+  const char* env = std::getenv("ZDEPTH_CONV_LAYOUT");
+  return env != nullptr && *env != '\0';
+}
 
 const char* ConvLayoutName(ConvLayout layout) { return layout == ConvLayout::kRows ? "rows" : "blocked"; }
 
@@ -109,10 +124,20 @@ void Conv2dBackward<double>(const Conv2dShape& s, const double* in, const double
 
 #if !defined(ZDEPTH_SIMD_KERNELS)
 
+namespace {
+
+// The one kernel of this build, recorded as every build's choices are (KernelChoices::Snapshot).
+void RecordPortablePass(const Conv2dShape& s, ConvPass pass) {
+  KernelChoices::Global().Choose(s, pass, {ConvKernel::kGemm}, ConvKernel::kGemm, nullptr);
+}
+
+}  // namespace
+
 // Without AVX2 + FMA: im2col + the portable GEMM (conv2d_gemm.h).
 template <>
 void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                           ConvWorkspace* ws) {
+  RecordPortablePass(s, ConvPass::kForward);
   ConvWorkspace local;
   Conv2dForwardGemm(s, in, weight, bias, out, ws != nullptr ? ws : &local);
 }
@@ -120,8 +145,15 @@ void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* we
 template <>
 void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
                            float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
+  RecordPortablePass(s, ConvPass::kWeightGradient);
+  if (din != nullptr) RecordPortablePass(s, ConvPass::kInputGradient);
   ConvWorkspace local;
   Conv2dBackwardGemm(s, in, weight, out, dout, din, accumulate_din, dweight, dbias, ws != nullptr ? ws : &local);
+}
+
+std::vector<ConvKernel> ConvKernelCandidates(const Conv2dShape&, ConvPass pass) {
+  if (pass == ConvPass::kUpsampledFused) return {ConvKernel::kUnfused};
+  return {ConvKernel::kGemm};
 }
 
 bool Conv2dUpsampledAvailable(const Conv2dShape&) { return false; }
@@ -144,15 +176,18 @@ using kernels::TapGrid;
 
 // ---- Kernel routing: which implementation runs a float pass ------------------------------
 //
-// The layout (ConvLayout, conv2d.h; ActiveConvLayout above): the last SetConvLayout (tests,
-// benchmarks), else ZDEPTH_CONV_LAYOUT=rows|blocked, else DefaultConvLayout (kBlocked on AVX2
-// builds and on AVX-512 CPUs that split a 512-bit FMA, Zen 4; kRows on the other AVX-512
-// CPUs), the last two looked up once, by the first pass. Each pass reads the layout once, as it
-// routes. Builds without ZDEPTH_SIMD_KERNELS do not route: every float pass there is im2col +
-// the portable GEMM (Conv2dForwardGemm / Conv2dBackwardGemm), whatever the layout; double
-// runs the reference loops (conv2d_reference.h) in every build.
+// Each pass asks KernelFor (below) for its kernel: under the default policy the fastest of
+// ConvKernelCandidates, measured once per shape and pass (conv_kernel_choice.h); under the
+// `rules` policy (ZDEPTH_CONV_KERNELS=rules, or an explicit layout) RuleKernel, the table
+// below, in the layout (ConvLayout, conv2d.h; ActiveConvLayout above): the last SetConvLayout
+// (tests, benchmarks), else ZDEPTH_CONV_LAYOUT=rows|blocked, else DefaultConvLayout (kBlocked
+// on AVX2 builds and on AVX-512 CPUs that split a 512-bit FMA, Zen 4; kRows on the other
+// AVX-512 CPUs), the last two looked up once, by the first pass. Builds without
+// ZDEPTH_SIMD_KERNELS do not route: every float pass there is im2col + the portable GEMM
+// (Conv2dForwardGemm / Conv2dBackwardGemm), whatever the layout; double runs the reference
+// loops (conv2d_reference.h) in every build.
 //
-// Per pass, ChooseKernel below: the first row that applies wins (Wo = s.out_width(), Ci / Co
+// The rules, RuleKernel below: the first row that applies wins (Wo = s.out_width(), Ci / Co
 // = input / output channels, "odd k" = BlockedConvAvailable; the kBlocked rows are skipped in
 // kRows; '.': the row does not apply to that pass):
 //
@@ -176,7 +211,8 @@ using kernels::TapGrid;
 //   column planes for the stride-2 forward and dW; the stride-2 dL/din per input parity);
 // - kRowsIm2col: the same row kernels on an im2col matrix, all images' pixels side by side.
 // The decoder's fusion of the upsampling into its conv (Conv2dUpsampledFused) is decided per
-// layer, before any pass: FuseUpsampling below.
+// layer, before any pass: measured against upsampling then convolving, or by the rule
+// FuseUpsampling below.
 //
 // Why (each rule measured per pass and layer of the network at 512 x 256, batch 4, with
 // layer_passes_benchmark; the figures per CPU are in docs/performance.md and results/benchmarks/):
@@ -196,10 +232,7 @@ using kernels::TapGrid;
 //   for rows of >= 4 chunks, or >= 2 with few output channels (heads), where the im2col copy
 //   would cost more than the product; narrower layers use the row kernels' im2col product
 //   (WeightGradientIm2col; measured on the DepthNet shapes).
-enum class ConvPass { kForward, kWeightGradient, kInputGradient };
-enum class ConvKernel { kBlocked, kGemm, kRowsDirect, kRowsIm2col };
-
-ConvKernel ChooseKernel(const Conv2dShape& s, ConvPass pass, ConvLayout layout) {
+ConvKernel RuleKernel(const Conv2dShape& s, ConvPass pass, ConvLayout layout) {
   const int wo = s.out_width(), ci = s.in_channels, co = s.out_channels;
   const bool forward = pass == ConvPass::kForward;
   if (layout == ConvLayout::kBlocked) {
@@ -222,6 +255,17 @@ ConvKernel ChooseKernel(const Conv2dShape& s, ConvPass pass, ConvLayout layout) 
 // 4 parities' 2 x 2 weights costs more than the multiplies it saves.
 bool FuseUpsampling(const Conv2dShape& s, ConvLayout layout) {
   return layout == ConvLayout::kBlocked && BlockedUpsampledConvAvailable(s) && s.in_width >= 64;
+}
+
+double TimePass(const Conv2dShape& s, ConvPass pass, ConvKernel kernel);
+
+// The kernel of a pass (the routing's one entry point; conv_kernel_choice.h).
+ConvKernel KernelFor(const Conv2dShape& s, ConvPass pass) {
+  const ConvLayout layout = ActiveConvLayout();
+  const ConvKernel rule = pass == ConvPass::kUpsampledFused
+                              ? (FuseUpsampling(s, layout) ? ConvKernel::kFused : ConvKernel::kUnfused)
+                              : RuleKernel(s, pass, layout);
+  return KernelChoices::Global().Choose(s, pass, ConvKernelCandidates(s, pass), rule, TimePass);
 }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
@@ -483,12 +527,11 @@ Phase MakePhase(const Conv2dShape& s, int ry, int rx) {
   return ph;
 }
 
-void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
-                 ConvWorkspace* ws) {
+void ForwardWith(ConvKernel kernel, const Conv2dShape& s, const float* in, const float* weight, const float* bias,
+                 float* out, ConvWorkspace* ws) {
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
   const int Ho = s.out_height(), Wo = s.out_width();
   const float scale = static_cast<float>(s.activation_scale);
-  const ConvKernel kernel = ChooseKernel(s, ConvPass::kForward, ActiveConvLayout());
   if (kernel == ConvKernel::kBlocked) {
     BlockedConvForward(s, in, weight, bias, out, ws);
     return;
@@ -516,7 +559,7 @@ void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, con
   RowsToBatch(ws->staging.data(), s.batch, Co, static_cast<std::size_t>(Ho) * Wo, out);
 }
 
-// dW from rows read in place (16-lane dot products along the rows; ChooseKernel, kRowsDirect).
+// dW from rows read in place (16-lane dot products along the rows; kRowsDirect).
 void WeightGradientDirect(const Conv2dShape& s, const float* in, const float* g, float* dweight, ConvWorkspace* ws) {
   kernels::RowWeightGradient(InputRows(s, in, ws), ForwardTaps(s), g, s.out_channels, s.out_height(), s.out_width(),
                              dweight);
@@ -624,50 +667,166 @@ void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float*
   Col2Im(s, ws->columns.data(), din, accumulate);
 }
 
-void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
-                  bool accumulate_din, float* dweight, ConvWorkspace* ws) {
-  const ConvLayout layout = ActiveConvLayout();
-  const ConvKernel dw_kernel = ChooseKernel(s, ConvPass::kWeightGradient, layout);
-  const ConvKernel din_kernel = ChooseKernel(s, ConvPass::kInputGradient, layout);  // read where din != nullptr
-  const bool blocked_din = din != nullptr && din_kernel == ConvKernel::kBlocked;
-  const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
-  const float* g_rows = nullptr;
-  // The im2col passes of the row kernels read g as (Co, N Ho Wo) rows.
-  if (dw_kernel == ConvKernel::kRowsIm2col || (din != nullptr && din_kernel == ConvKernel::kRowsIm2col)) {
-    ws->gradient.Resize(static_cast<std::size_t>(s.out_channels) * s.batch * out_plane);
-    BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
-    g_rows = ws->gradient.data();
-  }
-  if (dw_kernel == ConvKernel::kBlocked && blocked_din && s.stride == 1) {
-    BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
-    return;
-  }
-  if (dw_kernel == ConvKernel::kBlocked) {
+// g_rows: g as (Co, N Ho Wo) rows (BatchToRows), read by kRowsIm2col only.
+void WeightGradientWith(ConvKernel kernel, const Conv2dShape& s, const float* in, const float* g, const float* g_rows,
+                        float* dweight, ConvWorkspace* ws) {
+  if (kernel == ConvKernel::kBlocked) {
     BlockedConvWeightGradient(s, in, g, dweight, ws);
-  } else if (dw_kernel == ConvKernel::kGemm) {
+  } else if (kernel == ConvKernel::kGemm) {
     Conv2dWeightGradientGemm(s, in, g, dweight, nullptr, ws);
-  } else if (dw_kernel == ConvKernel::kRowsDirect) {
+  } else if (kernel == ConvKernel::kRowsDirect) {
     WeightGradientDirect(s, in, g, dweight, ws);
   } else {  // ConvKernel::kRowsIm2col
     WeightGradientIm2col(s, in, g_rows, dweight, ws);
   }
-  if (din == nullptr) return;
-  if (blocked_din && s.stride == 1) {
-    BlockedConvInputGradient(s, weight, g, din, accumulate_din, ws);
-  } else if (blocked_din) {
-    BlockedConvInputGradientStride2(s, weight, g, din, accumulate_din, ws);
-  } else if (din_kernel == ConvKernel::kGemm) {
-    Conv2dInputGradientGemm(s, weight, g, din, accumulate_din, ws);
-  } else if (din_kernel == ConvKernel::kRowsIm2col) {
-    InputGradientIm2col(s, weight, g_rows, din, accumulate_din, ws);
+}
+
+void InputGradientWith(ConvKernel kernel, const Conv2dShape& s, const float* weight, const float* g,
+                       const float* g_rows, float* din, bool accumulate, ConvWorkspace* ws) {
+  if (kernel == ConvKernel::kBlocked && s.stride == 1) {
+    BlockedConvInputGradient(s, weight, g, din, accumulate, ws);
+  } else if (kernel == ConvKernel::kBlocked) {
+    BlockedConvInputGradientStride2(s, weight, g, din, accumulate, ws);
+  } else if (kernel == ConvKernel::kGemm) {
+    Conv2dInputGradientGemm(s, weight, g, din, accumulate, ws);
+  } else if (kernel == ConvKernel::kRowsIm2col) {
+    InputGradientIm2col(s, weight, g_rows, din, accumulate, ws);
   } else if (s.stride == 1) {
-    InputGradientStride1(s, weight, g, din, accumulate_din, ws);
+    InputGradientStride1(s, weight, g, din, accumulate, ws);
   } else {
-    InputGradientStride2(s, weight, g, din, accumulate_din, ws);
+    InputGradientStride2(s, weight, g, din, accumulate, ws);
   }
 }
 
+// g (N, Co, Ho, Wo) as (Co, N Ho Wo) rows in ws->gradient, for the kRowsIm2col passes.
+const float* GradientRows(const Conv2dShape& s, const float* g, ConvWorkspace* ws) {
+  const std::size_t out_plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
+  ws->gradient.Resize(static_cast<std::size_t>(s.out_channels) * s.batch * out_plane);
+  BatchToRows(g, s.batch, s.out_channels, out_plane, ws->gradient.data());
+  return ws->gradient.data();
+}
+
+void BackwardWith(ConvKernel dw_kernel, ConvKernel din_kernel, const Conv2dShape& s, const float* in,
+                  const float* weight, const float* g, float* din, bool accumulate_din, float* dweight,
+                  ConvWorkspace* ws) {
+  const bool din_rows = din != nullptr && din_kernel == ConvKernel::kRowsIm2col;
+  const float* g_rows = dw_kernel == ConvKernel::kRowsIm2col || din_rows ? GradientRows(s, g, ws) : nullptr;
+  // Both passes blocked at stride 1: g is copied into the blocked layout once.
+  if (din != nullptr && dw_kernel == ConvKernel::kBlocked && din_kernel == ConvKernel::kBlocked && s.stride == 1) {
+    BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
+    return;
+  }
+  WeightGradientWith(dw_kernel, s, in, g, g_rows, dweight, ws);
+  if (din != nullptr) InputGradientWith(din_kernel, s, weight, g, g_rows, din, accumulate_din, ws);
+}
+
+void ForwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
+                 ConvWorkspace* ws) {
+  ForwardWith(KernelFor(s, ConvPass::kForward), s, in, weight, bias, out, ws);
+}
+
+void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
+                  bool accumulate_din, float* dweight, ConvWorkspace* ws) {
+  const ConvKernel dw_kernel = KernelFor(s, ConvPass::kWeightGradient);
+  // The first layer has no dL/din: its kernel is neither measured nor recorded.
+  const ConvKernel din_kernel = din != nullptr ? KernelFor(s, ConvPass::kInputGradient) : dw_kernel;
+  BackwardWith(dw_kernel, din_kernel, s, in, weight, g, din, accumulate_din, dweight, ws);
+}
+
+// Deterministic scratch values in [-0.5, 0.5): the kernels' speed does not depend on them,
+// and no NaN or denormal slows one candidate down.
+void FillScratch(float* data, std::size_t n, std::uint32_t seed) {
+  std::uint32_t x = seed * 2654435761u + 1u;
+  for (std::size_t i = 0; i < n; ++i) {
+    x = x * 1664525u + 1013904223u;
+    data[i] = static_cast<float>(x >> 8) * (1.0f / 16777216.0f) - 0.5f;
+  }
+}
+
+// Runs one pass with `kernel` (or, for kUpsampledFused, the fused pass or upsample + the
+// convolution's own passes) on scratch buffers of s: one untimed run, then at least 3 timed
+// ones and at least 20 ms of them (at most 50); the fastest run's seconds.
+double TimePass(const Conv2dShape& s, ConvPass pass, ConvKernel kernel) {
+  const std::size_t in_count = s.in_count(), out_count = s.out_count(), weights = s.weight_count();
+  AlignedBuffer<float> in, weight, bias, out, g, din, dweight, dbias, up, dup;
+  in.Resize(in_count);
+  weight.Resize(weights);
+  bias.Resize(static_cast<std::size_t>(s.out_channels));
+  out.Resize(out_count);
+  g.Resize(out_count);
+  din.Resize(in_count);
+  dweight.Resize(weights);
+  dbias.Resize(static_cast<std::size_t>(s.out_channels));
+  FillScratch(in.data(), in_count, 1);
+  FillScratch(weight.data(), weights, 2);
+  FillScratch(bias.data(), bias.size(), 3);
+  FillScratch(g.data(), out_count, 4);
+  std::fill(dweight.data(), dweight.data() + weights, 0.0f);
+  std::fill(dbias.data(), dbias.data() + dbias.size(), 0.0f);
+  ConvWorkspace ws;
+  const float* g_rows = nullptr;
+  if (kernel == ConvKernel::kRowsIm2col && pass != ConvPass::kForward) g_rows = GradientRows(s, g.data(), &ws);
+  const std::size_t x_planes = static_cast<std::size_t>(s.batch) * s.in_channels;
+  const auto run = [&] {
+    switch (pass) {
+      case ConvPass::kForward:
+        ForwardWith(kernel, s, in.data(), weight.data(), bias.data(), out.data(), &ws);
+        break;
+      case ConvPass::kWeightGradient:
+        WeightGradientWith(kernel, s, in.data(), g.data(), g_rows, dweight.data(), &ws);
+        break;
+      case ConvPass::kInputGradient:
+        InputGradientWith(kernel, s, weight.data(), g.data(), g_rows, din.data(), false, &ws);
+        break;
+      case ConvPass::kUpsampledFused:
+        // A whole upconv, forward and backward: x is the first quarter of `in`, dx the first
+        // quarter of `din`. g is refilled first: the backward turns dL/dout into dL/dpre in place.
+        FillScratch(g.data(), out_count, 4);
+        if (kernel == ConvKernel::kFused) {
+          Conv2dUpsampledForward(s, in.data(), weight.data(), bias.data(), out.data(), &ws);
+          Conv2dUpsampledBackward(s, in.data(), weight.data(), out.data(), g.data(), din.data(), false,
+                                  dweight.data(), dbias.data(), &ws);
+        } else {
+          up.Resize(in_count);
+          dup.Resize(in_count);
+          Upsample2xForward(in.data(), up.data(), x_planes, s.in_height / 2, s.in_width / 2);
+          ForwardFast(s, up.data(), weight.data(), bias.data(), out.data(), &ws);
+          ActivationAndBiasBackward(s, out.data(), g.data(), dbias.data());
+          BackwardFast(s, up.data(), weight.data(), g.data(), dup.data(), false, dweight.data(), &ws);
+          Upsample2xBackward(dup.data(), din.data(), x_planes, s.in_height / 2, s.in_width / 2, false);
+        }
+        break;
+    }
+  };
+  run();
+  double best = std::numeric_limits<double>::infinity(), total = 0.0;
+  for (int rep = 0; rep < 50 && (rep < 3 || total < 0.02); ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    run();
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    best = std::min(best, seconds);
+    total += seconds;
+  }
+  return best;
+}
+
 }  // namespace
+
+// The kernels that can run `pass` of s here: every one the rules route some such shape to,
+// where its contract holds (tests/conv_kernel_choice_test.cpp runs each against the
+// reference on every layer shape of the networks).
+std::vector<ConvKernel> ConvKernelCandidates(const Conv2dShape& s, ConvPass pass) {
+  if (pass == ConvPass::kUpsampledFused) {
+    if (BlockedUpsampledConvAvailable(s)) return {ConvKernel::kFused, ConvKernel::kUnfused};
+    return {ConvKernel::kUnfused};
+  }
+  std::vector<ConvKernel> kernels;
+  if (BlockedConvAvailable(s) && s.out_channels >= 16 && s.out_width() >= 16) kernels.push_back(ConvKernel::kBlocked);
+  kernels.push_back(ConvKernel::kGemm);
+  if (s.out_width() >= 32) kernels.push_back(ConvKernel::kRowsDirect);
+  kernels.push_back(ConvKernel::kRowsIm2col);
+  return kernels;
+}
 
 template <>
 void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
@@ -686,8 +845,8 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
 
 bool Conv2dUpsampledAvailable(const Conv2dShape& s) { return BlockedUpsampledConvAvailable(s); }
 
-// The routing above (FuseUpsampling).
-bool Conv2dUpsampledFused(const Conv2dShape& s) { return FuseUpsampling(s, ActiveConvLayout()); }
+// The routing above (KernelFor; the rule: FuseUpsampling).
+bool Conv2dUpsampledFused(const Conv2dShape& s) { return KernelFor(s, ConvPass::kUpsampledFused) == ConvKernel::kFused; }
 
 void Conv2dUpsampledForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias, float* out,
                             ConvWorkspace* ws) {

@@ -78,7 +78,9 @@ template <typename T>
 void Conv2dBackward(const Conv2dShape& s, const T* in, const T* weight, const T* out, T* dout, T* din,
                     bool accumulate_din, T* dweight, T* dbias, ConvWorkspace* ws);
 
-// The kernels the float passes run on (where ZDEPTH_SIMD_KERNELS, simd.h):
+// Which kernel runs each float pass is measured once per shape and pass by default
+// (conv_kernel_choice.h); the layout below is the `rules` policy's table, the one the test
+// suite runs. The kernels the float passes run on (where ZDEPTH_SIMD_KERNELS, simd.h):
 // - kRows: the row kernels (conv_kernels.h) at the build's vector width (16 lanes on AVX-512,
 //   8 on AVX2), im2col for the coarse layers;
 // - kBlocked: the AVX2 channel-blocked layout (conv_blocked.h: Winograd, the fused upconv)
@@ -88,12 +90,15 @@ void Conv2dBackward(const Conv2dShape& s, const T* in, const T* weight, const T*
 // halves (AMD Zen 4, CPUID family 0x19), where 8-lane kernels reach the same FMA peak and
 // the blocked passes' fewer multiplies decide; kRows on the other AVX-512 CPUs (Zen 5, Intel
 // Xeon: full-width units). The environment variable ZDEPTH_CONV_LAYOUT=rows|blocked
-// overrides the default; SetConvLayout too (tests, benchmarks). Each pass reads the layout as
-// it routes, so it should not be changed while passes run.
+// overrides the default; SetConvLayout too (tests, benchmarks). Either selects the `rules`
+// policy (ConvLayoutIsExplicit). Each pass reads the layout as it routes, so it should not be
+// changed while passes run.
 enum class ConvLayout { kRows, kBlocked };
 ConvLayout ActiveConvLayout();
 void SetConvLayout(ConvLayout layout);
 const char* ConvLayoutName(ConvLayout layout);
+// Whether SetConvLayout was called or ZDEPTH_CONV_LAYOUT is set.
+bool ConvLayoutIsExplicit();
 
 // The convolution s applied to u = nearest_x2(x), x (N, Ci, s.in_height / 2, s.in_width / 2),
 // in one pass that never forms u (conv_blocked.h: 16 multiplies per 2 x 2 outputs instead of

@@ -32,6 +32,7 @@ std::string EncodeRunRecord(const RunRecord& r) {
   s << "state.best_val_loss=" << ExactDouble(r.state.best_val_loss) << "\n";
   s << "state.best_step=" << r.state.best_step << "\n";
   for (const auto& [key, value] : r.options) s << "option." << key << "=" << value << "\n";
+  for (const auto& [key, value] : r.kernels) s << "kernel." << key << "=" << value << "\n";
   return s.str();
 }
 
@@ -74,8 +75,10 @@ RunRecord DecodeRunRecord(const std::string& text, const std::string& source) {
   if (best.empty() || *end != '\0')
     throw InputError("checkpoint '" + source + "': metadata key 'state.best_val_loss' = '" + best +
                      "' is not a number");
-  for (const auto& [key, value] : keys)
+  for (const auto& [key, value] : keys) {
     if (key.rfind("option.", 0) == 0) r.options[key.substr(7)] = value;
+    if (key.rfind("kernel.", 0) == 0) r.kernels[key.substr(7)] = value;
+  }
   return r;
 }
 

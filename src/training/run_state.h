@@ -11,6 +11,10 @@
 //   state.step=..., state.epoch=..., state.batch=..., state.skipped_steps=...,
 //   state.consecutive_skipped=..., state.best_val_loss=..., state.best_step=...
 //   option.<name>=<value> for every entry of RunDefiningOptions
+//   kernel.<pass> <shape>=<kernel> for every convolution kernel the run computed with
+//     (src/nn/conv_kernel_choice.h: KernelChoices::Snapshot at the save; --resume installs
+//     them, so the resumed run computes with the same kernels; records from before issue 28
+//     have none)
 
 #include <cstdint>
 #include <limits>
@@ -33,6 +37,7 @@ struct RunState {
 struct RunRecord {
   std::map<std::string, std::string> options;
   RunState state;
+  std::map<std::string, std::string> kernels;  // KernelKey -> ConvKernelName
 };
 
 std::string EncodeRunRecord(const RunRecord& record);

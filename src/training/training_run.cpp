@@ -19,6 +19,7 @@
 #include "src/distributed/communicator.h"
 #include "src/io/stereo_pair.h"
 #include "src/nn/checkpoint.h"
+#include "src/nn/conv_kernel_choice.h"
 #include "src/trainer/stereo_batch.h"
 #include "src/trainer/trainer.h"
 #include "src/training/csv_log.h"
@@ -179,7 +180,15 @@ void Run::OpenCheckpoint() {
   if (!error.empty()) throw InputError(error);
   if (o_.resume) {
     comm_->Broadcast(&record_text, 0, "start-up broadcast");
-    state_ = DecodeRunRecord(record_text, latest).state;
+    const RunRecord record = DecodeRunRecord(record_text, latest);
+    state_ = record.state;
+    // The kernels the run computed with, before any pass chooses its own (every rank the
+    // root's): the resumed steps then round as the interrupted ones would have.
+    try {
+      nn::KernelChoices::Global().Install(record.kernels);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("--resume: checkpoint '" + latest + "': " + e.what());
+    }
   }
 }
 
@@ -213,7 +222,7 @@ bool Run::StopRequested() {
 
 void Run::Save(const std::string& path) {
   if (!root_) return;
-  RunRecord record{defining_, state_};
+  RunRecord record{defining_, state_, nn::KernelChoices::Global().Snapshot()};
   trainer_->Save(path, EncodeRunRecord(record));
 }
 
@@ -405,6 +414,14 @@ void Run::ReportEnd(const TrainingRunResult& result) {
                       ? (" and " + std::to_string(result.comm_seconds).substr(0, 5) + " s waiting for communication (" +
                          std::to_string(comm_->size()) + " ranks)").c_str()
                       : "");
+    Say(line);
+  }
+  const nn::KernelChoices& kernels = nn::KernelChoices::Global();
+  if (kernels.measured_keys() > 0) {
+    // Paid in the first steps (their times include it), once per machine: the choices are
+    // cached (src/nn/conv_kernel_choice.h).
+    std::snprintf(line, sizeof(line), "convolution kernels: %d passes measured in %.1f s", kernels.measured_keys(),
+                  kernels.tuning_seconds());
     Say(line);
   }
 }
