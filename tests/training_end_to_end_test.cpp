@@ -19,6 +19,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -213,6 +214,9 @@ TEST_F(TrainingEndToEnd, SigtermSavesAndTheRunResumesBitIdentically) {
 // share a cache; the resumed leg's cache names another kernel (gemm, or no fusion) for every
 // pass the checkpoint records, so only the record can make it bit-identical.
 TEST_F(TrainingEndToEnd, AResumedRunComputesWithTheKernelsItsCheckpointRecords) {
+#if !(defined(__AVX2__) && defined(__FMA__))
+  GTEST_SKIP() << "one kernel per pass in this build (im2col + GEMM): nothing is measured";
+#endif
   struct Environment {  // the suite's rules policy and no cache again at the end
     ~Environment() {
       setenv("ZDEPTH_CONV_KERNELS", "rules", 1);

@@ -3,7 +3,7 @@
 
 // The float convolution of conv2d.h as im2col + our GEMM (sgemm.h): the only fast path on
 // CPUs without AVX2 + FMA, and on AVX2 the one for the mid-sized layers' passes, where it
-// beats the row kernels of conv_kernels.h (conv2d.cpp, ChooseKernel; the formula's loops of
+// beats the row kernels of conv_kernels.h (conv2d.cpp, RuleKernel; the formula's loops of
 // conv2d_reference.h are ~100x slower, too slow to train on). Per image n, with the columns
 // C_n (Ci k k, Ho Wo), C_n(i k^2 + ky k + kx, y Wo + x) = in(n, i, s y + ky - p, s x + kx - p)
 // (0 outside the image) and W as the (Co, Ci k^2) matrix of its (Co, Ci, k, k) layout

@@ -37,6 +37,16 @@ KernelPolicy EnvironmentPolicy() {
 std::atomic<int> g_forced[4] = {-1, -1, -1, -1};  // per ConvPass: a ConvKernel, or -1
 std::atomic<int> g_policy{-1};                     // SetKernelPolicy's KernelPolicy, or -1
 
+// How many of this thread's Choose calls are measuring (a timer's passes ask for their own
+// choices on the same thread): > 0 inside a measurement.
+thread_local int t_measuring = 0;
+struct MeasuringScope {
+  MeasuringScope() { ++t_measuring; }
+  ~MeasuringScope() { --t_measuring; }
+  MeasuringScope(const MeasuringScope&) = delete;
+  MeasuringScope& operator=(const MeasuringScope&) = delete;
+};
+
 // The cache file, or "" for none.
 std::string CachePath() {
   if (const char* env = std::getenv("ZDEPTH_KERNEL_CACHE"); env != nullptr && *env != '\0')
@@ -196,15 +206,17 @@ ConvKernel KernelChoices::Choose(const Conv2dShape& s, ConvPass pass, const std:
   if (candidates.empty()) throw std::logic_error("KernelChoices::Choose: no candidate for " + s.ToString());
   const std::string key = KernelKey(s, pass);
   const auto applies = [&](ConvKernel k) { return std::find(candidates.begin(), candidates.end(), k) != candidates.end(); };
+  const bool nested = t_measuring > 0;  // asked by a timer: remembered, not recorded
   std::unique_lock<std::mutex> lock(mutex_);
   const auto remember = [&](ConvKernel k) {
     chosen_[key] = k;
+    if (!nested) recorded_[key] = k;
     return k;
   };
   if (const std::optional<ConvKernel> forced = ForcedConvKernel(pass); forced && applies(*forced)) return remember(*forced);
   if (const auto it = pinned_.find(key); it != pinned_.end() && applies(it->second)) return remember(it->second);
   if (ActiveKernelPolicy() == KernelPolicy::kRules) return remember(rule);
-  if (const auto it = chosen_.find(key); it != chosen_.end()) return it->second;
+  if (const auto it = chosen_.find(key); it != chosen_.end()) return remember(it->second);
   if (candidates.size() == 1) return remember(candidates.front());
   const std::string machine = KernelMachineKey(omp_get_max_threads());
   LoadCacheLocked();
@@ -214,11 +226,14 @@ ConvKernel KernelChoices::Choose(const Conv2dShape& s, ConvPass pass, const std:
   lock.unlock();
   const auto start = std::chrono::steady_clock::now();
   std::vector<double> seconds;
-  for (ConvKernel k : candidates) seconds.push_back(timer(s, pass, k));
+  {
+    const MeasuringScope measuring;
+    for (ConvKernel k : candidates) seconds.push_back(timer(s, pass, k));
+  }
   const std::size_t best = std::min_element(seconds.begin(), seconds.end()) - seconds.begin();
   const double spent = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   lock.lock();
-  tuning_seconds_ += spent;
+  if (!nested) tuning_seconds_ += spent;  // a nested measurement's time is in the outer one's
   ++measured_keys_;
   const auto [it, inserted] = chosen_.emplace(key, candidates[best]);
   if (inserted) {
@@ -235,13 +250,15 @@ ConvKernel KernelChoices::Choose(const Conv2dShape& s, ConvPass pass, const std:
     if (!path.empty() && Printable(machine)) AppendLine(path, line.str());
     cache_.emplace(machine + '\t' + key, candidates[best]);
   }
+  if (!nested) recorded_[key] = it->second;
   return it->second;
 }
 
 std::map<std::string, std::string> KernelChoices::Snapshot() const {
   std::lock_guard<std::mutex> lock(mutex_);
   std::map<std::string, std::string> out;
-  for (const auto& [key, kernel] : chosen_) out[key] = ConvKernelName(kernel);
+  for (const auto& [key, kernel] : pinned_) out[key] = ConvKernelName(kernel);
+  for (const auto& [key, kernel] : recorded_) out[key] = ConvKernelName(kernel);  // what ran wins
   return out;
 }
 
@@ -260,6 +277,7 @@ void KernelChoices::Install(const std::map<std::string, std::string>& choices) {
 void KernelChoices::Clear() {
   std::lock_guard<std::mutex> lock(mutex_);
   chosen_.clear();
+  recorded_.clear();
   pinned_.clear();
   cache_.clear();
   cache_loaded_ = false;

@@ -82,12 +82,17 @@ class KernelChoices {
   // this machine; the fastest candidate by `timer` (a tie goes to the earlier candidate),
   // then appended to the cache. `candidates` (non-empty) are the kernels that apply; the
   // kernel returned is one of them, or `rule` under `rules`. Every kernel returned is
-  // remembered for Snapshot.
+  // remembered (never measured again); those returned outside a measurement (the passes that
+  // ran) are recorded for Snapshot.
   ConvKernel Choose(const Conv2dShape& s, ConvPass pass, const std::vector<ConvKernel>& candidates, ConvKernel rule,
                     const PassTimer& timer);
 
-  // Every (key, kernel name) Choose returned so far: what a checkpoint records
-  // (src/training/run_state.h), so that a resumed run installs the kernels it trained with.
+  // Every (key, kernel name) Choose returned so far outside a measurement, and every installed
+  // one (a run resumed twice keeps the pins of shapes it has not met yet): what a checkpoint
+  // records (src/training/run_state.h), so that a resumed run installs the kernels it trained
+  // with. The choices made inside a measurement (the unfused upconv's timer runs the
+  // convolution's passes) are left out: an uninterrupted run that measured and a resumed one
+  // that did not then record the same keys.
   std::map<std::string, std::string> Snapshot() const;
   // Pins each key's kernel: Choose returns it for that key without measuring (a run being
   // resumed). Throws std::invalid_argument naming an unknown kernel name.
@@ -95,7 +100,8 @@ class KernelChoices {
   // Forgets every choice, pin and the loaded cache (tests).
   void Clear();
 
-  // Seconds spent measuring in this process, and how many keys were measured.
+  // Seconds spent measuring in this process (a measurement nested in another counted once),
+  // and how many keys were measured.
   double tuning_seconds() const;
   int measured_keys() const;
 
@@ -105,9 +111,10 @@ class KernelChoices {
   void LoadCacheLocked();
 
   mutable std::mutex mutex_;
-  std::map<std::string, ConvKernel> chosen_;  // key -> the kernel Choose returned
-  std::map<std::string, ConvKernel> pinned_;  // key -> installed kernel
-  std::map<std::string, ConvKernel> cache_;   // machine + '\t' + key -> cached kernel
+  std::map<std::string, ConvKernel> chosen_;    // key -> the kernel Choose returned
+  std::map<std::string, ConvKernel> recorded_;  // the same, returned outside a measurement (Snapshot)
+  std::map<std::string, ConvKernel> pinned_;    // key -> installed kernel
+  std::map<std::string, ConvKernel> cache_;     // machine + '\t' + key -> cached kernel
   bool cache_loaded_ = false;
   double tuning_seconds_ = 0.0;
   int measured_keys_ = 0;
