@@ -826,9 +826,15 @@ std::vector<ConvKernel> ConvKernelCandidates(const Conv2dShape& s, ConvPass pass
   }
   std::vector<ConvKernel> kernels;
   if (BlockedConvAvailable(s) && s.out_channels >= 16 && s.out_width() >= 16) kernels.push_back(ConvKernel::kBlocked);
-  kernels.push_back(ConvKernel::kGemm);
+  // The two im2col kernels form a (Ci k k) x (N Ho Wo) matrix: on the wide rows, where the
+  // rules never take them, only while it stays within 256 MB (the paper net's full-scale
+  // layers at batch 4 would need 0.3-0.8 GB for a pass that cannot win there).
+  const double columns = static_cast<double>(s.in_channels) * s.kernel * s.kernel * s.batch * s.out_height() *
+                         s.out_width();
+  const bool im2col = s.out_width() <= 128 || columns <= static_cast<double>(1 << 26);
+  if (im2col) kernels.push_back(ConvKernel::kGemm);
   if (s.out_width() >= 32) kernels.push_back(ConvKernel::kRowsDirect);
-  kernels.push_back(ConvKernel::kRowsIm2col);
+  if (im2col) kernels.push_back(ConvKernel::kRowsIm2col);
   return kernels;
 }
 
