@@ -52,6 +52,16 @@ endif()
 file(GLOB_RECURSE ZDEPTH_CORE_SOURCES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/*.cpp)
 add_library(zdepth_core STATIC ${ZDEPTH_CORE_SOURCES})
 target_include_directories(zdepth_core PUBLIC ${PROJECT_SOURCE_DIR})
+# The channel-blocked convolution a second time, on blocks of 16 channels (__m512;
+# src/nn/conv_blocked_vector.h): its own namespaces (blocked16, lanes16), so both widths link
+# into one library. Without AVX-512F its passes are stubs that say they are not available.
+add_library(zdepth_blocked16 OBJECT
+  src/nn/conv_blocked_layout.cpp src/nn/conv_blocked_direct.cpp src/nn/conv_winograd.cpp
+  src/nn/conv_subkernels.cpp src/nn/conv_upsampled_fused.cpp)
+target_include_directories(zdepth_blocked16 PRIVATE ${PROJECT_SOURCE_DIR})
+target_compile_definitions(zdepth_blocked16 PRIVATE ZDEPTH_BLOCK_LANES=16)
+target_link_libraries(zdepth_blocked16 PRIVATE OpenMP::OpenMP_CXX)
+target_sources(zdepth_core PRIVATE $<TARGET_OBJECTS:zdepth_blocked16>)
 # Debian's libceres is built for baseline x86-64, where Eigen allocates with plain
 # malloc (16-byte aligned). With -march=native (AVX-512) or ASan our Eigen would switch
 # to its own aligned allocator and free Ceres-allocated matrices (e.g. GradientChecker's

@@ -261,7 +261,7 @@ TEST_F(KernelChoiceTest, BothUpconvCandidatesMatchTheReference) {
   for (ConvKernel kernel : ConvKernelCandidates(s, ConvPass::kUpsampledFused)) {
     SCOPED_TRACE(ConvKernelName(kernel));
     ForceConvKernel(ConvPass::kUpsampledFused, kernel);
-    EXPECT_EQ(Conv2dUpsampledFused(s), kernel == ConvKernel::kFused);
+    EXPECT_EQ(Conv2dUpsampledFused(s), kernel != ConvKernel::kUnfused);
     ConvWorkspace ws;
     std::vector<float> out(s.out_count());
     if (Conv2dUpsampledFused(s)) {

@@ -7,8 +7,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <iterator>
+#include <optional>
 #include <random>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "src/common/uniform_values.h"
@@ -16,6 +19,7 @@
 #include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_blocked.h"
+#include "src/nn/conv_kernel_choice.h"
 #include "tests/conv_layout_scope.h"
 #include "tests/linear_finite_differences.h"
 #include "tests/scaled_error.h"
@@ -255,17 +259,49 @@ BlockedCase MakeBlockedCase(const Case& c, unsigned seed, double dw_start) {
   return r;
 }
 
-TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
-  // The blocked passes called directly: channels not multiples of 8 (padded blocks), row
-  // tails narrower than a tile, every tile group (4, 2, 1 output blocks), k 1 to 7, reductions
-  // in several chunks, dL/din overwritten and accumulated.
-#if defined(__AVX2__) && defined(__FMA__)
-  ASSERT_TRUE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 5, 5, 3, 3, 1)));
+// The blocked passes of one vector width (conv_blocked.h: lanes8, lanes16), for the typed tests.
+template <bool kWide>
+struct BlockedPasses {
+  static constexpr int kLanes = kWide ? 16 : 8;
+  static bool Built() {
+#if defined(__AVX2__) && defined(__FMA__) && defined(__AVX512F__)
+    return true;
+#elif defined(__AVX2__) && defined(__FMA__)
+    return !kWide;
 #else
-  ASSERT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 5, 5, 3, 3, 1)));
-  return;
+    return false;
 #endif
-  EXPECT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 3, 6, 6, 3, 4, 1)));  // even kernel
+  }
+  static constexpr auto Available = kWide ? &lanes16::BlockedConvAvailable : &lanes8::BlockedConvAvailable;
+  static constexpr auto UsesWinograd = kWide ? &lanes16::BlockedConvUsesWinograd : &lanes8::BlockedConvUsesWinograd;
+  static constexpr auto Forward = kWide ? &lanes16::BlockedConvForward : &lanes8::BlockedConvForward;
+  static constexpr auto WeightGradient =
+      kWide ? &lanes16::BlockedConvWeightGradient : &lanes8::BlockedConvWeightGradient;
+  static constexpr auto InputGradient = kWide ? &lanes16::BlockedConvInputGradient : &lanes8::BlockedConvInputGradient;
+  static constexpr auto InputGradientStride2 =
+      kWide ? &lanes16::BlockedConvInputGradientStride2 : &lanes8::BlockedConvInputGradientStride2;
+  static constexpr auto Backward = kWide ? &lanes16::BlockedConvBackward : &lanes8::BlockedConvBackward;
+};
+
+template <typename P>
+class Conv2dBlocked : public ::testing::Test {};
+struct BlockedPassNames {
+  template <typename P>
+  static std::string GetName(int) {
+    return std::is_same_v<P, BlockedPasses<true>> ? "lanes16" : "lanes8";
+  }
+};
+using BlockWidths = ::testing::Types<BlockedPasses<false>, BlockedPasses<true>>;
+TYPED_TEST_SUITE(Conv2dBlocked, BlockWidths, BlockedPassNames);
+
+TYPED_TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
+  // The blocked passes called directly: channels not multiples of the block (padded blocks),
+  // row tails narrower than a tile, every tile group (4, 2, 1 output blocks), k 1 to 7,
+  // reductions in several chunks, dL/din overwritten and accumulated.
+  using P = TypeParam;
+  ASSERT_EQ(P::Available(Conv2dShape::Make(1, 3, 5, 5, 3, 3, 1)), P::Built());
+  if (!P::Built()) return;  // the build has no such kernels: nothing else to check
+  EXPECT_FALSE(P::Available(Conv2dShape::Make(1, 3, 6, 6, 3, 4, 1)));  // even kernel
   const Case cases[] = {
       {2, 3, 5, 7, 5, 3, 1, Activation::kElu, false},      {1, 9, 6, 13, 56, 3, 1, Activation::kIdentity, true},
       {1, 17, 4, 25, 48, 1, 1, Activation::kSigmoid, false}, {2, 8, 7, 12, 8, 5, 1, Activation::kElu, true},
@@ -292,45 +328,44 @@ TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
     const auto &out_ref = r.out_ref, &din_ref = r.din_ref, &dw_ref = r.dw_ref, &din0 = r.din0;
     ConvWorkspace ws;
     std::vector<float> out(s.out_count()), din = ToFloat(din0);
-    BlockedConvForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws);
+    P::Forward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, 0);
     EXPECT_LT(ScaledError(out, out_ref), 2e-6);
     std::vector<float> dwf(s.weight_count(), 0.5f);
-    BlockedConvWeightGradient(s, inf.data(), gf.data(), dwf.data(), &ws);
+    P::WeightGradient(s, inf.data(), gf.data(), dwf.data(), &ws);
     EXPECT_LT(ScaledError(dwf, dw_ref), 2e-6) << "dL/dW";
     if (s.stride == 2) {
-      BlockedConvInputGradientStride2(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
+      P::InputGradientStride2(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
       EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "stride-2 dL/din";
       continue;
     }
-    BlockedConvInputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
+    P::InputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, 0);
     EXPECT_LT(ScaledError(din, din_ref), 2e-6);
     // Both at once, g copied once.
     std::vector<float> din_both = ToFloat(din0), dw_both(s.weight_count(), 0.5f);
-    BlockedConvBackward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw_both.data(), &ws);
+    P::Backward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw_both.data(), &ws, 0);
     EXPECT_LT(ScaledError(din_both, din_ref), 2e-6) << "BlockedConvBackward dL/din";
     EXPECT_LT(ScaledError(dw_both, dw_ref), 2e-6) << "BlockedConvBackward dL/dW";
   }
 }
 
-TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
+TYPED_TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
   // F(2x2, 3x3) on 3x3 stride-1 layers with even sizes: channels off the 8-blocks (a last
   // block of 1 channel), tile rows crossing images, and bands of the default size, one tile
   // row, and a few rows with a partial last band. The banding only regroups tile rows, so
   // every banding must give the same floats. dW too (F(3x3, 2x2)), with dL/din and alone.
   // The routing bounds: a thin side or few tiles keep the direct kernel.
-#if !(defined(__AVX2__) && defined(__FMA__))
-  ASSERT_FALSE(BlockedConvAvailable(Conv2dShape::Make(1, 32, 4, 4, 32, 3, 1)));
-  return;
-#endif
-  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), false));  // 16 outputs
-  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), true));   // din: 16 inputs
-  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 512, 6, 16, 512, 3, 1), false)); // 24 tiles
-  EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(1, 512, 8, 16, 512, 3, 1), false));  // 32 tiles
-  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 64, 8, 17, 64, 3, 1), false));   // odd width
-  EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 64, 8, 16, 64, 5, 1), false));    // 5x5
-  EXPECT_TRUE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 32, 8, 16, 32, 7, 1), true));     // 7x7 din
-  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 32, 8, 16, 32, 7, 2), false));   // stride 2
-  EXPECT_FALSE(BlockedConvUsesWinograd(Conv2dShape::Make(4, 32, 8, 16, 32, 1, 1), false));   // 1x1
+  using P = TypeParam;
+  ASSERT_EQ(P::Available(Conv2dShape::Make(1, 32, 4, 4, 32, 3, 1)), P::Built());
+  if (!P::Built()) return;
+  EXPECT_FALSE(P::UsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), false));  // 16 outputs
+  EXPECT_FALSE(P::UsesWinograd(Conv2dShape::Make(1, 32, 16, 32, 16, 3, 1), true));   // din: 16 inputs
+  EXPECT_FALSE(P::UsesWinograd(Conv2dShape::Make(1, 512, 6, 16, 512, 3, 1), false)); // 24 tiles
+  EXPECT_TRUE(P::UsesWinograd(Conv2dShape::Make(1, 512, 8, 16, 512, 3, 1), false));  // 32 tiles
+  EXPECT_FALSE(P::UsesWinograd(Conv2dShape::Make(4, 64, 8, 17, 64, 3, 1), false));   // odd width
+  EXPECT_TRUE(P::UsesWinograd(Conv2dShape::Make(4, 64, 8, 16, 64, 5, 1), false));    // 5x5
+  EXPECT_TRUE(P::UsesWinograd(Conv2dShape::Make(4, 32, 8, 16, 32, 7, 1), true));     // 7x7 din
+  EXPECT_FALSE(P::UsesWinograd(Conv2dShape::Make(4, 32, 8, 16, 32, 7, 2), false));   // stride 2
+  EXPECT_FALSE(P::UsesWinograd(Conv2dShape::Make(4, 32, 8, 16, 32, 1, 1), false));   // 1x1
   const Case cases[] = {
       {2, 33, 8, 32, 40, 3, 1, Activation::kElu, true},
       {1, 32, 16, 34, 35, 3, 1, Activation::kIdentity, false},
@@ -350,27 +385,28 @@ TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
     const BlockedCase r = MakeBlockedCase(c, 7 + c.w, 0.0);
     const Conv2dShape& s = r.s;
     SCOPED_TRACE(s.ToString());
-    ASSERT_TRUE(BlockedConvUsesWinograd(s, false));
-    ASSERT_TRUE(BlockedConvUsesWinograd(s, true));
+    ASSERT_TRUE(P::UsesWinograd(s, false));
+    ASSERT_TRUE(P::UsesWinograd(s, true));
     const auto &inf = r.in, &wf = r.w, &bf = r.b, &gf = r.g;
     const auto &out_ref = r.out_ref, &din_ref = r.din_ref, &dw_ref = r.dw_ref, &din0 = r.din0;
-    // One tile row holds 16 x max(input, output blocks) x W/2 x 8 floats.
-    const std::size_t row_floats = 16 * static_cast<std::size_t>((std::max(c.ci, c.co) + 7) / 8) * (c.w / 2) * 8;
+    // One tile row holds 16 x max(input, output blocks) x W/2 x (lanes) floats.
+    const std::size_t row_floats = 16 * static_cast<std::size_t>((std::max(c.ci, c.co) + P::kLanes - 1) / P::kLanes) *
+                                   (c.w / 2) * P::kLanes;
     std::vector<float> out_first, din_first;
     for (const std::size_t band : {std::size_t{0}, std::size_t{1}, 2 * row_floats + 5}) {
       SCOPED_TRACE("band floats " + std::to_string(band));
       ConvWorkspace ws;
       std::vector<float> out(s.out_count()), din = ToFloat(din0), din_both = ToFloat(din0);
       std::vector<float> dw(s.weight_count(), 0.0f);
-      BlockedConvForward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, band);
+      P::Forward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, band);
       EXPECT_LT(ScaledError(out, out_ref), 2e-6);
-      BlockedConvInputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, band);
+      P::InputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, band);
       EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "dL/din";
-      BlockedConvBackward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw.data(), &ws, band);
+      P::Backward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw.data(), &ws, band);
       EXPECT_LT(ScaledError(din_both, din_ref), 2e-6) << "BlockedConvBackward dL/din";
       EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "BlockedConvBackward dL/dW";
       std::vector<float> dw_alone(s.weight_count(), 0.0f);
-      BlockedConvWeightGradient(s, inf.data(), gf.data(), dw_alone.data(), &ws);
+      P::WeightGradient(s, inf.data(), gf.data(), dw_alone.data(), &ws);
       EXPECT_LT(ScaledError(dw_alone, dw_ref), 2e-6) << "BlockedConvWeightGradient";
       if (out_first.empty()) {
         out_first = out;
@@ -436,6 +472,46 @@ TEST(Conv2dFast, FiniteDifferencesRejectAGradientOffByATenthOfAPercent) {
       EXPECT_GT(FiniteDifferenceError(s, 1.001), 5e-4);  // measured 1e-3
     }
   });
+}
+
+// Each kernel the measured choice may take (conv_kernel_choice.h, ConvKernelCandidates), every
+// pass forced to it wherever it applies: the same finite-difference check, and its control.
+// This is where the 16-lane blocked kernels (lanes16) get theirs.
+template <typename Check>
+void ForEachCandidateKernel(const Conv2dShape& s, Check&& check) {
+  const ConvKernel kernels[] = {ConvKernel::kBlocked, ConvKernel::kBlocked16, ConvKernel::kGemm,
+                                ConvKernel::kRowsDirect, ConvKernel::kRowsIm2col};
+  for (ConvKernel kernel : kernels) {
+    bool applies = false;
+    for (ConvPass pass : {ConvPass::kForward, ConvPass::kWeightGradient, ConvPass::kInputGradient}) {
+      const std::vector<ConvKernel> c = ConvKernelCandidates(s, pass);
+      applies = applies || std::find(c.begin(), c.end(), kernel) != c.end();
+      ForceConvKernel(pass, kernel);  // ignored for the passes it does not apply to
+    }
+    if (applies) {
+      SCOPED_TRACE(std::string("kernel ") + ConvKernelName(kernel));
+      check();
+    }
+    for (ConvPass pass : {ConvPass::kForward, ConvPass::kWeightGradient, ConvPass::kInputGradient})
+      ForceConvKernel(pass, std::nullopt);
+  }
+}
+
+TEST(Conv2dFast, EveryCandidateKernelMatchesFiniteDifferencesAndFailsTheControl) {
+  int checked = 0;
+  for (const Conv2dShape& s : kDifferenceShapes) {
+    SCOPED_TRACE(s.ToString());
+    ForEachCandidateKernel(s, [&] {
+      EXPECT_LT(FiniteDifferenceError(s, 1.0), 1e-5);
+      EXPECT_GT(FiniteDifferenceError(s, 1.001), 5e-4);
+      ++checked;
+    });
+  }
+#if defined(__AVX2__) && defined(__FMA__)
+  EXPECT_GE(checked, 3 * static_cast<int>(std::size(kDifferenceShapes)));
+#else
+  EXPECT_EQ(checked, static_cast<int>(std::size(kDifferenceShapes)));  // im2col + GEMM only
+#endif
 }
 
 TEST(Conv2dShape, RejectsBadShapesWithAMessage) {

@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <random>
 #include <stdexcept>
 #include <string>
@@ -16,6 +17,8 @@
 #include "src/common/uniform_values.h"
 #include "src/nn/conv2d.h"
 #include "src/nn/conv2d_reference.h"
+#include "src/nn/conv_blocked.h"
+#include "src/nn/conv_kernel_choice.h"
 #include "src/nn/upsample.h"
 #include "tests/conv_layout_scope.h"
 #include "tests/linear_finite_differences.h"
@@ -35,6 +38,23 @@ Conv2dShape ShapeOf(const Case& c) {
   return Conv2dShape::Make(c.batch, c.ci, 2 * c.h, 2 * c.w, c.co, 3, 1, c.act,
                            c.act == Activation::kSigmoid ? 0.3 : 1.0);
 }
+
+// The fused passes of this build: on 8-lane blocks, and on 16-lane ones (conv_blocked.h,
+// lanes16) on AVX-512F builds. Each test runs for every one, forced (conv_kernel_choice.h).
+std::vector<ConvKernel> FusedWidths() {
+  std::vector<ConvKernel> widths = {ConvKernel::kFused};
+  if (lanes16::BlockedUpsampledConvAvailable(Conv2dShape::Make(1, 32, 8, 8, 16, 3, 1)))
+    widths.push_back(ConvKernel::kFused16);
+  return widths;
+}
+
+class ForcedFusion {
+ public:
+  explicit ForcedFusion(ConvKernel kernel) { ForceConvKernel(ConvPass::kUpsampledFused, kernel); }
+  ~ForcedFusion() { ForceConvKernel(ConvPass::kUpsampledFused, std::nullopt); }
+  ForcedFusion(const ForcedFusion&) = delete;
+  ForcedFusion& operator=(const ForcedFusion&) = delete;
+};
 
 TEST(Conv2dUpsampled, MatchesUpsamplingThenTheReferenceConvolution) {
   const Conv2dShape any = ShapeOf({1, 32, 4, 4, 16, Activation::kElu, false});
@@ -64,42 +84,46 @@ TEST(Conv2dUpsampled, MatchesUpsamplingThenTheReferenceConvolution) {
       {1, 40, 3, 3, 8, Activation::kSigmoid, false},  {2, 9, 6, 13, 20, Activation::kElu, true},
       {1, 64, 2, 16, 32, Activation::kElu, false},    {3, 17, 4, 4, 1, Activation::kIdentity, true},
   };
-  for (const Case& c : cases) {
-    const Conv2dShape s = ShapeOf(c);
-    SCOPED_TRACE(s.ToString());
-    ASSERT_TRUE(Conv2dUpsampledAvailable(s));
-    std::mt19937 rng(5 + c.w * 7 + c.ci);
-    const std::size_t x_count = static_cast<std::size_t>(c.batch) * c.ci * c.h * c.w;
-    const auto x = UniformValues(x_count, -1.0, 1.0, &rng);
-    const auto w = UniformValues(s.weight_count(), -0.3, 0.3, &rng);
-    const auto b = UniformValues(s.out_channels, -0.2, 0.2, &rng);
-    const auto g = UniformValues(s.out_count(), -1.0, 1.0, &rng);
-    const auto dx0 = UniformValues(x_count, -1.0, 1.0, &rng);
-    // Reference: u = nearest_x2(x), the reference convolution, its backward, then the upsampling's.
-    std::vector<double> u(s.in_count()), out_ref(s.out_count()), du(s.in_count());
-    Upsample2xForward(x.data(), u.data(), static_cast<std::size_t>(c.batch) * c.ci, c.h, c.w);
-    Conv2dForwardReference(s, u.data(), w.data(), b.data(), out_ref.data());
-    std::vector<double> g_ref = g, dw_ref(s.weight_count(), 0.5), db_ref(s.out_channels, 0.25), dx_ref = dx0;
-    Conv2dBackwardReference(s, u.data(), w.data(), out_ref.data(), g_ref.data(), du.data(), false, dw_ref.data(),
-                            db_ref.data());
-    Upsample2xBackward(du.data(), dx_ref.data(), static_cast<std::size_t>(c.batch) * c.ci, c.h, c.w, c.accumulate);
+  for (const ConvKernel fused : FusedWidths()) {
+    SCOPED_TRACE(ConvKernelName(fused));
+    const ForcedFusion width(fused);
+    for (const Case& c : cases) {
+      const Conv2dShape s = ShapeOf(c);
+      SCOPED_TRACE(s.ToString());
+      ASSERT_TRUE(Conv2dUpsampledAvailable(s));
+      std::mt19937 rng(5 + c.w * 7 + c.ci);
+      const std::size_t x_count = static_cast<std::size_t>(c.batch) * c.ci * c.h * c.w;
+      const auto x = UniformValues(x_count, -1.0, 1.0, &rng);
+      const auto w = UniformValues(s.weight_count(), -0.3, 0.3, &rng);
+      const auto b = UniformValues(s.out_channels, -0.2, 0.2, &rng);
+      const auto g = UniformValues(s.out_count(), -1.0, 1.0, &rng);
+      const auto dx0 = UniformValues(x_count, -1.0, 1.0, &rng);
+      // Reference: u = nearest_x2(x), the reference convolution, its backward, then the upsampling's.
+      std::vector<double> u(s.in_count()), out_ref(s.out_count()), du(s.in_count());
+      Upsample2xForward(x.data(), u.data(), static_cast<std::size_t>(c.batch) * c.ci, c.h, c.w);
+      Conv2dForwardReference(s, u.data(), w.data(), b.data(), out_ref.data());
+      std::vector<double> g_ref = g, dw_ref(s.weight_count(), 0.5), db_ref(s.out_channels, 0.25), dx_ref = dx0;
+      Conv2dBackwardReference(s, u.data(), w.data(), out_ref.data(), g_ref.data(), du.data(), false, dw_ref.data(),
+                              db_ref.data());
+      Upsample2xBackward(du.data(), dx_ref.data(), static_cast<std::size_t>(c.batch) * c.ci, c.h, c.w, c.accumulate);
 
-    const auto xf = ToFloat(x), wf = ToFloat(w), bf = ToFloat(b);
-    ConvWorkspace ws;
-    std::vector<float> out(s.out_count());
-    Conv2dUpsampledForward(s, xf.data(), wf.data(), bf.data(), out.data(), &ws);
-    EXPECT_LT(ScaledError(out, out_ref), 2e-6);
-    std::vector<float> gf = ToFloat(g), dx = ToFloat(dx0), dw(s.weight_count(), 0.5f), db(s.out_channels, 0.25f);
-    Conv2dUpsampledBackward(s, xf.data(), wf.data(), out.data(), gf.data(), dx.data(), c.accumulate, dw.data(),
-                            db.data(), &ws);
-    EXPECT_LT(ScaledError(dx, dx_ref), 2e-6) << "dL/dx";
-    EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "dL/dW";
-    EXPECT_LT(ScaledError(db, db_ref), 2e-6) << "dL/db";
-    // dx null (dW and db only) gives the same dW.
-    std::vector<float> g2 = ToFloat(g), dw2(s.weight_count(), 0.5f), db2(s.out_channels, 0.25f);
-    Conv2dUpsampledBackward(s, xf.data(), wf.data(), out.data(), g2.data(), nullptr, false, dw2.data(), db2.data(),
-                            &ws);
-    EXPECT_EQ(dw2, dw);
+      const auto xf = ToFloat(x), wf = ToFloat(w), bf = ToFloat(b);
+      ConvWorkspace ws;
+      std::vector<float> out(s.out_count());
+      Conv2dUpsampledForward(s, xf.data(), wf.data(), bf.data(), out.data(), &ws);
+      EXPECT_LT(ScaledError(out, out_ref), 2e-6);
+      std::vector<float> gf = ToFloat(g), dx = ToFloat(dx0), dw(s.weight_count(), 0.5f), db(s.out_channels, 0.25f);
+      Conv2dUpsampledBackward(s, xf.data(), wf.data(), out.data(), gf.data(), dx.data(), c.accumulate, dw.data(),
+                              db.data(), &ws);
+      EXPECT_LT(ScaledError(dx, dx_ref), 2e-6) << "dL/dx";
+      EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "dL/dW";
+      EXPECT_LT(ScaledError(db, db_ref), 2e-6) << "dL/db";
+      // dx null (dW and db only) gives the same dW.
+      std::vector<float> g2 = ToFloat(g), dw2(s.weight_count(), 0.5f), db2(s.out_channels, 0.25f);
+      Conv2dUpsampledBackward(s, xf.data(), wf.data(), out.data(), g2.data(), nullptr, false, dw2.data(), db2.data(),
+                              &ws);
+      EXPECT_EQ(dw2, dw);
+    }
   }
 }
 
@@ -137,9 +161,13 @@ TEST(Conv2dUpsampled, GradientsMatchFiniteDifferencesOfTheFloatForward) {
   ASSERT_FALSE(Conv2dUpsampledAvailable(ShapeOf(kDifferenceCases[0])));
   return;
 #endif
-  for (const Case& c : kDifferenceCases) {
-    SCOPED_TRACE(ShapeOf(c).ToString());
-    EXPECT_LT(FiniteDifferenceError(c, 1.0), 1e-5);
+  for (const ConvKernel fused : FusedWidths()) {
+    SCOPED_TRACE(ConvKernelName(fused));
+    const ForcedFusion width(fused);
+    for (const Case& c : kDifferenceCases) {
+      SCOPED_TRACE(ShapeOf(c).ToString());
+      EXPECT_LT(FiniteDifferenceError(c, 1.0), 1e-5);
+    }
   }
 }
 
@@ -148,9 +176,13 @@ TEST(Conv2dUpsampled, FiniteDifferencesRejectAGradientOffByATenthOfAPercent) {
   ASSERT_FALSE(Conv2dUpsampledAvailable(ShapeOf(kDifferenceCases[0])));
   return;
 #endif
-  for (const Case& c : kDifferenceCases) {
-    SCOPED_TRACE(ShapeOf(c).ToString());
-    EXPECT_GT(FiniteDifferenceError(c, 1.001), 5e-4);
+  for (const ConvKernel fused : FusedWidths()) {
+    SCOPED_TRACE(ConvKernelName(fused));
+    const ForcedFusion width(fused);
+    for (const Case& c : kDifferenceCases) {
+      SCOPED_TRACE(ShapeOf(c).ToString());
+      EXPECT_GT(FiniteDifferenceError(c, 1.001), 5e-4);
+    }
   }
 }
 

@@ -536,6 +536,10 @@ void ForwardWith(ConvKernel kernel, const Conv2dShape& s, const float* in, const
     BlockedConvForward(s, in, weight, bias, out, ws);
     return;
   }
+  if (kernel == ConvKernel::kBlocked16) {
+    lanes16::BlockedConvForward(s, in, weight, bias, out, ws);
+    return;
+  }
   if (kernel == ConvKernel::kGemm) {
     Conv2dForwardGemm(s, in, weight, bias, out, ws);
     return;
@@ -672,6 +676,8 @@ void WeightGradientWith(ConvKernel kernel, const Conv2dShape& s, const float* in
                         float* dweight, ConvWorkspace* ws) {
   if (kernel == ConvKernel::kBlocked) {
     BlockedConvWeightGradient(s, in, g, dweight, ws);
+  } else if (kernel == ConvKernel::kBlocked16) {
+    lanes16::BlockedConvWeightGradient(s, in, g, dweight, ws);
   } else if (kernel == ConvKernel::kGemm) {
     Conv2dWeightGradientGemm(s, in, g, dweight, nullptr, ws);
   } else if (kernel == ConvKernel::kRowsDirect) {
@@ -687,6 +693,10 @@ void InputGradientWith(ConvKernel kernel, const Conv2dShape& s, const float* wei
     BlockedConvInputGradient(s, weight, g, din, accumulate, ws);
   } else if (kernel == ConvKernel::kBlocked) {
     BlockedConvInputGradientStride2(s, weight, g, din, accumulate, ws);
+  } else if (kernel == ConvKernel::kBlocked16 && s.stride == 1) {
+    lanes16::BlockedConvInputGradient(s, weight, g, din, accumulate, ws);
+  } else if (kernel == ConvKernel::kBlocked16) {
+    lanes16::BlockedConvInputGradientStride2(s, weight, g, din, accumulate, ws);
   } else if (kernel == ConvKernel::kGemm) {
     Conv2dInputGradientGemm(s, weight, g, din, accumulate, ws);
   } else if (kernel == ConvKernel::kRowsIm2col) {
@@ -712,9 +722,10 @@ void BackwardWith(ConvKernel dw_kernel, ConvKernel din_kernel, const Conv2dShape
   const bool din_rows = din != nullptr && din_kernel == ConvKernel::kRowsIm2col;
   const float* g_rows = dw_kernel == ConvKernel::kRowsIm2col || din_rows ? GradientRows(s, g, ws) : nullptr;
   // Both passes blocked at stride 1: g is copied into the blocked layout once.
-  if (din != nullptr && dw_kernel == ConvKernel::kBlocked && din_kernel == ConvKernel::kBlocked && s.stride == 1) {
-    BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
-    return;
+  if (din != nullptr && dw_kernel == din_kernel && s.stride == 1) {
+    if (dw_kernel == ConvKernel::kBlocked) return BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
+    if (dw_kernel == ConvKernel::kBlocked16)
+      return lanes16::BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
   }
   WeightGradientWith(dw_kernel, s, in, g, g_rows, dweight, ws);
   if (din != nullptr) InputGradientWith(din_kernel, s, weight, g, g_rows, din, accumulate_din, ws);
@@ -731,6 +742,18 @@ void BackwardFast(const Conv2dShape& s, const float* in, const float* weight, co
   // The first layer has no dL/din: its kernel is neither measured nor recorded.
   const ConvKernel din_kernel = din != nullptr ? KernelFor(s, ConvPass::kInputGradient) : dw_kernel;
   BackwardWith(dw_kernel, din_kernel, s, in, weight, g, din, accumulate_din, dweight, ws);
+}
+
+// The fused upconv passes on 8-lane (wide false) or 16-lane blocks.
+void UpsampledForwardWith(bool wide, const Conv2dShape& s, const float* x, const float* weight, const float* bias,
+                          float* out, ConvWorkspace* ws) {
+  if (wide) return lanes16::BlockedUpsampledConvForward(s, x, weight, bias, out, ws);
+  BlockedUpsampledConvForward(s, x, weight, bias, out, ws);
+}
+void UpsampledBackwardWith(bool wide, const Conv2dShape& s, const float* x, const float* weight, const float* g,
+                           float* dx, bool accumulate, float* dweight, ConvWorkspace* ws) {
+  if (wide) return lanes16::BlockedUpsampledConvBackward(s, x, weight, g, dx, accumulate, dweight, ws);
+  BlockedUpsampledConvBackward(s, x, weight, g, dx, accumulate, dweight, ws);
 }
 
 // Deterministic scratch values in [-0.5, 0.5): the kernels' speed does not depend on them,
@@ -782,10 +805,11 @@ double TimePass(const Conv2dShape& s, ConvPass pass, ConvKernel kernel) {
         // A whole upconv, forward and backward: x is the first quarter of `in`, dx the first
         // quarter of `din`. g is refilled first: the backward turns dL/dout into dL/dpre in place.
         FillScratch(g.data(), out_count, 4);
-        if (kernel == ConvKernel::kFused) {
-          Conv2dUpsampledForward(s, in.data(), weight.data(), bias.data(), out.data(), &ws);
-          Conv2dUpsampledBackward(s, in.data(), weight.data(), out.data(), g.data(), din.data(), false,
-                                  dweight.data(), dbias.data(), &ws);
+        if (kernel == ConvKernel::kFused || kernel == ConvKernel::kFused16) {
+          const bool wide = kernel == ConvKernel::kFused16;
+          UpsampledForwardWith(wide, s, in.data(), weight.data(), bias.data(), out.data(), &ws);
+          ActivationAndBiasBackward(s, out.data(), g.data(), dbias.data());
+          UpsampledBackwardWith(wide, s, in.data(), weight.data(), g.data(), din.data(), false, dweight.data(), &ws);
         } else {
           up.Resize(in_count);
           dup.Resize(in_count);
@@ -821,11 +845,16 @@ double TimePass(const Conv2dShape& s, ConvPass pass, ConvKernel kernel) {
 // (kRowsDirect) bounds only skip shapes where the rules never found them faster.
 std::vector<ConvKernel> ConvKernelCandidates(const Conv2dShape& s, ConvPass pass) {
   if (pass == ConvPass::kUpsampledFused) {
-    if (BlockedUpsampledConvAvailable(s)) return {ConvKernel::kFused, ConvKernel::kUnfused};
-    return {ConvKernel::kUnfused};
+    std::vector<ConvKernel> kernels;
+    if (BlockedUpsampledConvAvailable(s)) kernels.push_back(ConvKernel::kFused);
+    if (lanes16::BlockedUpsampledConvAvailable(s)) kernels.push_back(ConvKernel::kFused16);
+    kernels.push_back(ConvKernel::kUnfused);
+    return kernels;
   }
   std::vector<ConvKernel> kernels;
-  if (BlockedConvAvailable(s) && s.out_channels >= 16 && s.out_width() >= 16) kernels.push_back(ConvKernel::kBlocked);
+  const bool blockable = s.out_channels >= 16 && s.out_width() >= 16;
+  if (blockable && BlockedConvAvailable(s)) kernels.push_back(ConvKernel::kBlocked);
+  if (blockable && lanes16::BlockedConvAvailable(s)) kernels.push_back(ConvKernel::kBlocked16);
   // The two im2col kernels form a (Ci k k) x (N Ho Wo) matrix: on the wide rows, where the
   // rules never take them, only while it stays within 256 MB (the paper net's full-scale
   // layers at batch 4 would need 0.3-0.8 GB for a pass that cannot win there).
@@ -856,13 +885,18 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
 bool Conv2dUpsampledAvailable(const Conv2dShape& s) { return BlockedUpsampledConvAvailable(s); }
 
 // The routing above (KernelFor; the rule: FuseUpsampling).
-bool Conv2dUpsampledFused(const Conv2dShape& s) { return KernelFor(s, ConvPass::kUpsampledFused) == ConvKernel::kFused; }
+bool Conv2dUpsampledFused(const Conv2dShape& s) { return KernelFor(s, ConvPass::kUpsampledFused) != ConvKernel::kUnfused; }
+
+namespace {
+// The fused pass chosen for s: on 16-lane blocks where the choice says so.
+bool WideFusedPass(const Conv2dShape& s) { return KernelFor(s, ConvPass::kUpsampledFused) == ConvKernel::kFused16; }
+}  // namespace
 
 void Conv2dUpsampledForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias, float* out,
                             ConvWorkspace* ws) {
   s.Validate();
   if (!Conv2dUpsampledAvailable(s)) throw std::logic_error("Conv2dUpsampledForward: no fused pass for " + s.ToString());
-  BlockedUpsampledConvForward(s, x, weight, bias, out, ws);
+  UpsampledForwardWith(WideFusedPass(s), s, x, weight, bias, out, ws);
 }
 
 void Conv2dUpsampledBackward(const Conv2dShape& s, const float* x, const float* weight, const float* out, float* dout,
@@ -870,7 +904,7 @@ void Conv2dUpsampledBackward(const Conv2dShape& s, const float* x, const float* 
   s.Validate();
   if (!Conv2dUpsampledAvailable(s)) throw std::logic_error("Conv2dUpsampledBackward: no fused pass for " + s.ToString());
   ActivationAndBiasBackward(s, out, dout, dbias);
-  BlockedUpsampledConvBackward(s, x, weight, dout, dx, accumulate_dx, dweight, ws);
+  UpsampledBackwardWith(WideFusedPass(s), s, x, weight, dout, dx, accumulate_dx, dweight, ws);
 }
 
 #endif  // ZDEPTH_SIMD_KERNELS

@@ -20,55 +20,29 @@
 
 namespace zdepth::nn {
 
-// Built (AVX2 + FMA) and meant for this shape: odd kernel (the forward takes stride 1 or 2,
-// dL/din stride 1).
-bool BlockedConvAvailable(const Conv2dShape& s);
+// The 8-lane passes (__m256, AVX2 + FMA builds), also under the plain names below.
+namespace lanes8 {
+#include "src/nn/conv_blocked_passes.inc"
+}  // namespace lanes8
 
-// Same contracts as the passes of Conv2dForward / Conv2dBackward (conv2d.h). 3x3, 5x5 and 7x7
-// stride 1 with even H and W (the forward and dL/din) run as Winograd F(2x2, 3x3): 16 channel
-// GEMMs on transformed 4x4 tiles (5x5 and 7x7 as 2 x 2 and 3 x 3 sub-kernels of 3x3 at even
-// offsets, sharing the tiles), in bands of tile rows whose transformed tiles take at most
-// winograd_band_floats floats (0: the default, L3-sized; tests pass small bands).
-void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
-                        ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
-// Whether BlockedConvForward and dW (input_gradient false) or the stride-1 dL/din (true) of s
-// run as Winograd: 3x3, 5x5 or 7x7 stride 1, even H and W, >= 32 channels on both sides, >= 32
-// tiles of 2 x 2 (the dW: >= 128, on AVX-512VL builds >= 256).
-bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient);
-// Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
-void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                              ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
+// The same passes on blocks of 16 channels (__m512, AVX-512F builds; elsewhere every
+// lanes16::...Available is false). On CPUs whose 512-bit FMA is not split in two (Zen 5,
+// Intel) they do twice the work per instruction; the kernel choice (conv_kernel_choice.h)
+// measures them against the 8-lane ones.
+namespace lanes16 {
+#include "src/nn/conv_blocked_passes.inc"
+}  // namespace lanes16
 
-// dweight (Co, Ci, k, k) += sum over images and output pixels of g(o, y, x) in(i, s y + ky - p,
-// s x + kx - p), stride 1 or 2; tiles of 3 output blocks x 4 input channels of one tap along
-// an output row (12 accumulators), each (output blocks, input block) item owned by one thread.
-// Where BlockedConvUsesWinograd(s, false) with >= 128 tiles, as Winograd F(3x3, 2x2) over the
-// same 4x4 input tiles (5x5 and 7x7 by the forward's sub-kernels; here and in
-// BlockedConvBackward).
-void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
-                               ConvWorkspace* ws);
-
-// Stride 2: dL/din as four stride-1 correlations of g with the sub-kernels of each input
-// parity (ry, rx), scattered into din(2a + ry, 2b + rx); overwritten or added to.
-void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din,
-                                     bool accumulate, ConvWorkspace* ws);
-
-// Stride 1: dW and dL/din together, with g copied into the blocked layout once.
-void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
-                         bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
-
-// The 3x3 stride-1 convolution s of u = nearest_x2(x) (s.in_height = 2h, s.in_width = 2w, x
-// (N, Ci, h, w)) without u: each output parity (dy, dx) is a 2 x 2 correlation of x with the
-// 3 x 3 taps summed per x pixel read, 16 multiplies per 2 x 2 outputs instead of 36. Built
-// (AVX2 + FMA) and meant for s: 3x3, stride 1, even sizes.
-bool BlockedUpsampledConvAvailable(const Conv2dShape& s);
-// out (N, Co, 2h, 2w) = act(conv(u, W) + b).
-void BlockedUpsampledConvForward(const Conv2dShape& s, const float* x, const float* weight, const float* bias,
-                                 float* out, ConvWorkspace* ws);
-// g = dL/dpre (N, Co, 2h, 2w); dweight += dL/dW; dx (N, Ci, h, w) = dL/dx through the
-// upsampling, overwritten or added to, or null.
-void BlockedUpsampledConvBackward(const Conv2dShape& s, const float* x, const float* weight, const float* g,
-                                  float* dx, bool accumulate, float* dweight, ConvWorkspace* ws);
+using lanes8::BlockedConvAvailable;
+using lanes8::BlockedConvBackward;
+using lanes8::BlockedConvForward;
+using lanes8::BlockedConvInputGradient;
+using lanes8::BlockedConvInputGradientStride2;
+using lanes8::BlockedConvUsesWinograd;
+using lanes8::BlockedConvWeightGradient;
+using lanes8::BlockedUpsampledConvAvailable;
+using lanes8::BlockedUpsampledConvBackward;
+using lanes8::BlockedUpsampledConvForward;
 
 }  // namespace zdepth::nn
 

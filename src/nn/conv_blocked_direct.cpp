@@ -5,9 +5,6 @@
 // and these kernels elsewhere.
 #include "src/nn/conv_blocked.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
-#include <immintrin.h>
-#endif
 
 #include <omp.h>
 
@@ -22,9 +19,9 @@
 
 namespace zdepth::nn {
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if ZDEPTH_BLOCKED_BUILT
 
-namespace blocked {
+namespace ZDEPTH_BLOCKED_NS {
 namespace {
 
 constexpr std::size_t kWeightChunkBytes = 192 * 1024;  // of Zen 1's 512 KB L2 per core
@@ -35,13 +32,13 @@ template <int NB, int UR, int STRIDE>
 inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int out_block0, int y, int x0,
                  int in_block0, int in_block1, float* out_image) {
   constexpr int P = STRIDE * kB;  // floats between the tile's consecutive input pixels
-  __m256 acc[NB][UR];
+  BVec acc[NB][UR];
 #pragma GCC unroll 4
   for (int ii = 0; ii < NB; ++ii) {
     const float* o =
         out_image + ((static_cast<std::size_t>(out_block0 + ii) * b.out_height + y) * b.out_width + x0) * kB;
 #pragma GCC unroll 24
-    for (int jj = 0; jj < UR; ++jj) acc[ii][jj] = in_block0 == 0 ? _mm256_setzero_ps() : _mm256_load_ps(o + jj * kB);
+    for (int jj = 0; jj < UR; ++jj) acc[ii][jj] = in_block0 == 0 ? VZero() : VLoad(o + jj * kB);
   }
   const std::size_t weight_block_floats = b.weight_block();
   const std::size_t plane = static_cast<std::size_t>(b.padded_height) * b.padded_width * kB;
@@ -63,27 +60,27 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
         for (int i = 0; i < ni; ++i) {
           if constexpr (NB == 4 && UR <= 3) {
             // UR broadcast pixels + 1 weight vector at a time + 4 UR accumulators <= 16 registers.
-            const __m256 v0 = _mm256_broadcast_ss(in_px + i);
-            __m256 v1 = v0, v2 = v0;
-            if constexpr (UR > 1) v1 = _mm256_broadcast_ss(in_px + P + i);
-            if constexpr (UR > 2) v2 = _mm256_broadcast_ss(in_px + 2 * P + i);
+            const BVec v0 = VBroadcast(in_px + i);
+            BVec v1 = v0, v2 = v0;
+            if constexpr (UR > 1) v1 = VBroadcast(in_px + P + i);
+            if constexpr (UR > 2) v2 = VBroadcast(in_px + 2 * P + i);
 #pragma GCC unroll 4
             for (int ii = 0; ii < NB; ++ii) {
-              const __m256 w = _mm256_load_ps(w_tap + (i * NB + ii) * kB);
-              acc[ii][0] = _mm256_fmadd_ps(v0, w, acc[ii][0]);
-              if constexpr (UR > 1) acc[ii][1] = _mm256_fmadd_ps(v1, w, acc[ii][1]);
-              if constexpr (UR > 2) acc[ii][2] = _mm256_fmadd_ps(v2, w, acc[ii][2]);
+              const BVec w = VLoad(w_tap + (i * NB + ii) * kB);
+              acc[ii][0] = VFmadd(v0, w, acc[ii][0]);
+              if constexpr (UR > 1) acc[ii][1] = VFmadd(v1, w, acc[ii][1]);
+              if constexpr (UR > 2) acc[ii][2] = VFmadd(v2, w, acc[ii][2]);
             }
           } else {
             // NB weight vectors + 1 broadcast pixel at a time + NB UR accumulators.
-            __m256 w[NB];
+            BVec w[NB];
 #pragma GCC unroll 4
-            for (int ii = 0; ii < NB; ++ii) w[ii] = _mm256_load_ps(w_tap + (i * NB + ii) * kB);
+            for (int ii = 0; ii < NB; ++ii) w[ii] = VLoad(w_tap + (i * NB + ii) * kB);
 #pragma GCC unroll 24
             for (int jj = 0; jj < UR; ++jj) {
-              const __m256 v = _mm256_broadcast_ss(in_px + jj * P + i);
+              const BVec v = VBroadcast(in_px + jj * P + i);
 #pragma GCC unroll 4
-              for (int ii = 0; ii < NB; ++ii) acc[ii][jj] = _mm256_fmadd_ps(v, w[ii], acc[ii][jj]);
+              for (int ii = 0; ii < NB; ++ii) acc[ii][jj] = VFmadd(v, w[ii], acc[ii][jj]);
             }
           }
         }
@@ -95,7 +92,7 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
     float* o =
         out_image + ((static_cast<std::size_t>(out_block0 + ii) * b.out_height + y) * b.out_width + x0) * kB;
 #pragma GCC unroll 24
-    for (int jj = 0; jj < UR; ++jj) _mm256_store_ps(o + jj * kB, acc[ii][jj]);
+    for (int jj = 0; jj < UR; ++jj) VStore(o + jj * kB, acc[ii][jj]);
   }
 }
 
@@ -182,31 +179,31 @@ namespace {
 template <int NOB, int NI, int STRIDE>
 inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, float* dw_tap) {
   constexpr int P = STRIDE * kB;
-  __m256 acc[NOB][NI];
+  BVec acc[NOB][NI];
 #pragma GCC unroll 3
   for (int j = 0; j < NOB; ++j)
 #pragma GCC unroll 8
-    for (int q = 0; q < NI; ++q) acc[j][q] = _mm256_load_ps(dw_tap + (q * NOB + j) * kB);
+    for (int q = 0; q < NI; ++q) acc[j][q] = VLoad(dw_tap + (q * NOB + j) * kB);
   const float* g0 = g_rows[0];
   const float* g1 = NOB > 1 ? g_rows[1] : g_rows[0];
   const float* g2 = NOB > 2 ? g_rows[2] : g_rows[0];
   for (int x = 0; x < wo; ++x, in_px += P) {
-    const __m256 v0 = _mm256_load_ps(g0 + x * kB);
-    __m256 v1 = v0, v2 = v0;
-    if constexpr (NOB > 1) v1 = _mm256_load_ps(g1 + x * kB);
-    if constexpr (NOB > 2) v2 = _mm256_load_ps(g2 + x * kB);
+    const BVec v0 = VLoad(g0 + x * kB);
+    BVec v1 = v0, v2 = v0;
+    if constexpr (NOB > 1) v1 = VLoad(g1 + x * kB);
+    if constexpr (NOB > 2) v2 = VLoad(g2 + x * kB);
 #pragma GCC unroll 8
     for (int q = 0; q < NI; ++q) {
-      const __m256 a = _mm256_broadcast_ss(in_px + q);
-      acc[0][q] = _mm256_fmadd_ps(a, v0, acc[0][q]);
-      if constexpr (NOB > 1) acc[1][q] = _mm256_fmadd_ps(a, v1, acc[1][q]);
-      if constexpr (NOB > 2) acc[2][q] = _mm256_fmadd_ps(a, v2, acc[2][q]);
+      const BVec a = VBroadcast(in_px + q);
+      acc[0][q] = VFmadd(a, v0, acc[0][q]);
+      if constexpr (NOB > 1) acc[1][q] = VFmadd(a, v1, acc[1][q]);
+      if constexpr (NOB > 2) acc[2][q] = VFmadd(a, v2, acc[2][q]);
     }
   }
 #pragma GCC unroll 3
   for (int j = 0; j < NOB; ++j)
 #pragma GCC unroll 8
-    for (int q = 0; q < NI; ++q) _mm256_store_ps(dw_tap + (q * NOB + j) * kB, acc[j][q]);
+    for (int q = 0; q < NI; ++q) VStore(dw_tap + (q * NOB + j) * kB, acc[j][q]);
 }
 
 // dW_b for one (group of NOB output blocks from out_block0, input block in_block) item over the
@@ -315,25 +312,25 @@ void WeightGradientCore(const Conv2dShape& s, const Blocked& b, const float* in_
   }
 }
 
-}  // namespace blocked
+}  // namespace ZDEPTH_BLOCKED_NS
 
-using blocked::BandFloats;
-using blocked::Blocked;
-using blocked::BlockedCore;
-using blocked::Blocks;
-using blocked::FromBlocked;
-using blocked::kB;
-using blocked::kWinogradBandFloats;
-using blocked::LayerTaps;
-using blocked::MakeBlocked;
-using blocked::MirroredTaps;
-using blocked::PackWeights;
-using blocked::ToBlocked;
-using blocked::WeightGradientCore;
-using blocked::WinogradApplies;
-using blocked::WinogradConvolution;
-using blocked::WinogradWeightGradient;
-using blocked::WinogradWeightGradientApplies;
+using ZDEPTH_BLOCKED_NS::BandFloats;
+using ZDEPTH_BLOCKED_NS::Blocked;
+using ZDEPTH_BLOCKED_NS::BlockedCore;
+using ZDEPTH_BLOCKED_NS::Blocks;
+using ZDEPTH_BLOCKED_NS::FromBlocked;
+using ZDEPTH_BLOCKED_NS::kB;
+using ZDEPTH_BLOCKED_NS::kWinogradBandFloats;
+using ZDEPTH_BLOCKED_NS::LayerTaps;
+using ZDEPTH_BLOCKED_NS::MakeBlocked;
+using ZDEPTH_BLOCKED_NS::MirroredTaps;
+using ZDEPTH_BLOCKED_NS::PackWeights;
+using ZDEPTH_BLOCKED_NS::ToBlocked;
+using ZDEPTH_BLOCKED_NS::WeightGradientCore;
+using ZDEPTH_BLOCKED_NS::WinogradApplies;
+using ZDEPTH_BLOCKED_NS::WinogradConvolution;
+using ZDEPTH_BLOCKED_NS::WinogradWeightGradient;
+using ZDEPTH_BLOCKED_NS::WinogradWeightGradientApplies;
 
 namespace {
 
@@ -354,6 +351,8 @@ void InputGradientCore(const Conv2dShape& s, const Blocked& gb, const float* g_b
 }
 
 }  // namespace
+
+namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedConvAvailable(const Conv2dShape& s) { return s.kernel % 2 == 1; }
 
@@ -487,7 +486,11 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats);
 }
 
-#else  // no AVX2
+}  // namespace ZDEPTH_BLOCKED_API_NS
+
+#else  // not built: stubs, never routed to (Available is false)
+
+namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedConvAvailable(const Conv2dShape&) { return false; }
 void BlockedConvForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*,
@@ -498,6 +501,8 @@ void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, f
 void BlockedConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
                          ConvWorkspace*, std::size_t) {}
 void BlockedConvInputGradientStride2(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
+
+}  // namespace ZDEPTH_BLOCKED_API_NS
 
 #endif
 

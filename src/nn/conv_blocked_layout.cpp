@@ -8,9 +8,9 @@
 
 namespace zdepth::nn {
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if ZDEPTH_BLOCKED_BUILT
 
-namespace blocked {
+namespace ZDEPTH_BLOCKED_NS {
 
 Blocked MakeBlocked(int batch, int in_channels, int out_channels, int height, int width, int k, int stride) {
   Blocked b;
@@ -78,8 +78,8 @@ void FromBlocked(const float* out_b, const Blocked& b, int channels, int height,
   }
 }
 
-}  // namespace blocked
+}  // namespace ZDEPTH_BLOCKED_NS
 
-#endif  // defined(__AVX2__) && defined(__FMA__)
+#endif  // ZDEPTH_BLOCKED_BUILT
 
 }  // namespace zdepth::nn

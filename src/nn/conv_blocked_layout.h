@@ -20,14 +20,15 @@
 #include <cstdint>
 
 #include "src/nn/conv2d.h"
+#include "src/nn/conv_blocked_vector.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if ZDEPTH_BLOCKED_BUILT
 
-namespace zdepth::nn::blocked {
+namespace zdepth::nn::ZDEPTH_BLOCKED_NS {
 
 // ---- The blocked layout (conv_blocked_layout.cpp) ----
 
-inline constexpr int kB = 8;  // channels per block = AVX2 lanes
+inline constexpr int kB = ZDEPTH_BLOCK_LANES;  // channels per block = the vector's lanes
 // Accumulators per register tile: 12 of AVX2's 16 vector registers. With AVX-512VL the same
 // 256-bit instructions have 32 registers, and tiles of 24 need fewer loads per FMA (4 output
 // blocks: 4 weight vectors + 6 broadcasts per 24 FMAs instead of 4 + 3 per 12), which measured
@@ -198,8 +199,8 @@ void WinogradWeights(int out_channels, int in_channels, const Blocked& vb, const
 void AddSubKernelWeightGradients(const float* m, std::size_t m_floats, int out_channels, int in_channels, int k,
                                  float* dweight);
 
-}  // namespace zdepth::nn::blocked
+}  // namespace zdepth::nn::ZDEPTH_BLOCKED_NS
 
-#endif  // defined(__AVX2__) && defined(__FMA__)
+#endif  // ZDEPTH_BLOCKED_BUILT
 
 #endif  // ZDEPTH_SRC_NN_CONV_BLOCKED_LAYOUT_H_

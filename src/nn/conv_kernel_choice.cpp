@@ -12,6 +12,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <limits>
 #include <sstream>
 #include <stdexcept>
@@ -21,7 +22,8 @@ namespace zdepth::nn {
 namespace {
 
 constexpr const char* kPassNames[] = {"forward", "dW", "dL/din", "upsampled"};
-constexpr const char* kKernelNames[] = {"blocked", "gemm", "rows_direct", "rows_im2col", "fused", "unfused"};
+constexpr const char* kKernelNames[] = {"blocked", "gemm",    "rows_direct", "rows_im2col",
+                                        "fused",   "unfused", "blocked16",   "fused16"};
 
 // ZDEPTH_CONV_KERNELS, read once.
 KernelPolicy EnvironmentPolicy() {
@@ -119,7 +121,7 @@ const char* ConvPassName(ConvPass pass) { return kPassNames[static_cast<int>(pas
 const char* ConvKernelName(ConvKernel kernel) { return kKernelNames[static_cast<int>(kernel)]; }
 
 bool ParseConvPass(const std::string& name, ConvPass* pass) {
-  for (int i = 0; i < 4; ++i)
+  for (int i = 0; i < static_cast<int>(std::size(kPassNames)); ++i)
     if (name == kPassNames[i]) {
       *pass = static_cast<ConvPass>(i);
       return true;
@@ -128,7 +130,7 @@ bool ParseConvPass(const std::string& name, ConvPass* pass) {
 }
 
 bool ParseConvKernel(const std::string& name, ConvKernel* kernel) {
-  for (int i = 0; i < 6; ++i)
+  for (int i = 0; i < static_cast<int>(std::size(kKernelNames)); ++i)
     if (name == kKernelNames[i]) {
       *kernel = static_cast<ConvKernel>(i);
       return true;

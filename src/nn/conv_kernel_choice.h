@@ -44,9 +44,11 @@ enum class ConvPass { kForward, kWeightGradient, kInputGradient, kUpsampledFused
 // The float kernels (conv2d.cpp's routing table): kBlocked: the channel-blocked layout
 // (conv_blocked.h: direct, Winograd, parity phases); kGemm: im2col + GEMM (conv2d_gemm.h);
 // kRowsDirect / kRowsIm2col: the row kernels (conv_kernels.h) on the tensor rows in place / on
-// an im2col matrix. For kUpsampledFused the two candidates are kFused (conv_blocked.h's pass
-// that reads x) and kUnfused (upsample, then the convolution's own tuned passes).
-enum class ConvKernel { kBlocked, kGemm, kRowsDirect, kRowsIm2col, kFused, kUnfused };
+// an im2col matrix; kBlocked16: the blocked layout on blocks of 16 channels (conv_blocked.h,
+// lanes16: AVX-512F builds). For kUpsampledFused the candidates are kFused / kFused16
+// (conv_blocked.h's pass that reads x, 8 or 16 lanes) and kUnfused (upsample, then the
+// convolution's own measured passes).
+enum class ConvKernel { kBlocked, kGemm, kRowsDirect, kRowsIm2col, kFused, kUnfused, kBlocked16, kFused16 };
 
 // Bumped whenever a kernel's speed changes enough to invalidate cached choices.
 constexpr int kKernelSetVersion = 1;

@@ -12,18 +12,15 @@
 // (A^T M A) added back into the k x k taps it owns.
 #include "src/nn/conv_blocked_layout.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
-#include <immintrin.h>
-#endif
 
 #include <algorithm>
 #include <cstddef>
 
 namespace zdepth::nn {
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if ZDEPTH_BLOCKED_BUILT
 
-namespace blocked {
+namespace ZDEPTH_BLOCKED_NS {
 namespace {
 
 // WinogradWeights (conv_blocked_layout.h) for either kind of taps.
@@ -37,32 +34,29 @@ void TransformSubKernels(int out_channels, int in_channels, const Blocked& vb, c
     // Tap (p, q) of the run's sub-kernel in the 8 lanes; a full run is built in registers (8
     // scalar stores read back as one vector would stall on store forwarding).
     auto tap = [&](int p, int q) {
-      if ((p == 0 && sa > 0) || (q == 0 && sb > 0) || valid == 0) return _mm256_setzero_ps();  // sub-kernel sa - 1's
+      if ((p == 0 && sa > 0) || (q == 0 && sb > 0) || valid == 0) return VZero();  // sub-kernel sa - 1's
       const int ky = 2 * sa + p, kx = 2 * sb + q;
-      if (valid == kB)
-        return _mm256_setr_ps(value(o0, i, ky, kx), value(o0 + 1, i, ky, kx), value(o0 + 2, i, ky, kx),
-                              value(o0 + 3, i, ky, kx), value(o0 + 4, i, ky, kx), value(o0 + 5, i, ky, kx),
-                              value(o0 + 6, i, ky, kx), value(o0 + 7, i, ky, kx));
-      alignas(32) float g[kB] = {};
+      if (valid == kB) return VFromLanes([&](int o) { return value(o0 + o, i, ky, kx); });
+      alignas(64) float g[kB] = {};
       for (int o = 0; o < valid; ++o) g[o] = value(o0 + o, i, ky, kx);
-      return _mm256_load_ps(g);
+      return VLoad(g);
     };
-    const __m256 half = _mm256_set1_ps(0.5f);
-    __m256 gg[4][3];
+    const BVec half = VSet1(0.5f);
+    BVec gg[4][3];
     for (int x = 0; x < 3; ++x) {
-      const __m256 g0 = tap(0, x), g1 = tap(1, x), g2 = tap(2, x);
-      const __m256 s02 = _mm256_add_ps(g0, g2);
+      const BVec g0 = tap(0, x), g1 = tap(1, x), g2 = tap(2, x);
+      const BVec s02 = VAdd(g0, g2);
       gg[0][x] = g0;
-      gg[1][x] = _mm256_mul_ps(half, _mm256_add_ps(s02, g1));
-      gg[2][x] = _mm256_mul_ps(half, _mm256_sub_ps(s02, g1));
+      gg[1][x] = VMul(half, VAdd(s02, g1));
+      gg[2][x] = VMul(half, VSub(s02, g1));
       gg[3][x] = g2;
     }
     for (int r = 0; r < 4; ++r) {
-      const __m256 s02 = _mm256_add_ps(gg[r][0], gg[r][2]);
-      _mm256_store_ps(packed + (4 * r + 0) * pack_floats + at, gg[r][0]);
-      _mm256_store_ps(packed + (4 * r + 1) * pack_floats + at, _mm256_mul_ps(half, _mm256_add_ps(s02, gg[r][1])));
-      _mm256_store_ps(packed + (4 * r + 2) * pack_floats + at, _mm256_mul_ps(half, _mm256_sub_ps(s02, gg[r][1])));
-      _mm256_store_ps(packed + (4 * r + 3) * pack_floats + at, gg[r][2]);
+      const BVec s02 = VAdd(gg[r][0], gg[r][2]);
+      VStore(packed + (4 * r + 0) * pack_floats + at, gg[r][0]);
+      VStore(packed + (4 * r + 1) * pack_floats + at, VMul(half, VAdd(s02, gg[r][1])));
+      VStore(packed + (4 * r + 2) * pack_floats + at, VMul(half, VSub(s02, gg[r][1])));
+      VStore(packed + (4 * r + 3) * pack_floats + at, gg[r][2]);
     }
   });
 }
@@ -105,8 +99,8 @@ void AddSubKernelWeightGradients(const float* m, std::size_t m_floats, int out_c
         }
 }
 
-}  // namespace blocked
+}  // namespace ZDEPTH_BLOCKED_NS
 
-#endif  // defined(__AVX2__) && defined(__FMA__)
+#endif  // ZDEPTH_BLOCKED_BUILT
 
 }  // namespace zdepth::nn

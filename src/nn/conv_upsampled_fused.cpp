@@ -17,17 +17,17 @@
 
 namespace zdepth::nn {
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if ZDEPTH_BLOCKED_BUILT
 
-using blocked::Blocked;
-using blocked::BlockedCore;
-using blocked::Blocks;
-using blocked::FromBlocked;
-using blocked::kB;
-using blocked::MakeBlocked;
-using blocked::PackWeights;
-using blocked::ToBlocked;
-using blocked::WeightGradientCore;
+using ZDEPTH_BLOCKED_NS::Blocked;
+using ZDEPTH_BLOCKED_NS::BlockedCore;
+using ZDEPTH_BLOCKED_NS::Blocks;
+using ZDEPTH_BLOCKED_NS::FromBlocked;
+using ZDEPTH_BLOCKED_NS::kB;
+using ZDEPTH_BLOCKED_NS::MakeBlocked;
+using ZDEPTH_BLOCKED_NS::PackWeights;
+using ZDEPTH_BLOCKED_NS::ToBlocked;
+using ZDEPTH_BLOCKED_NS::WeightGradientCore;
 
 namespace {
 
@@ -104,6 +104,8 @@ void ToBlockedParities(const float* g, int channels, const Blocked& gs, int g_bl
 }
 
 }  // namespace
+
+namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedUpsampledConvAvailable(const Conv2dShape& s) {
   return s.kernel == 3 && s.stride == 1 && s.in_height % 2 == 0 && s.in_width % 2 == 0;
@@ -182,13 +184,19 @@ void BlockedUpsampledConvBackward(const Conv2dShape& s, const float* x, const fl
   FromBlocked(ws->gradient.data(), gs, Ci, b.out_height, b.out_width, nullptr, accumulate, dx);
 }
 
-#else  // no AVX2
+}  // namespace ZDEPTH_BLOCKED_API_NS
+
+#else  // not built: stubs, never routed to (Available is false)
+
+namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedUpsampledConvAvailable(const Conv2dShape&) { return false; }
 void BlockedUpsampledConvForward(const Conv2dShape&, const float*, const float*, const float*, float*,
                                  ConvWorkspace*) {}
 void BlockedUpsampledConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
                                   ConvWorkspace*) {}
+
+}  // namespace ZDEPTH_BLOCKED_API_NS
 
 #endif
 

@@ -17,9 +17,6 @@
 // The weight gradient runs as F(3x3, 2x2) over the same input tiles (WinogradWeightGradient).
 #include "src/nn/conv_blocked.h"
 
-#if defined(__AVX2__) && defined(__FMA__)
-#include <immintrin.h>
-#endif
 
 #include <algorithm>
 #include <cstddef>
@@ -30,9 +27,9 @@
 
 namespace zdepth::nn {
 
-#if defined(__AVX2__) && defined(__FMA__)
+#if ZDEPTH_BLOCKED_BUILT
 
-namespace blocked {
+namespace ZDEPTH_BLOCKED_NS {
 namespace {
 
 // Tile-grid rows [r0, r0 + rows) (r = n gh + ty, gh x gw tiles per image) of in_b (blocked as
@@ -51,25 +48,25 @@ void WinogradInput(const Blocked& b, const float* in_b, int gh, int gw, std::int
         in_b + n * b.in_image() + cb * plane + static_cast<std::size_t>(2 * ty) * b.padded_width * kB;
     float* dst = v + (static_cast<std::size_t>(cb) * rows + rr) * tw * kB;
     for (int tx = 0; tx < tw; ++tx) {
-      __m256 t[4][4];
+      BVec t[4][4];
 #pragma GCC unroll 4
       for (int c = 0; c < 4; ++c) {
         const float* col = src + static_cast<std::size_t>(2 * tx + c) * kB;
-        const __m256 d0 = _mm256_load_ps(col), d1 = _mm256_load_ps(col + b.padded_width * kB);
-        const __m256 d2 = _mm256_load_ps(col + 2 * b.padded_width * kB);
-        const __m256 d3 = _mm256_load_ps(col + 3 * b.padded_width * kB);
-        t[0][c] = _mm256_sub_ps(d0, d2);
-        t[1][c] = _mm256_add_ps(d1, d2);
-        t[2][c] = _mm256_sub_ps(d2, d1);
-        t[3][c] = _mm256_sub_ps(d1, d3);
+        const BVec d0 = VLoad(col), d1 = VLoad(col + b.padded_width * kB);
+        const BVec d2 = VLoad(col + 2 * b.padded_width * kB);
+        const BVec d3 = VLoad(col + 3 * b.padded_width * kB);
+        t[0][c] = VSub(d0, d2);
+        t[1][c] = VAdd(d1, d2);
+        t[2][c] = VSub(d2, d1);
+        t[3][c] = VSub(d1, d3);
       }
       float* at = dst + static_cast<std::size_t>(tx) * kB;
 #pragma GCC unroll 4
       for (int a = 0; a < 4; ++a) {
-        _mm256_store_ps(at + (4 * a + 0) * xi_stride, _mm256_sub_ps(t[a][0], t[a][2]));
-        _mm256_store_ps(at + (4 * a + 1) * xi_stride, _mm256_add_ps(t[a][1], t[a][2]));
-        _mm256_store_ps(at + (4 * a + 2) * xi_stride, _mm256_sub_ps(t[a][2], t[a][1]));
-        _mm256_store_ps(at + (4 * a + 3) * xi_stride, _mm256_sub_ps(t[a][1], t[a][3]));
+        VStore(at + (4 * a + 0) * xi_stride, VSub(t[a][0], t[a][2]));
+        VStore(at + (4 * a + 1) * xi_stride, VAdd(t[a][1], t[a][2]));
+        VStore(at + (4 * a + 2) * xi_stride, VSub(t[a][2], t[a][1]));
+        VStore(at + (4 * a + 3) * xi_stride, VSub(t[a][1], t[a][3]));
       }
     }
   }
@@ -91,20 +88,20 @@ void WinogradOutput(const Blocked& b, const float* m, std::int64_t r0, int rows,
     float* dst1 = dst0 + static_cast<std::size_t>(b.out_width) * kB;
     for (int tx = 0; tx < tw; ++tx) {
       const float* at = src + static_cast<std::size_t>(tx) * kB;
-      __m256 s0[4], s1[4];
+      BVec s0[4], s1[4];
 #pragma GCC unroll 4
       for (int c = 0; c < 4; ++c) {
-        const __m256 m0 = _mm256_load_ps(at + (0 + c) * xi_stride), m1 = _mm256_load_ps(at + (4 + c) * xi_stride);
-        const __m256 m2 = _mm256_load_ps(at + (8 + c) * xi_stride), m3 = _mm256_load_ps(at + (12 + c) * xi_stride);
-        s0[c] = _mm256_add_ps(_mm256_add_ps(m0, m1), m2);
-        s1[c] = _mm256_sub_ps(_mm256_sub_ps(m1, m2), m3);
+        const BVec m0 = VLoad(at + (0 + c) * xi_stride), m1 = VLoad(at + (4 + c) * xi_stride);
+        const BVec m2 = VLoad(at + (8 + c) * xi_stride), m3 = VLoad(at + (12 + c) * xi_stride);
+        s0[c] = VAdd(VAdd(m0, m1), m2);
+        s1[c] = VSub(VSub(m1, m2), m3);
       }
       float* o0 = dst0 + static_cast<std::size_t>(2 * tx) * kB;
       float* o1 = dst1 + static_cast<std::size_t>(2 * tx) * kB;
-      _mm256_store_ps(o0, _mm256_add_ps(_mm256_add_ps(s0[0], s0[1]), s0[2]));
-      _mm256_store_ps(o0 + kB, _mm256_sub_ps(_mm256_sub_ps(s0[1], s0[2]), s0[3]));
-      _mm256_store_ps(o1, _mm256_add_ps(_mm256_add_ps(s1[0], s1[1]), s1[2]));
-      _mm256_store_ps(o1 + kB, _mm256_sub_ps(_mm256_sub_ps(s1[1], s1[2]), s1[3]));
+      VStore(o0, VAdd(VAdd(s0[0], s0[1]), s0[2]));
+      VStore(o0 + kB, VSub(VSub(s0[1], s0[2]), s0[3]));
+      VStore(o1, VAdd(VAdd(s1[0], s1[1]), s1[2]));
+      VStore(o1 + kB, VSub(VSub(s1[1], s1[2]), s1[3]));
     }
   }
 }
@@ -164,7 +161,7 @@ void WinogradGradientTiles(const Blocked& gb, int gpad, int th, int tw, const fl
   const int blocks = gb.in_blocks;
   const std::size_t plane = static_cast<std::size_t>(gb.padded_height) * gb.padded_width * kB;
   const std::size_t xi_stride = static_cast<std::size_t>(blocks) * rows * tw * kB;
-  const __m256 half = _mm256_set1_ps(0.5f);
+  const BVec half = VSet1(0.5f);
 #pragma omp parallel for schedule(static)
   for (std::int64_t u = 0; u < static_cast<std::int64_t>(rows) * blocks; ++u) {
     const int cb = static_cast<int>(u / rows), rr = static_cast<int>(u % rows);
@@ -175,21 +172,21 @@ void WinogradGradientTiles(const Blocked& gb, int gpad, int th, int tw, const fl
     float* dst = gt + (static_cast<std::size_t>(cb) * rows + rr) * tw * kB;
     for (int tx = 0; tx < tw; ++tx) {
       const float* at = src + static_cast<std::size_t>(2 * tx) * kB;
-      const __m256 g00 = _mm256_load_ps(at), g01 = _mm256_load_ps(at + kB);
-      const __m256 g10 = _mm256_load_ps(at + gb.padded_width * kB);
-      const __m256 g11 = _mm256_load_ps(at + gb.padded_width * kB + kB);
+      const BVec g00 = VLoad(at), g01 = VLoad(at + kB);
+      const BVec g10 = VLoad(at + gb.padded_width * kB);
+      const BVec g11 = VLoad(at + gb.padded_width * kB + kB);
       // G g: rows g0, (g0 + g1) / 2, (g0 - g1) / 2, -g1, each a pair (x0, x1).
-      const __m256 t[4][2] = {{g00, g01},
-                              {_mm256_mul_ps(half, _mm256_add_ps(g00, g10)), _mm256_mul_ps(half, _mm256_add_ps(g01, g11))},
-                              {_mm256_mul_ps(half, _mm256_sub_ps(g00, g10)), _mm256_mul_ps(half, _mm256_sub_ps(g01, g11))},
-                              {_mm256_sub_ps(_mm256_setzero_ps(), g10), _mm256_sub_ps(_mm256_setzero_ps(), g11)}};
+      const BVec t[4][2] = {{g00, g01},
+                              {VMul(half, VAdd(g00, g10)), VMul(half, VAdd(g01, g11))},
+                              {VMul(half, VSub(g00, g10)), VMul(half, VSub(g01, g11))},
+                              {VSub(VZero(), g10), VSub(VZero(), g11)}};
       float* o = dst + static_cast<std::size_t>(tx) * kB;
 #pragma GCC unroll 4
       for (int a = 0; a < 4; ++a) {
-        _mm256_store_ps(o + (4 * a + 0) * xi_stride, t[a][0]);
-        _mm256_store_ps(o + (4 * a + 1) * xi_stride, _mm256_mul_ps(half, _mm256_add_ps(t[a][0], t[a][1])));
-        _mm256_store_ps(o + (4 * a + 2) * xi_stride, _mm256_mul_ps(half, _mm256_sub_ps(t[a][0], t[a][1])));
-        _mm256_store_ps(o + (4 * a + 3) * xi_stride, _mm256_sub_ps(_mm256_setzero_ps(), t[a][1]));
+        VStore(o + (4 * a + 0) * xi_stride, t[a][0]);
+        VStore(o + (4 * a + 1) * xi_stride, VMul(half, VAdd(t[a][0], t[a][1])));
+        VStore(o + (4 * a + 2) * xi_stride, VMul(half, VSub(t[a][0], t[a][1])));
+        VStore(o + (4 * a + 3) * xi_stride, VSub(VZero(), t[a][1]));
       }
     }
   }
@@ -283,16 +280,24 @@ void WinogradWeightGradient(const Conv2dShape& s, const Blocked& b, const float*
   AddSubKernelWeightGradients(m, m_floats, Co, Ci, k, dweight);
 }
 
-}  // namespace blocked
+}  // namespace ZDEPTH_BLOCKED_NS
+
+namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient) {
-  return input_gradient ? blocked::WinogradApplies(s, s.out_channels, s.in_channels)
-                        : blocked::WinogradApplies(s, s.in_channels, s.out_channels);
+  return input_gradient ? ZDEPTH_BLOCKED_NS::WinogradApplies(s, s.out_channels, s.in_channels)
+                        : ZDEPTH_BLOCKED_NS::WinogradApplies(s, s.in_channels, s.out_channels);
 }
 
-#else  // no AVX2
+}  // namespace ZDEPTH_BLOCKED_API_NS
+
+#else  // not built: stubs, never routed to (Available is false)
+
+namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedConvUsesWinograd(const Conv2dShape&, bool) { return false; }
+
+}  // namespace ZDEPTH_BLOCKED_API_NS
 
 #endif
 
