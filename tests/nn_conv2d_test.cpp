@@ -312,10 +312,13 @@ TYPED_TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
       {2, 9, 7, 27, 40, 3, 2, Activation::kElu, false},    {1, 6, 8, 30, 16, 5, 2, Activation::kIdentity, true},
       {1, 3, 9, 17, 8, 7, 2, Activation::kSigmoid, false}, {1, 10, 6, 9, 12, 1, 2, Activation::kIdentity, true},
       {1, 20, 10, 22, 36, 7, 2, Activation::kElu, true},
-      // >= 16 dW items (no row split), a last input block holding 1 channel; rows of > 128.
-      {1, 41, 4, 18, 56, 3, 1, Activation::kElu, true},    {1, 3, 3, 141, 16, 3, 1, Activation::kIdentity, false},
+      // >= 16 dW items (no row split), a last input block holding 1 channel (41: on 8 lanes;
+      // 97: on both, 16 lanes 7 input blocks x 3 items of 7 output blocks); rows of > 128.
+      {1, 41, 4, 18, 56, 3, 1, Activation::kElu, true},    {1, 97, 3, 10, 112, 3, 1, Activation::kElu, false},
+      {1, 3, 3, 141, 16, 3, 1, Activation::kIdentity, false},
       // Rows of whole tiles and a tail on the wide tiles of AVX-512VL builds (24 accumulators:
-      // 24 pixels of 1 output block, 12 of 2, 6 of 4).
+      // 24 pixels of 1 output block, 12 of 2, 6 of 4; on 16 lanes 16 and 32 channels are 1 and 2
+      // blocks, and the 4-block tiles are the 56-channel cases above).
       {1, 12, 3, 53, 8, 3, 1, Activation::kElu, true},     {1, 16, 4, 31, 16, 5, 1, Activation::kIdentity, false},
       {2, 10, 3, 15, 32, 3, 1, Activation::kElu, false},
   };
@@ -349,10 +352,11 @@ TYPED_TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
 }
 
 TYPED_TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
-  // F(2x2, 3x3) on 3x3 stride-1 layers with even sizes: channels off the 8-blocks (a last
-  // block of 1 channel), tile rows crossing images, and bands of the default size, one tile
-  // row, and a few rows with a partial last band. The banding only regroups tile rows, so
-  // every banding must give the same floats. dW too (F(3x3, 2x2)), with dL/din and alone.
+  // F(2x2, 3x3) on 3x3 stride-1 layers with even sizes: channels off the blocks (33: a last
+  // block of 1 channel on either width), tile rows crossing images, and bands of the default
+  // size, one tile row, and a few rows with a partial last band. The banding only regroups
+  // tile rows, so every banding must give the same floats. dW too (F(3x3, 2x2)), with dL/din
+  // and alone.
   // The routing bounds: a thin side or few tiles keep the direct kernel.
   using P = TypeParam;
   ASSERT_EQ(P::Available(Conv2dShape::Make(1, 32, 4, 4, 32, 3, 1)), P::Built());

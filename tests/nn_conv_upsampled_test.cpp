@@ -77,12 +77,14 @@ TEST(Conv2dUpsampled, MatchesUpsamplingThenTheReferenceConvolution) {
     const ConvLayoutScope rows(ConvLayout::kRows);
     EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 256, 32, 64, 128, 3, 1)));
   }
-  // Channels off the 8-blocks (a last block of 1 or 2), every tile group (1, 2, 4 output
-  // blocks), rows shorter than a tile and with tails, dx overwritten and added to.
+  // Channels off the blocks (a last block of 1 or 2 on either width), every tile group (1, 2,
+  // 4 output blocks; on 16 lanes the 4 from 70 channels), rows shorter than a tile and with
+  // tails, dx overwritten and added to.
   const Case cases[] = {
       {2, 32, 5, 7, 16, Activation::kElu, false},     {1, 18, 4, 9, 33, Activation::kIdentity, true},
       {1, 40, 3, 3, 8, Activation::kSigmoid, false},  {2, 9, 6, 13, 20, Activation::kElu, true},
       {1, 64, 2, 16, 32, Activation::kElu, false},    {3, 17, 4, 4, 1, Activation::kIdentity, true},
+      {1, 20, 3, 7, 70, Activation::kElu, true},
   };
   for (const ConvKernel fused : FusedWidths()) {
     SCOPED_TRACE(ConvKernelName(fused));

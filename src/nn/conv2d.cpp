@@ -836,13 +836,14 @@ double TimePass(const Conv2dShape& s, ConvPass pass, ConvKernel kernel) {
 
 }  // namespace
 
-// The kernels that can run `pass` of s here: every one the rules route some such shape to,
-// where its contract holds (tests/conv_kernel_choice_test.cpp runs each against the
-// reference on every layer class of the networks). kBlocked takes any odd k, stride 1 or 2,
-// any channel counts (the last 8-block zero-padded) and width for all three passes (the
-// stride-2 dL/din by BlockedConvInputGradientStride2); the row kernels mask their borders and
-// take any row up to kMaxRowColumns. The Co >= 16, Wo >= 16 (kBlocked) and Wo >= 32
-// (kRowsDirect) bounds only skip shapes where the rules never found them faster.
+// The kernels that can run `pass` of s here: every one the rules route some such shape to, and
+// the 16-lane blocked passes, where its contract holds (tests/conv_kernel_choice_test.cpp runs
+// each against the reference on every layer class of the networks). kBlocked and kBlocked16
+// take any odd k, stride 1 or 2, any channel counts (the last 8- or 16-block zero-padded) and
+// width for all three passes (the stride-2 dL/din by BlockedConvInputGradientStride2); the
+// row kernels mask their borders and take any row up to kMaxRowColumns. The Co >= 16,
+// Wo >= 16 (kBlocked, kBlocked16) and Wo >= 32 (kRowsDirect) bounds only skip shapes where
+// the rules never found them faster.
 std::vector<ConvKernel> ConvKernelCandidates(const Conv2dShape& s, ConvPass pass) {
   if (pass == ConvPass::kUpsampledFused) {
     std::vector<ConvKernel> kernels;

@@ -1,15 +1,15 @@
 #ifndef ZDEPTH_SRC_NN_CONV_BLOCKED_H_
 #define ZDEPTH_SRC_NN_CONV_BLOCKED_H_
 
-// Convolution on AVX2 in a channel-blocked layout, the one oneDNN's AVX2 kernels
-// use: channels in blocks of 8 innermost, so a vector holds 8 output channels of one pixel
-// and every load is a whole, aligned block (no lane masks, no unaligned row loads). Per layer
-// the NCHW input is copied into (N, ceil(Ci/8), H + 2p, Wt + 2p, 8) with the zero padding
-// written out (the kernel then has no borders) and the weights into
-// (ceil(Co/8), ceil(Ci/8), k, k, 8 ci, 8 co); the output is copied back to NCHW with bias and
-// activation (or added to dL/din). A register tile holds UR pixels x NB blocks of 8 output
-// channels, 12 accumulators (3 x 4, 6 x 2 or 12 x 1; a row's last pixels in a narrower tile;
-// 24 on AVX-512VL builds, whose 256-bit instructions have 32 registers):
+// Convolution in a channel-blocked layout, the one oneDNN's AVX2 / AVX-512 kernels use:
+// channels in blocks of B innermost (B = 8 in lanes8, __m256; B = 16 in lanes16, __m512), so a
+// vector holds B output channels of one pixel and every load is a whole, aligned block (no
+// lane masks, no unaligned row loads). Per layer the NCHW input is copied into
+// (N, ceil(Ci/B), H + 2p, Wt + 2p, B) with the zero padding written out (the kernel then has
+// no borders) and the weights into (ceil(Co/B), ceil(Ci/B), k, k, B ci, B co); the output is
+// copied back to NCHW with bias and activation (or added to dL/din). A register tile holds UR
+// pixels x NB blocks of B output channels, 12 accumulators (3 x 4, 6 x 2 or 12 x 1; a row's
+// last pixels in a narrower tile; 24 on AVX-512VL builds, which have 32 vector registers):
 //   out_b(n, ob, y, x)[o] = sum_{ib, ky, kx, i} in_b(n, ib, s y + ky, s x + kx)[i] w_b(ob, ib, ky, kx, i)[o]
 // Forward:     out = act(conv(in, W) + b), stride 1 or 2
 // dL/din:      din (+)= conv(g, W~) with W~(i, o, ky, kx) = W(o, i, k-1-ky, k-1-kx) (stride 1,

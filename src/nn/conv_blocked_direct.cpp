@@ -27,7 +27,7 @@ namespace {
 constexpr std::size_t kWeightChunkBytes = 192 * 1024;  // of Zen 1's 512 KB L2 per core
 
 // One tile: UR pixels (x0 ..) of row y, NB output blocks (out_block0 ..), the whole reduction;
-// the last input block's zero channels are skipped (enc1a has 3 of 8).
+// the last input block's zero channels are skipped (enc1a has 3 of the block's kB).
 template <int NB, int UR, int STRIDE>
 inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int out_block0, int y, int x0,
                  int in_block0, int in_block1, float* out_image) {
@@ -59,7 +59,8 @@ inline void Tile(const Blocked& b, const float* in_image, const float* w_b, int 
 #pragma GCC unroll 2
         for (int i = 0; i < ni; ++i) {
           if constexpr (NB == 4 && UR <= 3) {
-            // UR broadcast pixels + 1 weight vector at a time + 4 UR accumulators <= 16 registers.
+            // UR broadcast pixels + 1 weight vector at a time + 4 UR accumulators <= 16 registers
+            // (the 12-accumulator tiles, and the tails of the 24-accumulator ones).
             const BVec v0 = VBroadcast(in_px + i);
             BVec v1 = v0, v2 = v0;
             if constexpr (UR > 1) v1 = VBroadcast(in_px + P + i);
@@ -146,7 +147,8 @@ void BlockedCore(const Blocked& b, const float* in_b, const float* w_b, float* o
   const int count = static_cast<int>(groups.size());
   const std::int64_t items = static_cast<std::int64_t>(b.images) * count * b.out_height;
   // Input blocks in chunks whose weights (4 output blocks' worth) stay in L2 while every item
-  // passes over them; later chunks add to the tile's partial sums in out_b.
+  // passes over them; later chunks add to the tile's partial sums in out_b. (At kB = 16 one
+  // input block of a 7x7 group is 196 KB: chunks of 1, over the budget.)
   const int chunk = std::max<int>(1, static_cast<int>(kWeightChunkBytes / (4 * b.kh * b.kw * kB * kB * sizeof(float))));
 #pragma omp parallel
   {
@@ -174,7 +176,7 @@ void BlockedCore(const Blocked& b, const float* in_b, const float* w_b, float* o
 namespace {
 
 // dW tile: NOB output blocks x NI input channels (of one input block, from i0) of one tap,
-// over one output row: acc[j][q] (8 output channels) += in_b(s y + ky, s x + kx)[i0 + q] g_b(y, x)
+// over one output row: acc[j][q] (kB output channels) += in_b(s y + ky, s x + kx)[i0 + q] g_b(y, x)
 // of block out_block0 + j, for every x. NOB x NI accumulators + NOB loaded g vectors + 1 broadcast.
 template <int NOB, int NI, int STRIDE>
 inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, float* dw_tap) {
@@ -208,7 +210,7 @@ inline void WeightRow(int wo, const float* in_px, const float* const* g_rows, fl
 
 // dW_b for one (group of NOB output blocks from out_block0, input block in_block) item over the
 // output rows [r0, r1) of all images (row r = n out_height + y): dw_b[(out_block - out_block0)]
-// [ky][kx][i][o] (the item's own scratch, NOB x k x k x 64 floats).
+// [ky][kx][i][o] (the item's own scratch, NOB x k x k x kB x kB floats).
 template <int NOB, int STRIDE>
 void WeightItem(const Blocked& b, const Blocked& gb, int gpad, const float* in_b, const float* g_b, int out_block0,
                 int in_block, std::int64_t r0, std::int64_t r1, float* dw) {
@@ -294,7 +296,8 @@ void WeightGradientCore(const Conv2dShape& s, const Blocked& b, const float* in_
     const Item& it = items[t];
     const float* dw = dw_b + (static_cast<std::size_t>(it.in_block) * b.out_blocks + it.out_block0) * tap_floats;
     // Per output channel, the item's (i, ky, kx) entries are one contiguous run of dweight: the
-    // scattered reads stay in the item's L1-sized scratch.
+    // scattered reads stay in the item's scratch (k x k x kB x kB floats per output block: 2.3
+    // KB at kB = 8, 9 KB at 16 for 3x3; an item of 3 blocks of 5x5 or 7x7 at kB = 16 outgrows L1).
     const int ni = b.channels_in(it.in_block);
     for (int j = 0; j < it.size; ++j)
       for (int o = 0; o < kB; ++o) {
@@ -421,7 +424,7 @@ void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, 
     const int phase_height = (H - ry + 1) / 2, phase_width = (W - rx + 1) / 2;
     if (phase_height <= 0 || phase_width <= 0) continue;
     // Phase rows (n, input block, a), the block's channels innermost: a blocked row is read
-    // from L1 by its 8 channels.
+    // from L1 by its kB channels.
     const int din_blocks = Blocks(Ci);
     auto each_pixel = [&](auto&& f) {
 #pragma omp parallel for schedule(static)

@@ -1,5 +1,5 @@
 // The channel-blocked layout shared by the blocked convolutions (conv_blocked_layout.h): the
-// NCHW tensors copied into and out of blocks of 8 channels.
+// NCHW tensors copied into and out of blocks of kB channels.
 #include "src/nn/conv_blocked_layout.h"
 
 #include <cstddef>
@@ -50,7 +50,7 @@ void ToBlocked(const float* in, int channels, int height, int width, const Block
   }
 }
 
-// One item per blocked row (n, block, y), so the row's 8 channels are read from L1 rather
+// One item per blocked row (n, block, y), so the row's kB channels are read from L1 rather
 // than the whole block plane being streamed once per channel.
 void FromBlocked(const float* out_b, const Blocked& b, int channels, int height, int width, const float* bias,
                  bool accumulate, float* out, Activation act, float act_scale) {

@@ -12,9 +12,11 @@
 //   conv_upsampled_fused.cpp  the 3x3 convolution of a nearest x2 upsampling without forming it
 // This header holds what more than one of them uses: the layout (Blocked), the output-block
 // groups and the weight packing, the taps of a layer's weights, and the functions each file
-// offers the others. All of it exists on AVX2 + FMA builds only; without them the passes of
-// conv_blocked.h are stubs (in conv_blocked_direct.cpp, conv_winograd.cpp and
-// conv_upsampled_fused.cpp) and this header declares nothing.
+// offers the others, in the namespace of one block width (conv_blocked_vector.h: blocked for
+// kB = 8, blocked16 for kB = 16). All of it exists where ZDEPTH_BLOCKED_BUILT (AVX2 + FMA for
+// 8 lanes, AVX-512F for 16) only; elsewhere the passes of conv_blocked.h are stubs (in
+// conv_blocked_direct.cpp, conv_winograd.cpp and conv_upsampled_fused.cpp) and this header
+// declares nothing.
 
 #include <cstddef>
 #include <cstdint>
@@ -33,7 +35,10 @@ inline constexpr int kB = ZDEPTH_BLOCK_LANES;  // channels per block = the vecto
 // 256-bit instructions have 32 registers, and tiles of 24 need fewer loads per FMA (4 output
 // blocks: 4 weight vectors + 6 broadcasts per 24 FMAs instead of 4 + 3 per 12), which measured
 // faster on Zen 4 with layer_passes_benchmark (how to run it, and the per-layer timings:
-// docs/performance.md, results/benchmarks/).
+// docs/performance.md, results/benchmarks/). The 16-lane compilation has the same 32 (zmm)
+// registers: 24 accumulators + at most 4 weight vectors + 1 broadcast (Tile), or 3 g vectors +
+// 1 broadcast (WeightRow), fit. (It is built on AVX-512F; every AVX-512 CPU but Xeon Phi also
+// has VL, so -march=native gives it 24.)
 #if defined(__AVX512VL__)
 inline constexpr int kTileAccumulators = 24;
 #else
@@ -42,14 +47,14 @@ inline constexpr int kTileAccumulators = 12;
 
 inline int Blocks(int channels) { return (channels + kB - 1) / kB; }
 
-// The blocked problem: in_b (images, in_blocks, padded_height, padded_width, 8) -> out_b
-// (images, out_blocks, out_height, out_width, 8), kh x kw taps at `stride`: output pixel (y, x)
+// The blocked problem: in_b (images, in_blocks, padded_height, padded_width, kB) -> out_b
+// (images, out_blocks, out_height, out_width, kB), kh x kw taps at `stride`: output pixel (y, x)
 // reads in_b rows origin_y + stride y + ky, columns origin_x + stride x + kx. in_b holds the
 // tensor with `pad` zero rows and columns around (k = kh = kw for the square kernels).
 struct Blocked {
   int images, in_blocks, out_blocks, out_height, out_width, k, padded_height, padded_width, stride;
   int kh, kw, origin_y = 0, origin_x = 0, pad;
-  int last_block_channels;  // input channels in the last input block (1 to 8): dW skips the block's zero channels
+  int last_block_channels;  // input channels in the last input block (1 to kB): dW skips the block's zero channels
   // > 0: image n convolves with the weights at w_b + n weight_stride (Winograd's 16 products).
   std::size_t weight_stride = 0;
   int channels_in(int block) const { return block == in_blocks - 1 ? last_block_channels : kB; }
@@ -91,8 +96,8 @@ inline void GroupOf(int out_block, int blocks, int* out_block0, int* group_size)
 // w_b: per group (starting out_block0 * weight_block() floats in),
 // [in_block][ky][kx][i][group_size][o] = value(o_channel, i_channel, ky, kx), zero past the
 // channel counts: one pointer and immediate offsets reach a tile's weight vectors.
-// f(out_block, i_channel, ky, kx, offset) for every run of that layout, the 8 output channels
-// out_block * 8 + o at offset + o; output blocks split between the threads.
+// f(out_block, i_channel, ky, kx, offset) for every run of that layout, the kB output channels
+// out_block * kB + o at offset + o; output blocks split between the threads.
 template <typename F>
 void ForEachPackedRun(const Blocked& b, F&& f) {
 #pragma omp parallel for schedule(static)

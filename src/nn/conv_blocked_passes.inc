@@ -24,7 +24,8 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
 
 // dweight (Co, Ci, k, k) += sum over images and output pixels of g(o, y, x) in(i, s y + ky - p,
 // s x + kx - p), stride 1 or 2; tiles of 3 output blocks x 4 input channels of one tap along
-// an output row (12 accumulators), each (output blocks, input block) item owned by one thread.
+// an output row (12 accumulators; x 8 input channels, 24, on AVX-512VL builds), each (output
+// blocks, input block) item owned by one thread.
 // Where BlockedConvUsesWinograd(s, false) with >= 128 tiles, as Winograd F(3x3, 2x2) over the
 // same 4x4 input tiles (5x5 and 7x7 by the forward's sub-kernels; here and in
 // BlockedConvBackward).

@@ -50,8 +50,9 @@ enum class ConvPass { kForward, kWeightGradient, kInputGradient, kUpsampledFused
 // convolution's own measured passes).
 enum class ConvKernel { kBlocked, kGemm, kRowsDirect, kRowsIm2col, kFused, kUnfused, kBlocked16, kFused16 };
 
-// Bumped whenever a kernel's speed changes enough to invalidate cached choices.
-constexpr int kKernelSetVersion = 1;
+// Bumped whenever a kernel's speed changes enough to invalidate cached choices, or the
+// candidates grow (2: kBlocked16 / kFused16, which a v1 cache entry never timed).
+constexpr int kKernelSetVersion = 2;
 
 const char* ConvPassName(ConvPass pass);     // "forward", "dW", "dL/din", "upsampled"
 const char* ConvKernelName(ConvKernel kernel);  // "blocked", "gemm", "rows_direct", ...

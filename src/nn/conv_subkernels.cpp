@@ -27,11 +27,11 @@ namespace {
 template <typename F>
 void TransformSubKernels(int out_channels, int in_channels, const Blocked& vb, const F& value, float* packed,
                          std::size_t pack_floats) {
-  // A run's 8 output channels in the 8 lanes: the 9 taps gathered, G g G^T as vector arithmetic.
+  // A run's kB output channels in the kB lanes: the 9 taps gathered, G g G^T as vector arithmetic.
   ForEachPackedRun(vb, [&](int out_block, int i, int sa, int sb, std::size_t at) {
     const int valid = std::clamp(out_channels - out_block * kB, 0, i < in_channels ? kB : 0);
     const int o0 = out_block * kB;
-    // Tap (p, q) of the run's sub-kernel in the 8 lanes; a full run is built in registers (8
+    // Tap (p, q) of the run's sub-kernel in the kB lanes; a full run is built in registers (kB
     // scalar stores read back as one vector would stall on store forwarding).
     auto tap = [&](int p, int q) {
       if ((p == 0 && sa > 0) || (q == 0 && sb > 0) || valid == 0) return VZero();  // sub-kernel sa - 1's

@@ -78,7 +78,7 @@ void FromParities(const float* out_b, std::size_t p_floats, const Blocked& b, in
   }
 }
 
-// g (N, Co, 2h, 2w) -> gs (blocked as gs: N, 4 g_blocks, h + 2, w + 2, 8), block p g_blocks + cb holding
+// g (N, Co, 2h, 2w) -> gs (blocked as gs: N, 4 g_blocks, h + 2, w + 2, kB), block p g_blocks + cb holding
 // parity p's g(o, 2 y + dy, 2 x + dx) at row y + 1 + dy, column x + 1 + dx (zero elsewhere):
 // dL/dx then reads every parity at one offset (1, 1).
 void ToBlockedParities(const float* g, int channels, const Blocked& gs, int g_blocks, float* gs_b) {

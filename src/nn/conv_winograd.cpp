@@ -4,7 +4,7 @@
 // Y = A^T [ sum_i (G g_oi G^T) . (B^T d_i B) ] A, 16 products per (tile, o, i) instead of 36
 // multiplies. The 16 element-wise products are 16 channel GEMMs, run as 1x1 blocked
 // convolutions (BlockedCore's register tiles, conv_blocked_direct.cpp, kh = kw = 1) over the
-// transformed tiles; the transforms work on whole blocks of 8 channels.
+// transformed tiles; the transforms work on whole blocks of kB channels.
 //   B^T = [1 0 -1 0; 0 1 1 0; 0 -1 1 0; 0 1 0 -1]   G = [1 0 0; .5 .5 .5; .5 -.5 .5; 0 0 1]
 //   A^T = [1 1 1 0; 0 1 -1 -1]
 // 5x5 and 7x7 (k = 2 S + 1) run as S x S sub-kernels of 3x3 (conv_subkernels.cpp, which also
@@ -33,7 +33,7 @@ namespace ZDEPTH_BLOCKED_NS {
 namespace {
 
 // Tile-grid rows [r0, r0 + rows) (r = n gh + ty, gh x gw tiles per image) of in_b (blocked as
-// b, padded by S) -> v, the 16 transformed planes (N' = 16 images of vb: (in_blocks, rows, gw, 8)
+// b, padded by S) -> v, the 16 transformed planes (N' = 16 images of vb: (in_blocks, rows, gw, kB)
 // each), v_xi = B^T d B of the 4 x 4 input at (2 ty, 2 tx).
 void WinogradInput(const Blocked& b, const float* in_b, int gh, int gw, std::int64_t r0, int rows, float* v) {
   const int th = gh, tw = gw;
@@ -72,8 +72,8 @@ void WinogradInput(const Blocked& b, const float* in_b, int gh, int gw, std::int
   }
 }
 
-// m (16 planes (out_blocks, rows, W/2, 8) of the band's products) -> out_b (blocked as b:
-// images, out_blocks, H, W, 8) rows 2 ty, 2 ty + 1 of the band's tile rows: Y = A^T m A.
+// m (16 planes (out_blocks, rows, W/2, kB) of the band's products) -> out_b (blocked as b:
+// images, out_blocks, H, W, kB) rows 2 ty, 2 ty + 1 of the band's tile rows: Y = A^T m A.
 void WinogradOutput(const Blocked& b, const float* m, std::int64_t r0, int rows, float* out_b) {
   const int th = b.out_height / 2, tw = b.out_width / 2;
   const std::size_t xi_stride = static_cast<std::size_t>(b.out_blocks) * rows * tw * kB;
@@ -155,7 +155,7 @@ void WinogradCore(const Blocked& b, const float* in_b, int out_channels, int in_
 // 1x1 taps; dweight += A^T M A once at the end.
 
 // Tile rows [r0, r0 + rows) of g_b (blocked as gb, read at the offset gpad) -> gt, 16 planes
-// of (out_blocks, rows, W/2, 8): G g G^T of each 2x2 tile.
+// of (out_blocks, rows, W/2, kB): G g G^T of each 2x2 tile.
 void WinogradGradientTiles(const Blocked& gb, int gpad, int th, int tw, const float* g_b, std::int64_t r0, int rows,
                            float* gt) {
   const int blocks = gb.in_blocks;
@@ -202,7 +202,8 @@ void WinogradGradientTiles(const Blocked& gb, int gpad, int th, int tw, const fl
 // (kWinogradMinTiles: the 16 x 8 layers at batch 1 have 32, and with the vectorized weight
 // transform Winograd beat the direct kernels there); the dW >= 128 (at 32 tiles its 16
 // (Co x Ci) reductions were slower than the direct dW), >= 256 with the wide tiles of AVX-512VL
-// builds (whose direct dW was faster on the 16 x 8 layers' 128 tiles).
+// builds (whose direct dW was faster on the 16 x 8 layers' 128 tiles). All measured on 8-lane
+// blocks; the 16-lane compilation takes the same bounds.
 constexpr std::int64_t kWinogradWeightGradientMinTiles = kTileAccumulators >= 24 ? 256 : 128;
 
 bool WinogradApplies(const Conv2dShape& s, int conv_in, int conv_out, std::int64_t min_tiles) {
