@@ -331,21 +331,22 @@ TYPED_TEST(Conv2dBlocked, MatchesTheReferenceOnAwkwardShapes) {
     const auto &out_ref = r.out_ref, &din_ref = r.din_ref, &dw_ref = r.dw_ref, &din0 = r.din0;
     ConvWorkspace ws;
     std::vector<float> out(s.out_count()), din = ToFloat(din0);
-    P::Forward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, 0);
+    P::Forward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, 0, BlockedAlgorithm::kAuto);
     EXPECT_LT(ScaledError(out, out_ref), 2e-6);
     std::vector<float> dwf(s.weight_count(), 0.5f);
-    P::WeightGradient(s, inf.data(), gf.data(), dwf.data(), &ws);
+    P::WeightGradient(s, inf.data(), gf.data(), dwf.data(), &ws, BlockedAlgorithm::kAuto);
     EXPECT_LT(ScaledError(dwf, dw_ref), 2e-6) << "dL/dW";
     if (s.stride == 2) {
       P::InputGradientStride2(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws);
       EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "stride-2 dL/din";
       continue;
     }
-    P::InputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, 0);
+    P::InputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, 0, BlockedAlgorithm::kAuto);
     EXPECT_LT(ScaledError(din, din_ref), 2e-6);
     // Both at once, g copied once.
     std::vector<float> din_both = ToFloat(din0), dw_both(s.weight_count(), 0.5f);
-    P::Backward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw_both.data(), &ws, 0);
+    P::Backward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw_both.data(), &ws, 0,
+                BlockedAlgorithm::kAuto, BlockedAlgorithm::kAuto);
     EXPECT_LT(ScaledError(din_both, din_ref), 2e-6) << "BlockedConvBackward dL/din";
     EXPECT_LT(ScaledError(dw_both, dw_ref), 2e-6) << "BlockedConvBackward dL/dW";
   }
@@ -402,15 +403,16 @@ TYPED_TEST(Conv2dBlocked, WinogradMatchesTheReferenceInEveryBanding) {
       ConvWorkspace ws;
       std::vector<float> out(s.out_count()), din = ToFloat(din0), din_both = ToFloat(din0);
       std::vector<float> dw(s.weight_count(), 0.0f);
-      P::Forward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, band);
+      P::Forward(s, inf.data(), wf.data(), bf.data(), out.data(), &ws, band, BlockedAlgorithm::kAuto);
       EXPECT_LT(ScaledError(out, out_ref), 2e-6);
-      P::InputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, band);
+      P::InputGradient(s, wf.data(), gf.data(), din.data(), c.accumulate, &ws, band, BlockedAlgorithm::kAuto);
       EXPECT_LT(ScaledError(din, din_ref), 2e-6) << "dL/din";
-      P::Backward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw.data(), &ws, band);
+      P::Backward(s, inf.data(), wf.data(), gf.data(), din_both.data(), c.accumulate, dw.data(), &ws, band,
+                  BlockedAlgorithm::kAuto, BlockedAlgorithm::kAuto);
       EXPECT_LT(ScaledError(din_both, din_ref), 2e-6) << "BlockedConvBackward dL/din";
       EXPECT_LT(ScaledError(dw, dw_ref), 2e-6) << "BlockedConvBackward dL/dW";
       std::vector<float> dw_alone(s.weight_count(), 0.0f);
-      P::WeightGradient(s, inf.data(), gf.data(), dw_alone.data(), &ws);
+      P::WeightGradient(s, inf.data(), gf.data(), dw_alone.data(), &ws, BlockedAlgorithm::kAuto);
       EXPECT_LT(ScaledError(dw_alone, dw_ref), 2e-6) << "BlockedConvWeightGradient";
       if (out_first.empty()) {
         out_first = out;
@@ -483,8 +485,9 @@ TEST(Conv2dFast, FiniteDifferencesRejectAGradientOffByATenthOfAPercent) {
 // This is where the 16-lane blocked kernels (lanes16) get theirs.
 template <typename Check>
 void ForEachCandidateKernel(const Conv2dShape& s, Check&& check) {
-  const ConvKernel kernels[] = {ConvKernel::kBlocked, ConvKernel::kBlocked16, ConvKernel::kGemm,
-                                ConvKernel::kRowsDirect, ConvKernel::kRowsIm2col};
+  const ConvKernel kernels[] = {ConvKernel::kBlocked,  ConvKernel::kWinograd, ConvKernel::kBlocked16,
+                                ConvKernel::kWinograd16, ConvKernel::kGemm,   ConvKernel::kRowsDirect,
+                                ConvKernel::kRowsIm2col};
   for (ConvKernel kernel : kernels) {
     bool applies = false;
     for (ConvPass pass : {ConvPass::kForward, ConvPass::kWeightGradient, ConvPass::kInputGradient}) {

@@ -259,14 +259,32 @@ bool FuseUpsampling(const Conv2dShape& s, ConvLayout layout) {
 
 double TimePass(const Conv2dShape& s, ConvPass pass, ConvKernel kernel);
 
+// The rules' blocked kernel split as the blocked passes split themselves (BlockedAlgorithm::
+// kAuto): Winograd where its bounds say so, the direct kernels elsewhere.
+ConvKernel BlockedRuleKernel(const Conv2dShape& s, ConvPass pass) {
+  const bool winograd = pass == ConvPass::kForward          ? BlockedConvUsesWinograd(s, false)
+                        : pass == ConvPass::kWeightGradient ? BlockedConvWeightGradientUsesWinograd(s)
+                                                            : s.stride == 1 && BlockedConvUsesWinograd(s, true);
+  return winograd ? ConvKernel::kWinograd : ConvKernel::kBlocked;
+}
+
 // The kernel of a pass (the routing's one entry point; conv_kernel_choice.h).
 ConvKernel KernelFor(const Conv2dShape& s, ConvPass pass) {
   const ConvLayout layout = ActiveConvLayout();
-  const ConvKernel rule = pass == ConvPass::kUpsampledFused
-                              ? (FuseUpsampling(s, layout) ? ConvKernel::kFused : ConvKernel::kUnfused)
-                              : RuleKernel(s, pass, layout);
+  ConvKernel rule = pass == ConvPass::kUpsampledFused
+                        ? (FuseUpsampling(s, layout) ? ConvKernel::kFused : ConvKernel::kUnfused)
+                        : RuleKernel(s, pass, layout);
+  if (rule == ConvKernel::kBlocked) rule = BlockedRuleKernel(s, pass);
   return KernelChoices::Global().Choose(s, pass, ConvKernelCandidates(s, pass), rule, TimePass);
 }
+
+// The blocked kernels' algorithm, and whether a kernel is one of the 16-lane ones.
+BlockedAlgorithm AlgorithmOf(ConvKernel kernel) {
+  return kernel == ConvKernel::kWinograd || kernel == ConvKernel::kWinograd16 ? BlockedAlgorithm::kWinograd
+                                                                              : BlockedAlgorithm::kDirect;
+}
+bool IsBlocked8(ConvKernel k) { return k == ConvKernel::kBlocked || k == ConvKernel::kWinograd; }
+bool IsBlocked16(ConvKernel k) { return k == ConvKernel::kBlocked16 || k == ConvKernel::kWinograd16; }
 
 // Even columns first, then odd ones, per row: a stride-2 tap then reads consecutive floats.
 int EvenColumns(int width) { return (width + 1) / 2; }
@@ -532,12 +550,12 @@ void ForwardWith(ConvKernel kernel, const Conv2dShape& s, const float* in, const
   const int Ci = s.in_channels, Co = s.out_channels, T = s.kernel * s.kernel;
   const int Ho = s.out_height(), Wo = s.out_width();
   const float scale = static_cast<float>(s.activation_scale);
-  if (kernel == ConvKernel::kBlocked) {
-    BlockedConvForward(s, in, weight, bias, out, ws);
+  if (IsBlocked8(kernel)) {
+    BlockedConvForward(s, in, weight, bias, out, ws, 0, AlgorithmOf(kernel));
     return;
   }
-  if (kernel == ConvKernel::kBlocked16) {
-    lanes16::BlockedConvForward(s, in, weight, bias, out, ws);
+  if (IsBlocked16(kernel)) {
+    lanes16::BlockedConvForward(s, in, weight, bias, out, ws, 0, AlgorithmOf(kernel));
     return;
   }
   if (kernel == ConvKernel::kGemm) {
@@ -674,10 +692,10 @@ void InputGradientIm2col(const Conv2dShape& s, const float* weight, const float*
 // g_rows: g as (Co, N Ho Wo) rows (BatchToRows), read by kRowsIm2col only.
 void WeightGradientWith(ConvKernel kernel, const Conv2dShape& s, const float* in, const float* g, const float* g_rows,
                         float* dweight, ConvWorkspace* ws) {
-  if (kernel == ConvKernel::kBlocked) {
-    BlockedConvWeightGradient(s, in, g, dweight, ws);
-  } else if (kernel == ConvKernel::kBlocked16) {
-    lanes16::BlockedConvWeightGradient(s, in, g, dweight, ws);
+  if (IsBlocked8(kernel)) {
+    BlockedConvWeightGradient(s, in, g, dweight, ws, AlgorithmOf(kernel));
+  } else if (IsBlocked16(kernel)) {
+    lanes16::BlockedConvWeightGradient(s, in, g, dweight, ws, AlgorithmOf(kernel));
   } else if (kernel == ConvKernel::kGemm) {
     Conv2dWeightGradientGemm(s, in, g, dweight, nullptr, ws);
   } else if (kernel == ConvKernel::kRowsDirect) {
@@ -689,13 +707,13 @@ void WeightGradientWith(ConvKernel kernel, const Conv2dShape& s, const float* in
 
 void InputGradientWith(ConvKernel kernel, const Conv2dShape& s, const float* weight, const float* g,
                        const float* g_rows, float* din, bool accumulate, ConvWorkspace* ws) {
-  if (kernel == ConvKernel::kBlocked && s.stride == 1) {
-    BlockedConvInputGradient(s, weight, g, din, accumulate, ws);
-  } else if (kernel == ConvKernel::kBlocked) {
+  if (IsBlocked8(kernel) && s.stride == 1) {
+    BlockedConvInputGradient(s, weight, g, din, accumulate, ws, 0, AlgorithmOf(kernel));
+  } else if (IsBlocked8(kernel)) {
     BlockedConvInputGradientStride2(s, weight, g, din, accumulate, ws);
-  } else if (kernel == ConvKernel::kBlocked16 && s.stride == 1) {
-    lanes16::BlockedConvInputGradient(s, weight, g, din, accumulate, ws);
-  } else if (kernel == ConvKernel::kBlocked16) {
+  } else if (IsBlocked16(kernel) && s.stride == 1) {
+    lanes16::BlockedConvInputGradient(s, weight, g, din, accumulate, ws, 0, AlgorithmOf(kernel));
+  } else if (IsBlocked16(kernel)) {
     lanes16::BlockedConvInputGradientStride2(s, weight, g, din, accumulate, ws);
   } else if (kernel == ConvKernel::kGemm) {
     Conv2dInputGradientGemm(s, weight, g, din, accumulate, ws);
@@ -722,10 +740,13 @@ void BackwardWith(ConvKernel dw_kernel, ConvKernel din_kernel, const Conv2dShape
   const bool din_rows = din != nullptr && din_kernel == ConvKernel::kRowsIm2col;
   const float* g_rows = dw_kernel == ConvKernel::kRowsIm2col || din_rows ? GradientRows(s, g, ws) : nullptr;
   // Both passes blocked at stride 1: g is copied into the blocked layout once.
-  if (din != nullptr && dw_kernel == din_kernel && s.stride == 1) {
-    if (dw_kernel == ConvKernel::kBlocked) return BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
-    if (dw_kernel == ConvKernel::kBlocked16)
-      return lanes16::BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws);
+  if (din != nullptr && s.stride == 1) {
+    if (IsBlocked8(dw_kernel) && IsBlocked8(din_kernel))
+      return BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws, 0, AlgorithmOf(dw_kernel),
+                                 AlgorithmOf(din_kernel));
+    if (IsBlocked16(dw_kernel) && IsBlocked16(din_kernel))
+      return lanes16::BlockedConvBackward(s, in, weight, g, din, accumulate_din, dweight, ws, 0,
+                                          AlgorithmOf(dw_kernel), AlgorithmOf(din_kernel));
   }
   WeightGradientWith(dw_kernel, s, in, g, g_rows, dweight, ws);
   if (din != nullptr) InputGradientWith(din_kernel, s, weight, g, g_rows, din, accumulate_din, ws);
@@ -854,8 +875,18 @@ std::vector<ConvKernel> ConvKernelCandidates(const Conv2dShape& s, ConvPass pass
   }
   std::vector<ConvKernel> kernels;
   const bool blockable = s.out_channels >= 16 && s.out_width() >= 16;
-  if (blockable && BlockedConvAvailable(s)) kernels.push_back(ConvKernel::kBlocked);
-  if (blockable && lanes16::BlockedConvAvailable(s)) kernels.push_back(ConvKernel::kBlocked16);
+  // Winograd runs the forward and dW, and the dL/din at stride 1 (BlockedConvWinogradPossible).
+  const bool winograd_pass = pass != ConvPass::kInputGradient || s.stride == 1;
+  const bool input_gradient = pass == ConvPass::kInputGradient;
+  if (blockable && BlockedConvAvailable(s)) {
+    kernels.push_back(ConvKernel::kBlocked);
+    if (winograd_pass && BlockedConvWinogradPossible(s, input_gradient)) kernels.push_back(ConvKernel::kWinograd);
+  }
+  if (blockable && lanes16::BlockedConvAvailable(s)) {
+    kernels.push_back(ConvKernel::kBlocked16);
+    if (winograd_pass && lanes16::BlockedConvWinogradPossible(s, input_gradient))
+      kernels.push_back(ConvKernel::kWinograd16);
+  }
   // The two im2col kernels form a (Ci k k) x (N Ho Wo) matrix: on the wide rows, where the
   // rules never take them, only while it stays within 256 MB (the paper net's full-scale
   // layers at batch 4 would need 0.3-0.8 GB for a pass that cannot win there).

@@ -20,6 +20,13 @@
 
 namespace zdepth::nn {
 
+// How a blocked pass computes: kAuto, Winograd where its measured bounds say so
+// (BlockedConvUsesWinograd, BlockedConvWeightGradientUsesWinograd), else the direct kernels;
+// kDirect, always the direct kernels; kWinograd, Winograd wherever it can run
+// (BlockedConvWinogradPossible), else the direct kernels. The kernel choice
+// (conv_kernel_choice.h) measures direct and Winograd as two candidates.
+enum class BlockedAlgorithm { kAuto, kDirect, kWinograd };
+
 // The 8-lane passes (__m256, AVX2 + FMA builds), also under the plain names below.
 namespace lanes8 {
 #include "src/nn/conv_blocked_passes.inc"
@@ -39,6 +46,8 @@ using lanes8::BlockedConvForward;
 using lanes8::BlockedConvInputGradient;
 using lanes8::BlockedConvInputGradientStride2;
 using lanes8::BlockedConvUsesWinograd;
+using lanes8::BlockedConvWeightGradientUsesWinograd;
+using lanes8::BlockedConvWinogradPossible;
 using lanes8::BlockedConvWeightGradient;
 using lanes8::BlockedUpsampledConvAvailable;
 using lanes8::BlockedUpsampledConvBackward;

@@ -337,13 +337,19 @@ using ZDEPTH_BLOCKED_NS::WinogradWeightGradientApplies;
 
 namespace {
 
+// Whether a pass runs Winograd: by the measured bounds (kAuto), or wherever it can (kWinograd).
+bool UseWinograd(BlockedAlgorithm algorithm, bool possible, bool within_bounds) {
+  return algorithm == BlockedAlgorithm::kAuto ? within_bounds : algorithm == BlockedAlgorithm::kWinograd && possible;
+}
+
 // din (+)= conv(g_b, W~) for a g_b blocked as gb (Co input blocks, padded by p).
 void InputGradientCore(const Conv2dShape& s, const Blocked& gb, const float* g_b, const float* weight, float* din,
-                       bool accumulate, ConvWorkspace* ws, std::size_t winograd_band_floats) {
+                       bool accumulate, ConvWorkspace* ws, std::size_t winograd_band_floats,
+                       BlockedAlgorithm algorithm) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels;
   ws->gradient.Resize(gb.out_image() * gb.images);
   const MirroredTaps value{weight, Ci, k};
-  if (WinogradApplies(s, Co, Ci)) {
+  if (UseWinograd(algorithm, WinogradApplies(s, Co, Ci, 1), WinogradApplies(s, Co, Ci))) {
     WinogradConvolution(gb, g_b, Ci, Co, value, ws->gradient.data(), ws, BandFloats(winograd_band_floats));
   } else {
     ws->packed.Resize(gb.weight_block() * gb.out_blocks);
@@ -360,7 +366,7 @@ namespace ZDEPTH_BLOCKED_API_NS {
 bool BlockedConvAvailable(const Conv2dShape& s) { return s.kernel % 2 == 1; }
 
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
-                        ConvWorkspace* ws, std::size_t winograd_band_floats) {
+                        ConvWorkspace* ws, std::size_t winograd_band_floats, BlockedAlgorithm algorithm) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
   const Blocked b = MakeBlocked(s.batch, Ci, Co, H, W, k, s.stride);
   ws->columns.Resize(b.in_image() * b.images);
@@ -368,7 +374,7 @@ void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weig
   ws->staging.Resize(b.out_image() * b.images);
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
   const LayerTaps value{weight, Ci, k};
-  if (WinogradApplies(s, Ci, Co)) {
+  if (UseWinograd(algorithm, WinogradApplies(s, Ci, Co, 1), WinogradApplies(s, Ci, Co))) {
     WinogradConvolution(b, ws->columns.data(), Co, Ci, value, ws->staging.data(), ws,
                         BandFloats(winograd_band_floats));
   } else {
@@ -380,7 +386,7 @@ void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weig
 }
 
 void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
-                               ConvWorkspace* ws) {
+                               ConvWorkspace* ws, BlockedAlgorithm algorithm) {
   const Blocked b = MakeBlocked(s.batch, s.in_channels, s.out_channels, s.in_height, s.in_width, s.kernel, s.stride);
   // g, no padding.
   const Blocked gb = MakeBlocked(s.batch, s.out_channels, s.out_channels, b.out_height, b.out_width, 1, 1);
@@ -388,19 +394,19 @@ void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const floa
   ws->staging.Resize(gb.in_image() * gb.images);
   ToBlocked(in, s.in_channels, s.in_height, s.in_width, b, ws->columns.data());
   ToBlocked(g, s.out_channels, b.out_height, b.out_width, gb, ws->staging.data());
-  if (WinogradWeightGradientApplies(s))
+  if (UseWinograd(algorithm, WinogradApplies(s, s.in_channels, s.out_channels, 1), WinogradWeightGradientApplies(s)))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, ws, kWinogradBandFloats);
   else
     WeightGradientCore(s, b, ws->columns.data(), gb, 0, ws->staging.data(), dweight, &ws->packed);
 }
 
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                              ConvWorkspace* ws, std::size_t winograd_band_floats) {
+                              ConvWorkspace* ws, std::size_t winograd_band_floats, BlockedAlgorithm algorithm) {
   // din = conv(g, W~): Co -> Ci channels, the taps mirrored (stride 1 only).
   const Blocked gb = MakeBlocked(s.batch, s.out_channels, s.in_channels, s.in_height, s.in_width, s.kernel, 1);
   ws->staging.Resize(gb.in_image() * gb.images);
   ToBlocked(g, s.out_channels, s.in_height, s.in_width, gb, ws->staging.data());
-  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats);
+  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats, algorithm);
 }
 
 void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, const float* g, float* din,
@@ -472,7 +478,8 @@ void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, 
 }
 
 void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
-                         bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats) {
+                         bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats,
+                         BlockedAlgorithm dw_algorithm, BlockedAlgorithm din_algorithm) {
   const int k = s.kernel, Ci = s.in_channels, Co = s.out_channels, H = s.in_height, W = s.in_width;
   // g blocked once, padded for dL/din's taps; dW reads it at the offset p.
   const Blocked gb = MakeBlocked(s.batch, Co, Ci, H, W, k, 1);
@@ -481,12 +488,12 @@ void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* wei
   ws->staging.Resize(gb.in_image() * gb.images);
   ToBlocked(in, Ci, H, W, b, ws->columns.data());
   ToBlocked(g, Co, H, W, gb, ws->staging.data());
-  if (WinogradWeightGradientApplies(s))
+  if (UseWinograd(dw_algorithm, WinogradApplies(s, Ci, Co, 1), WinogradWeightGradientApplies(s)))
     WinogradWeightGradient(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, ws,
                            BandFloats(winograd_band_floats));
   else
     WeightGradientCore(s, b, ws->columns.data(), gb, (k - 1) / 2, ws->staging.data(), dweight, &ws->packed);
-  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats);
+  InputGradientCore(s, gb, ws->staging.data(), weight, din, accumulate, ws, winograd_band_floats, din_algorithm);
 }
 
 }  // namespace ZDEPTH_BLOCKED_API_NS
@@ -497,12 +504,13 @@ namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedConvAvailable(const Conv2dShape&) { return false; }
 void BlockedConvForward(const Conv2dShape&, const float*, const float*, const float*, float*, ConvWorkspace*,
-                        std::size_t) {}
+                        std::size_t, BlockedAlgorithm) {}
 void BlockedConvInputGradient(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*,
-                              std::size_t) {}
-void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, float*, ConvWorkspace*) {}
+                              std::size_t, BlockedAlgorithm) {}
+void BlockedConvWeightGradient(const Conv2dShape&, const float*, const float*, float*, ConvWorkspace*,
+                               BlockedAlgorithm) {}
 void BlockedConvBackward(const Conv2dShape&, const float*, const float*, const float*, float*, bool, float*,
-                         ConvWorkspace*, std::size_t) {}
+                         ConvWorkspace*, std::size_t, BlockedAlgorithm, BlockedAlgorithm) {}
 void BlockedConvInputGradientStride2(const Conv2dShape&, const float*, const float*, float*, bool, ConvWorkspace*) {}
 
 }  // namespace ZDEPTH_BLOCKED_API_NS

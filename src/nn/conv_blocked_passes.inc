@@ -12,15 +12,24 @@ bool BlockedConvAvailable(const Conv2dShape& s);
 // GEMMs on transformed 4x4 tiles (5x5 and 7x7 as 2 x 2 and 3 x 3 sub-kernels of 3x3 at even
 // offsets, sharing the tiles), in bands of tile rows whose transformed tiles take at most
 // winograd_band_floats floats (0: the default, L3-sized; tests pass small bands).
+// `algorithm` (conv_blocked.h): Winograd or the direct kernels, by the bounds below or forced.
 void BlockedConvForward(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
-                        ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
+                        ConvWorkspace* ws, std::size_t winograd_band_floats = 0,
+                        BlockedAlgorithm algorithm = BlockedAlgorithm::kAuto);
 // Whether BlockedConvForward and dW (input_gradient false) or the stride-1 dL/din (true) of s
 // run as Winograd: 3x3, 5x5 or 7x7 stride 1, even H and W, >= 32 channels on both sides, >= 32
 // tiles of 2 x 2 (the dW: >= 128, on AVX-512VL builds >= 256).
 bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient);
+// Whether BlockedConvWeightGradient of s runs as Winograd under kAuto (the bounds above with
+// >= 128 tiles, >= 256 on AVX-512VL builds).
+bool BlockedConvWeightGradientUsesWinograd(const Conv2dShape& s);
+// Whether BlockedAlgorithm::kWinograd runs Winograd for the forward and dW (input_gradient
+// false) or the stride-1 dL/din (true): the bounds without the tile counts.
+bool BlockedConvWinogradPossible(const Conv2dShape& s, bool input_gradient);
 // Stride 1: g = dL/dpre (N, Co, H, W); din (N, Ci, H, W) overwritten or added to.
 void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                              ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
+                              ConvWorkspace* ws, std::size_t winograd_band_floats = 0,
+                              BlockedAlgorithm algorithm = BlockedAlgorithm::kAuto);
 
 // dweight (Co, Ci, k, k) += sum over images and output pixels of g(o, y, x) in(i, s y + ky - p,
 // s x + kx - p), stride 1 or 2; tiles of 3 output blocks x 4 input channels of one tap along
@@ -30,7 +39,7 @@ void BlockedConvInputGradient(const Conv2dShape& s, const float* weight, const f
 // same 4x4 input tiles (5x5 and 7x7 by the forward's sub-kernels; here and in
 // BlockedConvBackward).
 void BlockedConvWeightGradient(const Conv2dShape& s, const float* in, const float* g, float* dweight,
-                               ConvWorkspace* ws);
+                               ConvWorkspace* ws, BlockedAlgorithm algorithm = BlockedAlgorithm::kAuto);
 
 // Stride 2: dL/din as four stride-1 correlations of g with the sub-kernels of each input
 // parity (ry, rx), scattered into din(2a + ry, 2b + rx); overwritten or added to.
@@ -39,7 +48,9 @@ void BlockedConvInputGradientStride2(const Conv2dShape& s, const float* weight, 
 
 // Stride 1: dW and dL/din together, with g copied into the blocked layout once.
 void BlockedConvBackward(const Conv2dShape& s, const float* in, const float* weight, const float* g, float* din,
-                         bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats = 0);
+                         bool accumulate, float* dweight, ConvWorkspace* ws, std::size_t winograd_band_floats = 0,
+                         BlockedAlgorithm dw_algorithm = BlockedAlgorithm::kAuto,
+                         BlockedAlgorithm din_algorithm = BlockedAlgorithm::kAuto);
 
 // The 3x3 stride-1 convolution s of u = nearest_x2(x) (s.in_height = 2h, s.in_width = 2w, x
 // (N, Ci, h, w)) without u: each output parity (dy, dx) is a 2 x 2 correlation of x with the

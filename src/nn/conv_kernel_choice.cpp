@@ -22,8 +22,8 @@ namespace zdepth::nn {
 namespace {
 
 constexpr const char* kPassNames[] = {"forward", "dW", "dL/din", "upsampled"};
-constexpr const char* kKernelNames[] = {"blocked", "gemm",    "rows_direct", "rows_im2col",
-                                        "fused",   "unfused", "blocked16",   "fused16"};
+constexpr const char* kKernelNames[] = {"blocked", "gemm",      "rows_direct", "rows_im2col", "fused",
+                                        "unfused", "blocked16", "fused16",     "winograd",    "winograd16"};
 
 // ZDEPTH_CONV_KERNELS, read once.
 KernelPolicy EnvironmentPolicy() {

@@ -45,14 +45,17 @@ enum class ConvPass { kForward, kWeightGradient, kInputGradient, kUpsampledFused
 // (conv_blocked.h: direct, Winograd, parity phases); kGemm: im2col + GEMM (conv2d_gemm.h);
 // kRowsDirect / kRowsIm2col: the row kernels (conv_kernels.h) on the tensor rows in place / on
 // an im2col matrix; kBlocked16: the blocked layout on blocks of 16 channels (conv_blocked.h,
-// lanes16: AVX-512F builds). For kUpsampledFused the candidates are kFused / kFused16
+// lanes16: AVX-512F builds). kBlocked / kBlocked16 are its direct kernels, kWinograd /
+// kWinograd16 its Winograd passes (BlockedAlgorithm). For kUpsampledFused the candidates are kFused / kFused16
 // (conv_blocked.h's pass that reads x, 8 or 16 lanes) and kUnfused (upsample, then the
 // convolution's own measured passes).
-enum class ConvKernel { kBlocked, kGemm, kRowsDirect, kRowsIm2col, kFused, kUnfused, kBlocked16, kFused16 };
+enum class ConvKernel {
+  kBlocked, kGemm, kRowsDirect, kRowsIm2col, kFused, kUnfused, kBlocked16, kFused16, kWinograd, kWinograd16
+};
 
 // Bumped whenever a kernel's speed changes enough to invalidate cached choices, or the
 // candidates grow (2: kBlocked16 / kFused16, which a v1 cache entry never timed).
-constexpr int kKernelSetVersion = 2;
+constexpr int kKernelSetVersion = 3;
 
 const char* ConvPassName(ConvPass pass);     // "forward", "dW", "dL/din", "upsampled"
 const char* ConvKernelName(ConvKernel kernel);  // "blocked", "gemm", "rows_direct", ...

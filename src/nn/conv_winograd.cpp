@@ -290,6 +290,15 @@ bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient) {
                         : ZDEPTH_BLOCKED_NS::WinogradApplies(s, s.in_channels, s.out_channels);
 }
 
+bool BlockedConvWeightGradientUsesWinograd(const Conv2dShape& s) {
+  return ZDEPTH_BLOCKED_NS::WinogradWeightGradientApplies(s);
+}
+
+bool BlockedConvWinogradPossible(const Conv2dShape& s, bool input_gradient) {
+  return input_gradient ? ZDEPTH_BLOCKED_NS::WinogradApplies(s, s.out_channels, s.in_channels, 1)
+                        : ZDEPTH_BLOCKED_NS::WinogradApplies(s, s.in_channels, s.out_channels, 1);
+}
+
 }  // namespace ZDEPTH_BLOCKED_API_NS
 
 #else  // not built: stubs, never routed to (Available is false)
@@ -297,6 +306,8 @@ bool BlockedConvUsesWinograd(const Conv2dShape& s, bool input_gradient) {
 namespace ZDEPTH_BLOCKED_API_NS {
 
 bool BlockedConvUsesWinograd(const Conv2dShape&, bool) { return false; }
+bool BlockedConvWeightGradientUsesWinograd(const Conv2dShape&) { return false; }
+bool BlockedConvWinogradPossible(const Conv2dShape&, bool) { return false; }
 
 }  // namespace ZDEPTH_BLOCKED_API_NS
 
