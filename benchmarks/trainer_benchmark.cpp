@@ -10,6 +10,7 @@
 //                     DepthNet + ConfidenceNet + all losses + Adam, src/trainer/trainer.h)
 //   trainer_benchmark --mode count --height 256 --width 512            (parameters and MACs)
 //   ... --profile    also prints the per-layer table (wall time per conv, forward/backward)
+//   ... --net half   another of train's network sizes (the study trains half at 256x128)
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -31,6 +32,7 @@
 #include "src/nn/conv_kernel_choice.h"
 #include "src/nn/depth_net.h"
 #include "src/trainer/trainer.h"
+#include "src/training/training_options.h"
 
 DEFINE_string(mode, "fwd",
               "fwd: DepthNet forward; fwdc: DepthNet + ConfidenceNet forward; train: DepthNet forward + "
@@ -45,6 +47,8 @@ DEFINE_int32(threads, 0, "OpenMP threads (0: all cores)");
 DEFINE_bool(profile, false, "print the per-layer time table");
 DEFINE_bool(cpu_clock, false, "profile with process CPU time (tuning with --threads 1 on a busy machine)");
 DEFINE_uint64(seed, 1, "weight and input seed");
+DEFINE_string(net, "paper",
+              "network size, as train's --net: paper (the peer's), half, quarter or tiny");
 
 namespace zdepth::nn {
 namespace {
@@ -138,6 +142,7 @@ void PrintJson(const Timing& t, double macs_per_image, double flop) {
   j["W"] = FLAGS_width;
   j["H"] = FLAGS_height;
   j["batch"] = FLAGS_batch;
+  j["net"] = FLAGS_net;
   j["threads"] = omp_get_max_threads();
   j["macs_per_image_G"] = macs_per_image / 1e9;
   j["median_s"] = t.median;
@@ -171,11 +176,15 @@ int Run() {
       FLAGS_mode != "count")
     LOG(FATAL) << "--mode must be fwd, fwdc, train, step or count, got " << FLAGS_mode;
   if (FLAGS_reps < 1 || FLAGS_warm < 0 || FLAGS_batch < 1) LOG(FATAL) << "--reps >= 1, --warm >= 0, --batch >= 1";
+  NetworkSize size = NetworkSize::kPaper;
+  if (!ParseNetworkSize(FLAGS_net, &size)) LOG(FATAL) << "--net must be paper, half, quarter or tiny, got " << FLAGS_net;
+  const DepthNetConfig depth_config = DepthConfigFor(size);
+  const ConfidenceNetConfig confidence_config = ConfidenceConfigFor(size);
   if (FLAGS_threads > 0) omp_set_num_threads(FLAGS_threads);
   const int n = FLAGS_batch, h = FLAGS_height, w = FLAGS_width;
   if (FLAGS_mode == "count") {
-    const DepthNet<float> depth;
-    const ConfidenceNet<float> conf;
+    const DepthNet<float> depth(depth_config);
+    const ConfidenceNet<float> conf(confidence_config);
     nlohmann::ordered_json j = nlohmann::ordered_json::object();
     j["W"] = w;
     j["H"] = h;
@@ -205,6 +214,8 @@ int Run() {
     TrainerOptions options;
     options.seed = FLAGS_seed;
     options.total_steps = FLAGS_warm + FLAGS_reps;
+    options.depth = depth_config;
+    options.confidence = confidence_config;
     Trainer trainer(options);
     // The batch (input tensor, each pair's 4-scale pyramid) is rebuilt every step, as for a
     // new batch in training; the peer resamples its images inside its loss too.
@@ -222,9 +233,9 @@ int Run() {
     }
     return 0;
   }
-  DepthNet<float> net;
+  DepthNet<float> net(depth_config);
   net.parameters().InitGlorot(FLAGS_seed);
-  ConfidenceNet<float> conf;
+  ConfidenceNet<float> conf(confidence_config);
   conf.parameters().InitGlorot(FLAGS_seed + 1);
   Adam<float> adam(net.parameter_count(), HalfwayDecaySchedule{1e-4, FLAGS_warm + FLAGS_reps, 0.5});
   const std::vector<float> input = RandomValues(static_cast<std::size_t>(n) * 3 * h * w, FLAGS_seed);
