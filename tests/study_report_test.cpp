@@ -45,7 +45,9 @@ void WriteValidation(const KittiTempDir& dir, const std::string& run, double at_
   std::snprintf(csv, sizeof csv, "step,total,abs_rel,d1_all\n1000,0.1,%.4f,40\n2000,0.1,%.4f,30\n", at_1000, at_2000);
   dir.Write("runs/" + run + "/val.csv", csv);
   dir.Write("runs/" + run + "/provenance.tsv",
-            "commit\tchanged_source_files\tcpu\tthreads\tstarted\nabc123\t0\tTest CPU\t1\t2026-01-01T00:00:00Z\n");
+            "commit\tchanged_source_files\ttrain_sha256\tcpu\tthreads\tstarted\n"
+            "abc123\t0\t0123456789abcdef\tTest CPU\t1\t2026-01-01T00:00:00Z\n"
+            "def456\t0\t0123456789abcdef\tTest CPU\t1\t2026-01-02T00:00:00Z\n");
 }
 
 TEST(StudyReport, CellsOverThreeSeedsComparisonsAndCurvesFollowFromTheFiles) {
@@ -81,7 +83,9 @@ TEST(StudyReport, CellsOverThreeSeedsComparisonsAndCurvesFollowFromTheFiles) {
   // The ranking by budget: at step 1000 l1 (mean 0.26) is ahead, at 2000 zncc (0.20 < 0.22).
   EXPECT_NE(report.find("| 1000 | 0.300 ± 0.000 (3) | 0.260 ± 0.010 (3) | l1 < zncc |"), std::string::npos) << report;
   EXPECT_NE(report.find("| 2000 | 0.200 ± 0.000 (3) | 0.220 ± 0.000 (3) | zncc < l1 |"), std::string::npos) << report;
-  EXPECT_NE(report.find("abc123"), std::string::npos);
+  EXPECT_NE(report.find("abc123, def456"), std::string::npos);
+  // Two pieces at two commits with one program: its hash once.
+  EXPECT_NE(report.find("| `0123456789abcdef` |"), std::string::npos);
   EXPECT_NE(report.find("Test CPU"), std::string::npos);
   EXPECT_GT(std::filesystem::file_size(dir.File("learning_curves.png")), 1000u);
 }

@@ -276,6 +276,7 @@ void SetupSection(std::ostream& out, const std::vector<StudyRun>& runs, const st
                        {"median step s", Align::kRight},
                        {"wall min", Align::kRight},
                        {"commit", Align::kLeft},
+                       {"train binary", Align::kLeft},
                        {"curves", Align::kLeft}});
   std::vector<std::string> cpus;
   for (const StudyRun& r : runs) {
@@ -288,13 +289,15 @@ void SetupSection(std::ostream& out, const std::vector<StudyRun>& runs, const st
     if (rec.changed_source_files > 0) commit += " (+" + std::to_string(rec.changed_source_files) + " changed files)";
     table.AddRow({r.name, r.loss, r.world, std::to_string(r.seed), steps, std::to_string(rec.last_step * FLAGS_batch),
                   Fixed(rec.median_step_seconds, 3), Fixed(rec.wall_seconds / 60.0, 1), commit,
-                  rec.started ? "[curves](runs/" + r.name + "/curves.png)" : "-"});
+                  rec.binaries.empty() ? "-" : "`" + Join(rec.binaries, "`, `") + "`", rec.started ? "[curves](runs/" + r.name + "/curves.png)" : "-"});
   }
   out << "Every run shares the data, the seed of the world, the network, the input size, the batch, the "
          "schedule and the step budget; only `--loss`, the world and `--seed` change. Two runs trained side by "
          "side, one thread each. CPU: "
       << (cpus.empty() ? CpuDescription() : Join(cpus, "; ")) << ". The commit is the one each piece of a run "
-      << "started at (`runs/<run>/provenance.tsv`); the median step is over the logged steps after the first.\n\n";
+      << "started at (`runs/<run>/provenance.tsv`), and the train binary the first 16 hex digits of the "
+         "SHA-256 of the program it ran: pieces with the same hash ran the same code whatever their commit. "
+         "The median step is over the logged steps after the first.\n\n";
   table.Write(out);
 }
 

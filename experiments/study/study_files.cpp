@@ -133,9 +133,11 @@ RunRecord ReadRunRecord(const std::string& run_dir, int batch) {
   if (fs::exists(run_dir + "/provenance.tsv")) {
     const CsvTable p = ReadCsv(run_dir + "/provenance.tsv", '\t');
     const int commit = p.Column("commit"), cpu = p.Column("cpu"), changed = p.Column("changed_source_files");
+    const int binary = p.Column("train_sha256");  // absent in the provenance of early runs
     for (int r = 0; r < static_cast<int>(p.rows.size()); ++r) {
       if (commit >= 0 && commit < static_cast<int>(p.rows[r].size())) AddOnce(&rec.commits, p.rows[r][commit]);
       if (cpu >= 0 && cpu < static_cast<int>(p.rows[r].size())) AddOnce(&rec.cpus, p.rows[r][cpu]);
+      if (binary >= 0 && binary < static_cast<int>(p.rows[r].size())) AddOnce(&rec.binaries, p.rows[r][binary]);
       const double n = p.Number(r, changed);
       if (std::isfinite(n)) rec.changed_source_files = std::max(rec.changed_source_files, static_cast<int>(n));
     }

@@ -51,6 +51,9 @@ struct RunRecord {
   double wall_seconds = 0.0;         // of the finished pieces
   std::vector<std::string> commits;  // in order, without repeats
   std::vector<std::string> cpus;
+  // train_runs.sh's hash of the train program per piece (in order, without repeats): the same
+  // hash, the same code, whatever the commit.
+  std::vector<std::string> binaries;
   int changed_source_files = 0;      // the largest count of any piece
 };
 
