@@ -11,6 +11,7 @@
 //   trainer_benchmark --mode count --height 256 --width 512            (parameters and MACs)
 //   ... --profile    also prints the per-layer table (wall time per conv, forward/backward)
 //   ... --net half   another of train's network sizes (the study trains half at 256x128)
+//   ... --precision bf16   bf16 convolution operands, as train --precision (src/nn/conv_precision.h)
 
 #include <gflags/gflags.h>
 #include <glog/logging.h>
@@ -30,6 +31,7 @@
 #include "src/nn/confidence_net.h"
 #include "src/nn/conv2d.h"
 #include "src/nn/conv_kernel_choice.h"
+#include "src/nn/conv_precision.h"
 #include "src/nn/depth_net.h"
 #include "src/trainer/trainer.h"
 #include "src/training/training_options.h"
@@ -49,6 +51,7 @@ DEFINE_bool(cpu_clock, false, "profile with process CPU time (tuning with --thre
 DEFINE_uint64(seed, 1, "weight and input seed");
 DEFINE_string(net, "paper",
               "network size, as train's --net: paper (the peer's), half, quarter or tiny");
+DEFINE_string(precision, "fp32", "convolution operands, as train's --precision: fp32 or bf16");
 
 namespace zdepth::nn {
 namespace {
@@ -143,6 +146,8 @@ void PrintJson(const Timing& t, double macs_per_image, double flop) {
   j["H"] = FLAGS_height;
   j["batch"] = FLAGS_batch;
   j["net"] = FLAGS_net;
+  j["precision"] = FLAGS_precision;
+  j["bf16_native"] = Bf16Native();
   j["threads"] = omp_get_max_threads();
   j["macs_per_image_G"] = macs_per_image / 1e9;
   j["median_s"] = t.median;
@@ -180,6 +185,10 @@ int Run() {
   if (!ParseNetworkSize(FLAGS_net, &size)) LOG(FATAL) << "--net must be paper, half, quarter or tiny, got " << FLAGS_net;
   const DepthNetConfig depth_config = DepthConfigFor(size);
   const ConfidenceNetConfig confidence_config = ConfidenceConfigFor(size);
+  ConvPrecision precision = ConvPrecision::kFp32;
+  if (!ParseConvPrecision(FLAGS_precision, &precision))
+    LOG(FATAL) << "--precision must be fp32 or bf16, got " << FLAGS_precision;
+  const ScopedConvPrecision scoped_precision(precision);  // before any network is shaped
   if (FLAGS_threads > 0) omp_set_num_threads(FLAGS_threads);
   const int n = FLAGS_batch, h = FLAGS_height, w = FLAGS_width;
   if (FLAGS_mode == "count") {

@@ -264,6 +264,44 @@ TEST_F(TrainingEndToEnd, AResumedRunComputesWithTheKernelsItsCheckpointRecords) 
       << " recorded passes have another kernel in the resumed run's cache)";
 }
 
+// --precision bf16 (src/nn/conv_precision.h): the run learns as the fp32 one does (the same
+// bound on its validation loss against the untrained networks), computes other numbers than
+// fp32 (it is not silently fp32), and a killed bf16 run resumes bit-identically.
+TEST_F(TrainingEndToEnd, ABf16RunLearnsAndResumesBitIdentically) {
+  const std::string out = root_ + "/bf16";
+  const Outcome run = RunProgram(kTrain, Args(out, {"--precision", "bf16"}), out + ".log");
+  ASSERT_EQ(run.code, 0) << run.output;
+  EXPECT_NE(run.output.find("precision: bf16"), std::string::npos) << run.output;
+  const Outcome& untrained = Untrained();
+  ASSERT_EQ(untrained.code, 0) << untrained.output;
+  auto last_val_total = [](const std::string& csv) {
+    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+    return std::stod(last.substr(last.find(',') + 1));
+  };
+  const double before = last_val_total(ReadFile(root_ + "/untrained/val.csv"));
+  const double after = last_val_total(ReadFile(out + "/val.csv"));
+  std::printf("validation L_total: untrained %.4f, after %d bf16 steps %.4f\n", before, kSteps, after);
+  EXPECT_LT(after, 0.85 * before);
+  ASSERT_EQ(Reference().code, 0);
+  EXPECT_NE(LossColumns(ReadFile(out + "/log.csv")), LossColumns(ReadFile(root_ + "/reference/log.csv")));
+
+  const std::string killed = root_ + "/bf16_killed";
+  const pid_t pid = Spawn(kTrain, Args(killed, {"--precision", "bf16"}), killed + ".log");
+  const auto start = std::chrono::steady_clock::now();
+  while (CheckpointStep(Latest(killed)) < kSaveEvery &&
+         std::chrono::steady_clock::now() - start < std::chrono::seconds(600))
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+  kill(pid, SIGKILL);
+  WaitFor(pid);
+  ASSERT_GE(CheckpointStep(Latest(killed)), kSaveEvery);
+  ASSERT_LT(CheckpointStep(Latest(killed)), kSteps) << "the run ended before the kill; nothing was resumed";
+  const Outcome resumed = RunProgram(kTrain, Args(killed, {"--precision", "bf16", "--resume"}), killed + ".resume.log");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_TRUE(ReadFile(Latest(killed)) == ReadFile(Latest(out)))
+      << "the resumed bf16 run's latest.ckpt differs from the uninterrupted one's";
+  EXPECT_EQ(LossColumns(ReadFile(killed + "/log.csv")), LossColumns(ReadFile(out + "/log.csv")));
+}
+
 TEST_F(TrainingEndToEnd, MaxStepsZeroSavesTheInitialWeights) {
   const std::string out = root_ + "/untrained";
   const Outcome& o = Untrained();
@@ -381,6 +419,7 @@ TEST_F(TrainingEndToEnd, BadInputIsAClearErrorAndANonZeroExit) {
       {{"--patch_sizes", "5,5,8,9"}, "patch"},
       {{"--learning_rate", "-1"}, "--learning_rate must be a finite number > 0"},
       {{"--resume"}, "--resume: no checkpoint"},
+      {{"--precision", "fp16"}, "--precision must be 'fp32' or 'bf16', not 'fp16'"},
   };
   for (std::size_t k = 0; k < cases.size(); ++k) {
     const std::string dir = out + "/" + std::to_string(k);
@@ -398,6 +437,7 @@ TEST_F(TrainingEndToEnd, BadInputIsAClearErrorAndANonZeroExit) {
   for (const auto& [extra, needle] : std::vector<std::pair<std::vector<std::string>, std::string>>{
            {{"--resume", "--net", "half"}, "was made with --net tiny, this run has --net half"},
            {{"--resume", "--seed", "6"}, "was made with --seed 5, this run has --seed 6"},
+           {{"--resume", "--precision", "bf16"}, "was made with --precision fp32, this run has --precision bf16"},
            {{}, "exists: pass --resume"}}) {
     const Outcome o = RunProgram(kTrain, Args(copy, extra), out + "/copy.log");
     EXPECT_EQ(o.code, 1) << o.output;

@@ -73,6 +73,23 @@ TEST(RunRecord, NamesTheFirstDifferingOption) {
   EXPECT_EQ(CompareRunOptions(RunDefiningOptions(a, 10), RunDefiningOptions(b, 10), "c.ckpt"), "");
 }
 
+// --precision came after the first checkpoints: a record without it ran fp32, so such a run
+// resumes in fp32 and refuses bf16.
+TEST(RunRecord, ACheckpointWithoutAPrecisionRanFp32) {
+  TrainingOptions a;
+  a.filenames_file = "train.txt";
+  std::map<std::string, std::string> old = RunDefiningOptions(a, 10);
+  ASSERT_EQ(old.at("precision"), "fp32");
+  old.erase("precision");
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(a, 10), "c.ckpt"), "");
+  TrainingOptions b = a;
+  b.precision = nn::ConvPrecision::kBf16;
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(b, 10), "c.ckpt"),
+            "checkpoint 'c.ckpt' was made with --precision fp32, this run has --precision bf16");
+  EXPECT_EQ(CompareRunOptions(RunDefiningOptions(b, 10), RunDefiningOptions(a, 10), "c.ckpt"),
+            "checkpoint 'c.ckpt' was made with --precision bf16, this run has --precision fp32");
+}
+
 TEST(CsvLog, AResumedLogKeepsTheRowsUpToTheCheckpointStep) {
   const std::string path = (fs::temp_directory_path() / ("zdepth_log_" + std::to_string(getpid()) + ".csv")).string();
   {

@@ -17,11 +17,13 @@
 #include <vector>
 
 #include "src/nn/backward_fault.h"
+#include "src/nn/conv2d_bf16.h"
 #include "src/nn/conv2d_gemm.h"
 #include "src/nn/conv_blocked.h"
 #include "src/nn/conv2d_reference.h"
 #include "src/nn/conv_kernel_choice.h"
 #include "src/nn/conv_kernels.h"
+#include "src/nn/conv_precision.h"
 #include "src/nn/simd.h"
 #include "src/nn/upsample.h"
 
@@ -39,6 +41,12 @@ void Conv2dShape::Validate() const {
   if (out_height() < 1 || out_width() < 1) fail("output would be empty");
   if (in_width > kernels::kMaxRowColumns) fail("rows longer than 8192 columns are not supported");
   if (activation == Activation::kSigmoid && !(activation_scale > 0.0)) fail("sigmoid scale must be > 0");
+}
+
+void Conv2dShape::ValidColumns(int kx, int* x0, int* x1) const {
+  const int p = pad(), Wo = out_width();
+  *x0 = std::min(Wo, std::max(0, (p - kx + stride - 1) / stride));
+  *x1 = std::max(*x0, std::min(Wo, (in_width - 1 + p - kx) / stride + 1));
 }
 
 std::string Conv2dShape::ToString() const {
@@ -137,17 +145,22 @@ void RecordPortablePass(const Conv2dShape& s, ConvPass pass) {
 template <>
 void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                           ConvWorkspace* ws) {
-  RecordPortablePass(s, ConvPass::kForward);
   ConvWorkspace local;
+  if (ActiveConvPrecision() == ConvPrecision::kBf16)
+    return Conv2dForwardBf16(s, in, weight, bias, out, ws != nullptr ? ws : &local);
+  RecordPortablePass(s, ConvPass::kForward);
   Conv2dForwardGemm(s, in, weight, bias, out, ws != nullptr ? ws : &local);
 }
 
 template <>
 void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
                            float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
+  ConvWorkspace local;
+  if (ActiveConvPrecision() == ConvPrecision::kBf16)
+    return Conv2dBackwardBf16(s, in, weight, out, dout, din, accumulate_din, dweight, dbias,
+                              ws != nullptr ? ws : &local);
   RecordPortablePass(s, ConvPass::kWeightGradient);
   if (din != nullptr) RecordPortablePass(s, ConvPass::kInputGradient);
-  ConvWorkspace local;
   Conv2dBackwardGemm(s, in, weight, out, dout, din, accumulate_din, dweight, dbias, ws != nullptr ? ws : &local);
 }
 
@@ -368,12 +381,7 @@ TapGrid SingleTap(int cols) {
   return taps;
 }
 
-// Output columns [x0, x1) whose tap kx lies inside the input row: 0 <= stride x + kx - p < W.
-inline void ValidColumns(const Conv2dShape& s, int kx, int* x0, int* x1) {
-  const int p = s.pad(), Wo = s.out_width();
-  *x0 = std::min(Wo, std::max(0, (p - kx + s.stride - 1) / s.stride));
-  *x1 = std::max(*x0, std::min(Wo, (s.in_width - 1 + p - kx) / s.stride + 1));
-}
+inline void ValidColumns(const Conv2dShape& s, int kx, int* x0, int* x1) { s.ValidColumns(kx, x0, x1); }
 
 // columns (K x P), K = Ci k k, P = N Ho Wo: columns[(i k + ky) k + kx][(n Ho + y) Wo + x].
 void Im2Col(const Conv2dShape& s, const float* in, float* columns) {
@@ -899,10 +907,13 @@ std::vector<ConvKernel> ConvKernelCandidates(const Conv2dShape& s, ConvPass pass
   return kernels;
 }
 
+// Under ConvPrecision::kBf16 every pass is conv2d_bf16.h's, measured or not: the precision
+// changes what is computed, the kernel choice only how fast.
 template <>
 void Conv2dForward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* bias, float* out,
                           ConvWorkspace* ws) {
   s.Validate();
+  if (ActiveConvPrecision() == ConvPrecision::kBf16) return Conv2dForwardBf16(s, in, weight, bias, out, ws);
   ForwardFast(s, in, weight, bias, out, ws);
 }
 
@@ -910,6 +921,8 @@ template <>
 void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* weight, const float* out, float* dout,
                            float* din, bool accumulate_din, float* dweight, float* dbias, ConvWorkspace* ws) {
   s.Validate();
+  if (ActiveConvPrecision() == ConvPrecision::kBf16)
+    return Conv2dBackwardBf16(s, in, weight, out, dout, din, accumulate_din, dweight, dbias, ws);
   ActivationAndBiasBackward(s, out, dout, dbias);
   BackwardFast(s, in, weight, dout, din, accumulate_din, dweight, ws);
 }
@@ -917,9 +930,20 @@ void Conv2dBackward<float>(const Conv2dShape& s, const float* in, const float* w
 bool Conv2dUpsampledAvailable(const Conv2dShape& s) { return BlockedUpsampledConvAvailable(s); }
 
 // The routing above (KernelFor; the rule: FuseUpsampling).
-bool Conv2dUpsampledFused(const Conv2dShape& s) { return KernelFor(s, ConvPass::kUpsampledFused) != ConvKernel::kUnfused; }
+// Never under bf16: UpConv then upsamples and runs the bf16 convolution.
+bool Conv2dUpsampledFused(const Conv2dShape& s) {
+  if (ActiveConvPrecision() == ConvPrecision::kBf16) return false;
+  return KernelFor(s, ConvPass::kUpsampledFused) != ConvKernel::kUnfused;
+}
 
 namespace {
+// A layer fused while fp32 was active must not run its fp32 pass under bf16: UpConv decides at
+// Reshape (once per shape), so the precision has to be set before a network's first pass.
+void RequireFp32ForFusedPass(const Conv2dShape& s) {
+  if (ActiveConvPrecision() == ConvPrecision::kBf16)
+    throw std::logic_error("fused upconv " + s.ToString() +
+                           " under bf16: the network was shaped under fp32; set the precision before its first pass");
+}
 // The fused pass chosen for s: on 16-lane blocks where the choice says so.
 bool WideFusedPass(const Conv2dShape& s) { return KernelFor(s, ConvPass::kUpsampledFused) == ConvKernel::kFused16; }
 }  // namespace
@@ -928,6 +952,7 @@ void Conv2dUpsampledForward(const Conv2dShape& s, const float* x, const float* w
                             ConvWorkspace* ws) {
   s.Validate();
   if (!Conv2dUpsampledAvailable(s)) throw std::logic_error("Conv2dUpsampledForward: no fused pass for " + s.ToString());
+  RequireFp32ForFusedPass(s);
   UpsampledForwardWith(WideFusedPass(s), s, x, weight, bias, out, ws);
 }
 
@@ -935,6 +960,7 @@ void Conv2dUpsampledBackward(const Conv2dShape& s, const float* x, const float* 
                              float* dx, bool accumulate_dx, float* dweight, float* dbias, ConvWorkspace* ws) {
   s.Validate();
   if (!Conv2dUpsampledAvailable(s)) throw std::logic_error("Conv2dUpsampledBackward: no fused pass for " + s.ToString());
+  RequireFp32ForFusedPass(s);
   ActivationAndBiasBackward(s, out, dout, dbias);
   UpsampledBackwardWith(WideFusedPass(s), s, x, weight, dout, dx, accumulate_dx, dweight, ws);
 }

@@ -48,6 +48,8 @@ struct Conv2dShape {
   std::size_t out_count() const { return static_cast<std::size_t>(batch) * out_channels * out_height() * out_width(); }
   // Multiply-accumulates of the forward pass (bias adds not counted, as the peer counts).
   double macs() const { return static_cast<double>(out_count()) * in_channels * kernel * kernel; }
+  // Output columns [x0, x1) whose tap kx lies inside the input row: 0 <= stride x + kx - p < W.
+  void ValidColumns(int kx, int* x0, int* x1) const;
   // Throws std::invalid_argument naming the bad field.
   void Validate() const;
   std::string ToString() const;

@@ -84,9 +84,14 @@ RunRecord DecodeRunRecord(const std::string& text, const std::string& source) {
 
 std::string CompareRunOptions(const std::map<std::string, std::string>& stored,
                               const std::map<std::string, std::string>& current, const std::string& source) {
+  // Options added after checkpoints existed: a checkpoint without them ran their default.
+  static const std::map<std::string, std::string> kDefaultWhenAbsent = {{"precision", "fp32"}};
   for (const auto& [key, value] : current) {
     const auto it = stored.find(key);
-    const std::string was = it == stored.end() ? "(none)" : it->second;
+    const auto fallback = kDefaultWhenAbsent.find(key);
+    const std::string was = it != stored.end()              ? it->second
+                            : fallback != kDefaultWhenAbsent.end() ? fallback->second
+                                                                   : "(none)";
     if (was != value)
       return "checkpoint '" + source + "' was made with --" + key + " " + was + ", this run has --" + key + " " + value;
   }

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "src/losses/stereo_loss.h"
+#include "src/nn/conv_precision.h"
 #include "src/nn/learning_rate_schedule.h"
 #include "src/nn/network_config.h"
 #include "src/trainer/trainer.h"
@@ -50,6 +51,8 @@ struct TrainingOptions {
   // Networks.
   NetworkSize net = NetworkSize::kPaper;
   bool train_confidence = true;
+  // The convolutions' operands (src/nn/conv_precision.h); weights, losses and Adam stay float.
+  nn::ConvPrecision precision = nn::ConvPrecision::kFp32;
   // Run control.
   std::uint64_t seed = 1;
   std::string out;

@@ -20,6 +20,7 @@
 #include "src/io/stereo_pair.h"
 #include "src/nn/checkpoint.h"
 #include "src/nn/conv_kernel_choice.h"
+#include "src/nn/conv_precision.h"
 #include "src/trainer/stereo_batch.h"
 #include "src/trainer/trainer.h"
 #include "src/training/csv_log.h"
@@ -291,6 +292,9 @@ void Run::AnnounceRun() {
                 AppearanceChoiceName(o_.loss).c_str(), o_.learning_rate, nn::ScheduleKindName(o_.lr_schedule).c_str(),
                 o_.resume ? (", resumed at step " + std::to_string(state_.step)).c_str() : "");
   Say(line);
+  if (o_.precision == nn::ConvPrecision::kBf16)
+    Say(std::string("precision: bf16 convolution operands, float sums, weights, losses and Adam (") +
+        (nn::Bf16Native() ? "AVX512_BF16" : "portable loop: no AVX512_BF16 here, slower than fp32") + ")");
   if (comm_->distributed()) {
     std::snprintf(line, sizeof(line),
                   "data-parallel: %d ranks x batch %d = global batch %d; gradients averaged in buckets of %.1f MB "
@@ -428,6 +432,8 @@ void Run::ReportEnd(const TrainingRunResult& result) {
 
 TrainingRunResult Run::Execute() {
   comm_->set_timeout_seconds(o_.mpi_timeout_seconds);
+  // Before any network is shaped (the fused upconvs are decided then; conv_precision.h).
+  const nn::ScopedConvPrecision precision(o_.precision);
   Open();
   omp_set_num_threads(o_.threads);
   AnnounceRun();
