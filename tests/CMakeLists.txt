@@ -28,6 +28,10 @@ target_link_libraries(study_statistics_test PRIVATE zdepth_study)
 add_dependencies(study_report_test study_report)
 target_compile_definitions(study_report_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
+# The bf16 comparison program its fixture test runs.
+add_dependencies(bf16_compare_test bf16_compare)
+target_compile_definitions(bf16_compare_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
 # Tests that run the programs need them built, and where they are.
 add_dependencies(training_end_to_end_test train predict)
 target_compile_definitions(training_end_to_end_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
