@@ -9,7 +9,12 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
+#include <fstream>
+#include <iterator>
 #include <limits>
+#include <optional>
+#include <stdexcept>
 #include <random>
 #include <string>
 #include <vector>
@@ -20,6 +25,7 @@
 #include "src/nn/conv2d.h"
 #include "src/nn/conv2d_bf16.h"
 #include "src/nn/conv2d_reference.h"
+#include "src/nn/conv_kernel_choice.h"
 #include "src/nn/conv_precision.h"
 #include "tests/scaled_error.h"
 
@@ -27,8 +33,8 @@ namespace zdepth::nn {
 namespace {
 
 // Float accumulation of up to a few thousand products of values in [-1, 1], against the
-// array's largest entry; a bf16 rounding of the operands (relative 2^-9 per operand) moves
-// the result by about 1e-3 of it.
+// array's largest entry; a bf16 rounding of the operands (relative error up to 2^-8 per
+// operand, random in sign) moves the result by about 1e-3 of it.
 constexpr double kFloatSums = 2e-5;
 constexpr double kUnroundedAtLeast = 1e-4;
 
@@ -137,6 +143,7 @@ const std::vector<Conv2dShape> kConvShapes = {
     Conv2dShape::Make(2, 5, 9, 13, 7, 3, 1),  Conv2dShape::Make(2, 6, 10, 17, 9, 3, 2),
     Conv2dShape::Make(1, 3, 16, 20, 8, 7, 2), Conv2dShape::Make(2, 8, 12, 12, 16, 5, 1),
     Conv2dShape::Make(1, 16, 8, 40, 2, 3, 1), Conv2dShape::Make(1, 33, 4, 6, 40, 3, 1),
+    Conv2dShape::Make(2, 4, 24, 32, 8, 3, 1),  // P = 1536: a second 1024-column block of the forward
 };
 
 struct ConvData {
@@ -155,7 +162,8 @@ ConvData MakeConvData(const Conv2dShape& s, bool representable, unsigned seed) {
 struct ConvResult {
   std::vector<float> out, din, dweight, dbias;
 };
-ConvResult RunBf16Conv(const Conv2dShape& s, const ConvData& d, Bf16Kernel kernel) {
+// chunk: the dL/din product's columns per chunk (0: the 64 MB budget).
+ConvResult RunBf16Conv(const Conv2dShape& s, const ConvData& d, Bf16Kernel kernel, int chunk = 0) {
   ConvResult r;
   const std::vector<float> in = ToFloat(d.in), w = ToFloat(d.weight), b = ToFloat(d.bias);
   ConvWorkspace ws;
@@ -165,8 +173,17 @@ ConvResult RunBf16Conv(const Conv2dShape& s, const ConvData& d, Bf16Kernel kerne
   r.din = ToFloat(d.din0);
   r.dweight.assign(s.weight_count(), 0.25f);
   r.dbias.assign(static_cast<std::size_t>(s.out_channels), -0.5f);
-  Conv2dBackwardBf16(s, in.data(), w.data(), r.out.data(), g.data(), r.din.data(), true, r.dweight.data(),
-                     r.dbias.data(), &ws, kernel);
+  if (chunk == 0) {
+    Conv2dBackwardBf16(s, in.data(), w.data(), r.out.data(), g.data(), r.din.data(), true, r.dweight.data(),
+                       r.dbias.data(), &ws, kernel);
+  } else {  // identity activation: g is dL/dpre already
+    Conv2dWeightGradientBf16(s, in.data(), g.data(), r.dweight.data(), &ws, kernel);
+    for (int o = 0; o < s.out_channels; ++o)
+      for (int n = 0; n < s.batch; ++n)
+        for (int t = 0; t < s.out_height() * s.out_width(); ++t)
+          r.dbias[o] += g[(static_cast<std::size_t>(n) * s.out_channels + o) * s.out_height() * s.out_width() + t];
+    Conv2dInputGradientBf16(s, w.data(), g.data(), r.din.data(), true, &ws, kernel, chunk);
+  }
   return r;
 }
 
@@ -198,6 +215,33 @@ TEST(Conv2dBf16, EveryPassMatchesTheReferenceOnRepresentableOperands) {
       EXPECT_LT(ScaledError(got.dbias, want.dbias), kFloatSums);
       EXPECT_LT(ScaledError(got.din, want.din), kFloatSums);
     }
+}
+
+// dL/din in several products of columns, the last one short: the chunk offsets of the
+// gradient rows and of col2im (the 64 MB budget makes one chunk of every shape above).
+TEST(Conv2dBf16, TheInputGradientInChunksIsTheSame) {
+  const Conv2dShape s = Conv2dShape::Make(2, 6, 10, 17, 9, 3, 2);  // P = 2 x 5 x 9 = 90
+  for (int chunk : {7, 45, 89}) {
+    SCOPED_TRACE("chunk " + std::to_string(chunk));
+    const ConvData d = MakeConvData(s, true, 23);
+    const ConvResult got = RunBf16Conv(s, d, Bf16Kernel::kNative, chunk);
+    const ReferenceResult want = RunReference(s, d);
+    EXPECT_LT(ScaledError(got.din, want.din), kFloatSums);
+    EXPECT_LT(ScaledError(got.dweight, want.dweight), kFloatSums);
+  }
+}
+
+// An ELU epilogue: g = dout act'(out) is rounded as it enters the products, so the bound is
+// bf16's, not float's (a wrong order of act' and the products would miss it by far).
+TEST(Conv2dBf16, AnEluEpilogueAgreesToBf16Rounding) {
+  const Conv2dShape s = Conv2dShape::Make(2, 8, 12, 12, 16, 3, 1, Activation::kElu);
+  const ConvData d = MakeConvData(s, true, 29);
+  const ConvResult got = RunBf16Conv(s, d, Bf16Kernel::kNative);
+  const ReferenceResult want = RunReference(s, d);
+  EXPECT_LT(ScaledError(got.out, want.out), kFloatSums);  // the forward's operands are representable
+  EXPECT_LT(ScaledError(got.dbias, want.dbias), kFloatSums);
+  EXPECT_LT(ScaledError(got.dweight, want.dweight), 1e-2);
+  EXPECT_LT(ScaledError(got.din, want.din), 1e-2);
 }
 
 // The control: the same comparison on operands bf16 does not represent fails for the
@@ -232,15 +276,60 @@ TEST(Conv2dBf16, ThePrecisionRoutesTheProductionPasses) {
     const ScopedConvPrecision bf16(ConvPrecision::kBf16);
     EXPECT_EQ(ActiveConvPrecision(), ConvPrecision::kBf16);
     Conv2dForward<float>(s, in.data(), w.data(), b.data(), routed.data(), &ws);
-    EXPECT_FALSE(Conv2dUpsampledFused(Conv2dShape::Make(1, 32, 64, 64, 32, 3, 1, Activation::kElu)));
   }
   EXPECT_EQ(ActiveConvPrecision(), ConvPrecision::kFp32);
   Conv2dForward<float>(s, in.data(), w.data(), b.data(), fp32.data(), &ws);
   EXPECT_EQ(routed, direct);
+  // The backward too: the routed gradients are conv2d_bf16.h's.
+  auto backward = [&](bool bf16) {
+    std::vector<float> g = ToFloat(d.dout), din(s.in_count()), dw(s.weight_count(), 0.0f), db(s.out_channels, 0.0f);
+    if (bf16) {
+      const ScopedConvPrecision scoped(ConvPrecision::kBf16);
+      Conv2dBackward<float>(s, in.data(), w.data(), direct.data(), g.data(), din.data(), false, dw.data(), db.data(), &ws);
+    } else {
+      Conv2dBackwardBf16(s, in.data(), w.data(), direct.data(), g.data(), din.data(), false, dw.data(), db.data(), &ws);
+    }
+    din.insert(din.end(), dw.begin(), dw.end());
+    return din;
+  };
+  EXPECT_EQ(backward(true), backward(false));
   std::vector<double> want(s.out_count());
   Conv2dForwardReference(s, d.in.data(), d.weight.data(), d.bias.data(), want.data());
   EXPECT_LT(ScaledError(fp32, want), kFloatSums);
   EXPECT_GT(ScaledError(routed, want), kUnroundedAtLeast);
+}
+
+// An upconv the fp32 kernels fuse (forced here, where the build has the fused pass) is never
+// fused under bf16, and a fused pass met under bf16 (a network shaped under fp32) throws
+// rather than computing in fp32.
+TEST(Conv2dBf16, UpconvsAreNotFusedAndAFusedPassRefusesBf16) {
+  const Conv2dShape s = Conv2dShape::Make(1, 32, 64, 64, 32, 3, 1, Activation::kElu);
+  ForceConvKernel(ConvPass::kUpsampledFused, ConvKernel::kFused);
+  EXPECT_EQ(Conv2dUpsampledFused(s), Conv2dUpsampledAvailable(s));
+  {
+    const ScopedConvPrecision bf16(ConvPrecision::kBf16);
+    EXPECT_FALSE(Conv2dUpsampledFused(s));
+    std::vector<float> x(static_cast<std::size_t>(32) * 32 * 32, 0.5f), w(s.weight_count(), 0.1f), b(32, 0.0f);
+    std::vector<float> out(s.out_count());
+    ConvWorkspace ws;
+    EXPECT_THROW(Conv2dUpsampledForward(s, x.data(), w.data(), b.data(), out.data(), &ws), std::logic_error);
+  }
+  ForceConvKernel(ConvPass::kUpsampledFused, std::nullopt);
+}
+
+// Bf16Native says what the build and the CPU have: the compiler's __AVX512BF16__ and the
+// kernel's avx512_bf16 flag in /proc/cpuinfo (read independently of the CPUID query).
+TEST(ConvPrecision, Bf16NativeIsTheBuildsAndTheCpusBf16) {
+  std::ifstream cpuinfo("/proc/cpuinfo");
+  const std::string text((std::istreambuf_iterator<char>(cpuinfo)), std::istreambuf_iterator<char>());
+  const bool cpu = text.find(" avx512_bf16") != std::string::npos;
+#if defined(__AVX512BF16__)
+  const bool build = true;
+#else
+  const bool build = false;
+#endif
+  std::printf("bf16: build %s, CPU %s\n", build ? "AVX512_BF16" : "without", cpu ? "avx512_bf16" : "without");
+  EXPECT_EQ(Bf16Native(), build && cpu);
 }
 
 TEST(ConvPrecision, NamesParseAndUnknownOnesAreRefused) {

@@ -42,8 +42,8 @@ DEFINE_double(w_c, 1.0, "w_c of Eq. 2 (left-right consistency); the paper's 1.")
 DEFINE_string(patch_sizes, "5,5,7,9", "ZNCC patch size per scale, full to 1/8 (the paper's 5,5,7,9); 4 odd numbers.");
 DEFINE_string(net, "paper", "'paper' (published channel counts), 'half' (all halved, ~1/4 of the MACs), 'quarter' (~1/16) or 'tiny'.");
 DEFINE_bool(train_confidence, true, "Train ConfidenceNet alongside DepthNet (Eq. 9).");
-DEFINE_string(precision, "fp32", "Convolution operands: 'fp32', or 'bf16' (bfloat16 operands with float sums, as "
-              "PyTorch's CPU autocast; weights, losses and Adam stay float; fast on CPUs with AVX512_BF16).");
+DEFINE_string(precision, "fp32", "Convolution operands: 'fp32', or 'bf16' (bfloat16 operands with float sums, the "
+              "operands of PyTorch's CPU autocast; weights, losses and Adam stay float; fast on CPUs with AVX512_BF16).");
 DEFINE_uint64(seed, 1, "Seed of the initial weights, the epoch shuffles and the augmentation draws.");
 DEFINE_string(out, "", "Run folder: checkpoints/, log.csv, val.csv, curves.png, samples.png.");
 DEFINE_bool(resume, false, "Continue the run in --out from checkpoints/latest.ckpt (same options required).");

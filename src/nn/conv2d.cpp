@@ -46,7 +46,9 @@ void Conv2dShape::Validate() const {
 void Conv2dShape::ValidColumns(int kx, int* x0, int* x1) const {
   const int p = pad(), Wo = out_width();
   *x0 = std::min(Wo, std::max(0, (p - kx + stride - 1) / stride));
-  *x1 = std::max(*x0, std::min(Wo, (in_width - 1 + p - kx) / stride + 1));
+  // last = W - 1 + p - kx < 0: no column (integer division would round -1 / 2 up to 0).
+  const int last = in_width - 1 + p - kx;
+  *x1 = std::max(*x0, last < 0 ? 0 : std::min(Wo, last / stride + 1));
 }
 
 std::string Conv2dShape::ToString() const {

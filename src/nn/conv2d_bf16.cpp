@@ -130,22 +130,27 @@ void Conv2dWeightGradientBf16(const Conv2dShape& s, const float* in, const float
   const int Co = s.out_channels, K = s.in_channels * s.kernel * s.kernel;
   const std::size_t plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
   const int P = static_cast<int>(s.batch * plane);
-  // A = g as (Co, P) rows: the whole operand is packed once, so it is gathered once.
-  ws->gradient.Resize(static_cast<std::size_t>(Co) * P);
-  FillGradientRows(s, g, 0, Co, 0, P, ws->gradient.data());
+  // A = g as (Co, P) rows (one image: g itself); the whole operand is packed once, so it is
+  // gathered once.
+  const float* rows = g;
+  if (s.batch > 1) {
+    ws->gradient.Resize(static_cast<std::size_t>(Co) * P);
+    FillGradientRows(s, g, 0, Co, 0, P, ws->gradient.data());
+    rows = ws->gradient.data();
+  }
   // op(B) = C^T (P, K): its columns are C's rows, contiguous along the pixels.
   Bf16BOperand columns_t;
   columns_t.layout = Bf16BOperand::Layout::kColumns;
   columns_t.fill = [&](int p0, int kc, int j0, int nc, float* block) { FillColumns(s, in, j0, nc, p0, kc, block); };
-  Bf16Gemm(Co, K, P, GemmOperand{ws->gradient.data(), P, false}, columns_t, dweight, K, true, kernel);
+  Bf16Gemm(Co, K, P, GemmOperand{rows, P, false}, columns_t, dweight, K, true, kernel);
 }
 
 void Conv2dInputGradientBf16(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                             ConvWorkspace* ws, Bf16Kernel kernel) {
+                             ConvWorkspace* ws, Bf16Kernel kernel, int chunk_columns) {
   const int Co = s.out_channels, K = s.in_channels * s.kernel * s.kernel;
   const std::int64_t P = static_cast<std::int64_t>(s.batch) * s.out_height() * s.out_width();
   if (!accumulate) std::memset(din, 0, sizeof(float) * s.in_count());
-  const int chunk = InputGradientChunk(K, P);
+  const int chunk = chunk_columns > 0 ? chunk_columns : InputGradientChunk(K, P);
   ws->columns.Resize(static_cast<std::size_t>(K) * chunk);
   for (std::int64_t c0 = 0; c0 < P; c0 += chunk) {
     const int cols = static_cast<int>(std::min<std::int64_t>(chunk, P - c0));
@@ -165,7 +170,8 @@ void Conv2dBackwardBf16(const Conv2dShape& s, const float* in, const float* weig
   s.Validate();
   ActivationBackward(s.activation, out, dout, dout, s.out_count(), static_cast<float>(s.activation_scale));
   const std::size_t plane = static_cast<std::size_t>(s.out_height()) * s.out_width();
-  // db += g 1, summed in double per channel (as conv2d_gemm.cpp does), in float.
+  // db += g 1, each channel summed over the batch in double (as the fp32 path's
+  // ActivationAndBiasBackward), then added in float.
 #pragma omp parallel for schedule(static) if (s.out_count() > 32768)
   for (int o = 0; o < s.out_channels; ++o) {
     double sum = 0.0;

@@ -31,8 +31,9 @@ void Conv2dBackwardBf16(const Conv2dShape& s, const float* in, const float* weig
 // The two products of the backward on g = dL/dpre: dW += g C^T; din (+)= col2im(W^T g).
 void Conv2dWeightGradientBf16(const Conv2dShape& s, const float* in, const float* g, float* dweight,
                               ConvWorkspace* ws, Bf16Kernel kernel = Bf16Kernel::kNative);
+// chunk_columns: pixels per W^T g product (tests); 0: as many as K x columns within 64 MB.
 void Conv2dInputGradientBf16(const Conv2dShape& s, const float* weight, const float* g, float* din, bool accumulate,
-                             ConvWorkspace* ws, Bf16Kernel kernel = Bf16Kernel::kNative);
+                             ConvWorkspace* ws, Bf16Kernel kernel = Bf16Kernel::kNative, int chunk_columns = 0);
 
 }  // namespace zdepth::nn
 

@@ -4,10 +4,10 @@
 // The operand precision of the float convolutions (issue 28, item 4; train --precision).
 //   fp32 (default)  every kernel of conv2d.h in float;
 //   bf16            the three passes of every convolution as im2col + GEMM on bfloat16
-//                   operands with float accumulation (conv2d_bf16.h), as PyTorch's CPU
-//                   autocast runs them: the weights, activations and gradients are rounded to
-//                   bf16 as they enter the product (bf16.h), its sums are float. Everything
-//                   else stays float: the master weights, Adam's moments, the losses, the
+//                   operands with float accumulation (conv2d_bf16.h), the operands of
+//                   PyTorch's CPU autocast: the weights, activations and gradients are rounded
+//                   to bf16 as they enter the product (bf16.h), its sums are float (unlike
+//                   autocast, the outputs stay float). Everything else stays float: the master weights, Adam's moments, the losses, the
 //                   activations' storage, the bias, the upsampling.
 // The gradient checks run double (conv2d_reference.h) or fp32, whatever this says.
 //

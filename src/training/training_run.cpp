@@ -293,7 +293,8 @@ void Run::AnnounceRun() {
                 o_.resume ? (", resumed at step " + std::to_string(state_.step)).c_str() : "");
   Say(line);
   if (o_.precision == nn::ConvPrecision::kBf16)
-    Say(std::string("precision: bf16 convolution operands, float sums, weights, losses and Adam (") +
+    Say(std::string("precision: bf16 operands in every convolution, sums in float; weights, losses and Adam in "
+                    "float (") +
         (nn::Bf16Native() ? "AVX512_BF16" : "portable loop: no AVX512_BF16 here, slower than fp32") + ")");
   if (comm_->distributed()) {
     std::snprintf(line, sizeof(line),
