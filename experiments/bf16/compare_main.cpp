@@ -1,9 +1,7 @@
 // bf16 against fp32 training (issue 28, item 4): the evaluations of runs trained with
 // --precision bf16 against the fp32 runs of the same seeds, on the study's test images and
-// protocols (experiments/study/evaluate_runs.sh), written as results/bf16/report.md.
-//
-//   build/experiments/bf16_compare --fp32_dir results/study --fp32_runs zncc_s1,zncc_s2
-//       --bf16_dir results/bf16 --bf16_runs zncc_bf16_s1,zncc_bf16_s2 --out results/bf16/report.md
+// protocols (experiments/study/evaluate_runs.sh), written as results/bf16/report.md
+// (experiments/bf16/run.sh runs it with the defaults below).
 //
 // Per measure (eigen80 abs_rel, dense abs_rel, KITTI D1-all): each run's mean over the
 // images, mean ± s over the seeds per precision, the seed spread (the largest minus the
@@ -33,8 +31,8 @@
 #include "experiments/study/study_files.h"
 #include "src/io/stereo_pair.h"
 
-DEFINE_string(fp32_dir, "results/study", "The study folder of the fp32 runs (its eval/<run>/<protocol>/).");
-DEFINE_string(fp32_runs, "zncc_s1,zncc_s2", "The fp32 runs, one per seed, comma-separated.");
+DEFINE_string(fp32_dir, "results/bf16", "The folder of the fp32 runs (its eval/<run>/<protocol>/).");
+DEFINE_string(fp32_runs, "zncc_fp32_s1,zncc_fp32_s2", "The fp32 runs, one per seed, comma-separated.");
 DEFINE_string(bf16_dir, "results/bf16", "The folder of the bf16 runs (experiments/bf16/run.sh).");
 DEFINE_string(bf16_runs, "zncc_bf16_s1,zncc_bf16_s2", "The bf16 runs, in the seed order of --fp32_runs.");
 DEFINE_string(out, "results/bf16/report.md", "The Markdown report.");
@@ -145,7 +143,7 @@ void WriteReport(const Arm& fp32, const Arm& bf16, const std::string& path) {
       << "Made by `build/experiments/bf16_compare --fp32_dir " << fp32.dir << " --fp32_runs " << Join(fp32.runs, ",")
       << " --bf16_dir " << bf16.dir << " --bf16_runs " << Join(bf16.runs, ",")
       << "` (`experiments/bf16/run.sh`). The bf16 runs are the fp32 runs' settings with `--precision bf16` "
-         "(`experiments/bf16/bf16.conf`); seed s of one precision is paired with seed s of the other, image "
+         "(`experiments/bf16/fp32.conf`, `bf16.conf`); seed s of one precision is paired with seed s of the other, image "
          "with image. Each run's value is the mean over the test images of `eval/<run>/<protocol>/per_image.csv`; "
          "the interval is the paired bootstrap's (images and seeds resampled), the seed spread the largest minus "
          "the smallest run of a precision.\n\n";
