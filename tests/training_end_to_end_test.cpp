@@ -62,6 +62,12 @@ using testing::RunProgram;
 using testing::Spawn;
 using testing::WaitFor;
 
+// The total of val.csv's last row (the column after the step).
+double LastValidationTotal(const std::string& csv) {
+  const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
+  return std::stod(last.substr(last.find(',') + 1));
+}
+
 // The log without its timing columns (images_per_s, load_wait_s).
 std::string LossColumns(const std::string& csv) {
   std::istringstream in(csv);
@@ -157,12 +163,8 @@ TEST_F(TrainingEndToEnd, TheLossFallsAndEveryOutputIsWritten) {
   // networks' (--max_steps 0, same seed). The numbers are fixed by the seed: 0.3664 -> 0.2583.
   const Outcome& untrained = Untrained();
   ASSERT_EQ(untrained.code, 0) << untrained.output;
-  auto last_val_total = [](const std::string& csv) {
-    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
-    return std::stod(last.substr(last.find(',') + 1));
-  };
-  const double before = last_val_total(ReadFile(root_ + "/untrained/val.csv"));
-  const double after = last_val_total(ReadFile(out + "/val.csv"));
+  const double before = LastValidationTotal(ReadFile(root_ + "/untrained/val.csv"));
+  const double after = LastValidationTotal(ReadFile(out + "/val.csv"));
   std::printf("validation L_total: untrained %.4f, after %d steps %.4f\n", before, kSteps, after);
   EXPECT_LT(after, 0.85 * before);
   // The world has dense GT next to the validation images: abs_rel and D1-all are filled in.
@@ -274,12 +276,8 @@ TEST_F(TrainingEndToEnd, ABf16RunLearnsAndResumesBitIdentically) {
   EXPECT_NE(run.output.find("precision: bf16"), std::string::npos) << run.output;
   const Outcome& untrained = Untrained();
   ASSERT_EQ(untrained.code, 0) << untrained.output;
-  auto last_val_total = [](const std::string& csv) {
-    const std::string last = csv.substr(csv.rfind('\n', csv.size() - 2) + 1);
-    return std::stod(last.substr(last.find(',') + 1));
-  };
-  const double before = last_val_total(ReadFile(root_ + "/untrained/val.csv"));
-  const double after = last_val_total(ReadFile(out + "/val.csv"));
+  const double before = LastValidationTotal(ReadFile(root_ + "/untrained/val.csv"));
+  const double after = LastValidationTotal(ReadFile(out + "/val.csv"));
   std::printf("validation L_total: untrained %.4f, after %d bf16 steps %.4f\n", before, kSteps, after);
   EXPECT_LT(after, 0.85 * before);
   ASSERT_EQ(Reference().code, 0);
