@@ -223,15 +223,7 @@ void Bf16Gemm(int m, int n, int k, const GemmOperand& a, const Bf16BOperand& b, 
             alignas(64) float tile[kMr * kNr];
             micro(kc2, pa + static_cast<std::ptrdiff_t>(ir) * k2 * kMr, pb + static_cast<std::ptrdiff_t>(jp) * kc2 * kNr,
                   tile);
-            for (int r = 0; r < rows; ++r) {
-              float* dst = c + static_cast<std::ptrdiff_t>(i0 + ir * kMr + r) * ldc + j0 + jr;
-              const float* t = tile + r * kNr;
-              if (add) {
-                for (int q = 0; q < cols; ++q) dst[q] += t[q];
-              } else {
-                for (int q = 0; q < cols; ++q) dst[q] = t[q];
-              }
-            }
+            StoreTile(tile, kNr, rows, cols, add, c + static_cast<std::ptrdiff_t>(i0 + ir * kMr) * ldc + j0 + jr, ldc);
           }
       }
     }

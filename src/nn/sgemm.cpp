@@ -189,15 +189,7 @@ void Sgemm(int m, int n, int k, const GemmOperand& a, const GemmOperand& b, floa
           for (int ir = 0; ir < mc; ir += kMr) {
             const int rows = std::min(kMr, mc - ir);
             MicroKernel(kc, pa + static_cast<std::ptrdiff_t>(ir) * kc, pb + static_cast<std::ptrdiff_t>(jr) * kc, tile);
-            for (int r = 0; r < rows; ++r) {
-              float* dst = c + static_cast<std::ptrdiff_t>(i0 + ir + r) * ldc + j0 + jr;
-              const float* t = tile + r * kNr;
-              if (add) {
-                for (int q = 0; q < cols; ++q) dst[q] += t[q];
-              } else {
-                for (int q = 0; q < cols; ++q) dst[q] = t[q];
-              }
-            }
+            StoreTile(tile, kNr, rows, cols, add, c + static_cast<std::ptrdiff_t>(i0 + ir) * ldc + j0 + jr, ldc);
           }
         }
       }

@@ -27,6 +27,20 @@ void Sgemm(int m, int n, int k, const GemmOperand& a, const GemmOperand& b, floa
 // gradient g C^T of the convolution, whose reduction runs over all pixels.
 void SgemmNT(int m, int n, int k, const float* a, int lda, const float* b, int ldb, float* c, int ldc);
 
+// C's rows x cols block at c (row stride ldc) = (add: +=) the register tile's, rows tile_stride
+// apart: the GEMMs' tile store (this file's and bf16_gemm.h's).
+inline void StoreTile(const float* tile, int tile_stride, int rows, int cols, bool add, float* c, int ldc) {
+  for (int r = 0; r < rows; ++r) {
+    float* dst = c + static_cast<long>(r) * ldc;
+    const float* t = tile + r * tile_stride;
+    if (add) {
+      for (int q = 0; q < cols; ++q) dst[q] += t[q];
+    } else {
+      for (int q = 0; q < cols; ++q) dst[q] = t[q];
+    }
+  }
+}
+
 }  // namespace zdepth::nn
 
 #endif  // ZDEPTH_SRC_NN_SGEMM_H_
