@@ -11,6 +11,12 @@ data=$1 list=$2 steps=${3:-8}
 bin=build/experiments/train
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+# log.csv's column NAME over the rows after step 1, found by its header (the columns grow).
+column_of() {  # name file
+  awk -F, -v name="$1" 'NR == 1 { for (i = 1; i <= NF; ++i) if ($i == name) c = i
+                                  if (!c) { print "step_times: no column " name > "/dev/stderr"; exit 1 }; next }
+                        NR > 2 { print $c }' "$2"
+}
 median() { sort -g | awk '{ v[NR] = $1 } END { if (NR % 2) print v[(NR + 1) / 2]; else print (v[NR / 2] + v[NR / 2 + 1]) / 2 }'; }
 echo "| net | input | prefetch | step s (median) | waiting for data s (median) |"
 echo "|---|---|---|---:|---:|"
@@ -21,8 +27,8 @@ for net in paper half; do
       "$bin" --data_path "$data" --filenames_file "$list" --net "$net" --input_width "${size%x*}" \
         --input_height "${size#*x}" --batch_size 4 --max_steps "$steps" --log_every_steps 1 \
         --save_every_steps 100000 --threads 2 --prefetch_batches "$prefetch" --out "$out" > "$out.log"
-      step=$(awk -F, 'NR > 2 { print 4 / $10 }' "$out/log.csv" | median)
-      wait=$(awk -F, 'NR > 2 { print $11 }' "$out/log.csv" | median)
+      step=$(column_of images_per_s "$out/log.csv" | awk '{ print 4 / $1 }' | median)
+      wait=$(column_of load_wait_s "$out/log.csv" | median)
       printf '| %s | %s | %s | %.3f | %.3f |\n' "$net" "$size" "$prefetch" "$step" "$wait"
     done
   done
