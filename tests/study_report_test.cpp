@@ -90,6 +90,40 @@ TEST(StudyReport, CellsOverThreeSeedsComparisonsAndCurvesFollowFromTheFiles) {
   EXPECT_GT(std::filesystem::file_size(dir.File("learning_curves.png")), 1000u);
 }
 
+// The set-up table's timing: the median step is batch / images_per_s over the log rows after
+// step 1 (4 / {8, 4, 5} = {0.5, 1.0, 0.8} s: median 0.8); the wall time is the sum of the
+// timed pieces, and a run with a piece that has no time (two pieces, one line) is a lower bound.
+TEST(StudyReport, TheSetUpTableTimesEveryPieceAndMarksARunWithAnUntimedOne) {
+  KittiTempDir dir;
+  dir.Write("runs.txt", "zncc_s1 zncc default 1\nl1_s1 l1 default 1\n");
+  const std::string provenance =
+      "commit\tchanged_source_files\ttrain_sha256\tcpu\tthreads\tstarted\n"
+      "abc123\t0\t0123456789abcdef\tTest CPU\t1\t2026-01-01T00:00:00Z\n"
+      "abc123\t0\t0123456789abcdef\tTest CPU\t1\t2026-01-02T00:00:00Z\n";
+  for (const char* run : {"zncc_s1", "l1_s1"}) {
+    std::filesystem::create_directories(dir.File(std::string("runs/") + run));
+    dir.Write(std::string("runs/") + run + "/log.csv",
+              "step,total,images_per_s\n1,0.3,2\n50,0.2,8\n100,0.2,4\n150,0.1,5\n");
+    dir.Write(std::string("runs/") + run + "/provenance.tsv", provenance);
+    dir.Write(std::string("runs/") + run + "/done", "150\n");
+  }
+  // Both pieces timed (a killed one timed on resume carries its start): 600 + 1200 s.
+  dir.Write("runs/zncc_s1/wall_seconds", "600 2026-01-01T00:00:00Z\n1200 2026-01-02T00:00:00Z\n");
+  // The first piece was killed before pieces were timed on resume: only the second's 600 s.
+  dir.Write("runs/l1_s1/wall_seconds", "600\n");
+  const testing::Outcome o = testing::RunProgram(
+      std::string(ZDEPTH_BINARY_DIR) + "/experiments/study_report",
+      {"--study_dir", dir.path(), "--runs_file", dir.File("runs.txt"), "--aloe_stats", dir.File("none.json"),
+       "--replicates", "500"},
+      dir.File("log.txt"), 120);
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string report = testing::ReadFile(dir.File("report.md"));
+  EXPECT_NE(report.find("| zncc_s1 | zncc | default | 1 | 150 | 600 | 0.800 | 30.0 | abc123 |"), std::string::npos)
+      << report;
+  EXPECT_NE(report.find("| l1_s1 | l1 | default | 1 | 150 | 600 | 0.800 | >= 10.0 | abc123 |"), std::string::npos)
+      << report;
+}
+
 TEST(StudyReport, AMissingRunsFileIsAClearErrorAndANonZeroExit) {
   KittiTempDir dir;
   const testing::Outcome o =

@@ -280,7 +280,7 @@ void SetupSection(std::ostream& out, const std::vector<StudyRun>& runs, const st
                        {"curves", Align::kLeft}});
   std::vector<std::string> cpus;
   for (const StudyRun& r : runs) {
-    const RunRecord rec = ReadRunRecord(dir + "/runs/" + r.name, FLAGS_batch);
+    const RunHistory rec = ReadRunHistory(dir + "/runs/" + r.name, FLAGS_batch);
     for (const std::string& c : rec.cpus)
       if (std::find(cpus.begin(), cpus.end(), c) == cpus.end()) cpus.push_back(c);
     std::string steps = std::to_string(rec.last_step);
@@ -288,7 +288,8 @@ void SetupSection(std::ostream& out, const std::vector<StudyRun>& runs, const st
     std::string commit = rec.commits.empty() ? "-" : Join(rec.commits, ", ");
     if (rec.changed_source_files > 0) commit += " (+" + std::to_string(rec.changed_source_files) + " changed files)";
     table.AddRow({r.name, r.loss, r.world, std::to_string(r.seed), steps, std::to_string(rec.last_step * FLAGS_batch),
-                  Fixed(rec.median_step_seconds, 3), Fixed(rec.wall_seconds / 60.0, 1), commit,
+                  Fixed(rec.median_step_seconds, 3),
+                  (rec.timed_pieces < rec.pieces ? ">= " : "") + Fixed(rec.wall_seconds / 60.0, 1), commit,
                   rec.binaries.empty() ? "-" : "`" + Join(rec.binaries, "`, `") + "`", rec.started ? "[curves](runs/" + r.name + "/curves.png)" : "-"});
   }
   out << "Every run shares the data, the seed of the world, the network, the input size, the batch, the "
@@ -297,7 +298,10 @@ void SetupSection(std::ostream& out, const std::vector<StudyRun>& runs, const st
       << (cpus.empty() ? CpuDescription() : Join(cpus, "; ")) << ". The commit is the one each piece of a run "
       << "started at (`runs/<run>/provenance.tsv`), and the train binary the first 16 hex digits of the "
          "SHA-256 of the program it ran: pieces with the same hash ran the same code whatever their commit. "
-         "The median step is over the logged steps after the first.\n\n";
+         "The median step is over the logged steps after the first. The wall time is the sum over a run's pieces "
+         "(train processes; a killed piece is timed to its last log line when its run resumes); '>=' marks a "
+         "run with a piece that has no time (killed before train_runs.sh timed killed pieces), a lower "
+         "bound.\n\n";
   table.Write(out);
 }
 
@@ -600,7 +604,7 @@ void StereoSection(std::ostream& out, Study& study) {
   const JsonDocument* opt = study.Metrics("optimizer", "kitti");
   out << "## Stereo reference: the per-image Ceres optimiser of Eq. 2\n\n";
   if (opt == nullptr) {
-    out << "Not run yet.\n\n";
+    out << "No `eval/optimizer/kitti/metrics.json` in this study (not run yet, or not part of it).\n\n";
     return;
   }
   out << "`optimize_disparity` (defaults, image scale 0.5) on " << Fixed(opt->NumberAt("images"), 0)
@@ -616,7 +620,7 @@ void LandscapeSection(std::ostream& out, const std::string& dir) {
   out << "## Loss landscape on the world's KITTI 2015 pairs (exact GT) beside Aloe\n\n";
   const std::string kitti = dir + "/landscape/stats.json", kitti1 = dir + "/landscape/step_1px/stats.json";
   if (!fs::exists(kitti) || !fs::exists(FLAGS_aloe_stats)) {
-    out << "Not run yet.\n\n";
+    out << "No `landscape/stats.json` in this study (not run yet, or not part of it), or no --aloe_stats file.\n\n";
     return;
   }
   const JsonDocument world = ReadJsonFile(kitti), aloe = ReadJsonFile(FLAGS_aloe_stats);
@@ -654,7 +658,7 @@ void StartSection(std::ostream& out, const std::string& dir) {
   out << "## Where training starts: the loss of uniform disparity fields\n\n";
   std::ifstream summary(dir + "/uniform_disparity_loss/summary.md");
   if (!summary) {
-    out << "Not run yet.\n\n";
+    out << "No `uniform_disparity_loss/summary.md` in this study (not run yet, or not part of it).\n\n";
     return;
   }
   out << "`uniform_disparity_loss` ([summary](uniform_disparity_loss/summary.md)): each loss's L_total of the "

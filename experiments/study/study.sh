@@ -17,20 +17,7 @@ start=$(date +%s)
 stage() { echo "== study: $1 (at $(( $(date +%s) - start )) s)"; }
 
 stage "worlds and training runs (logs: $OUT/logs/queue_{a,b}.log)"
-# Two queues over the same list; each takes the next run nobody has claimed.
-bash experiments/study/train_runs.sh "$conf" > "$OUT/logs/queue_a.log" 2>&1 &
-pid_a=$!
-sleep 1  # the first queue makes the world and the untrained run under their locks
-bash experiments/study/train_runs.sh "$conf" > "$OUT/logs/queue_b.log" 2>&1 &
-pid_b=$!
-status=0
-wait "$pid_a" || status=$?
-wait "$pid_b" || status=$?
-if [[ $status -ne 0 ]]; then
-  echo "study: a training queue failed; the end of its log:" >&2
-  tail -n 5 "$OUT/logs/queue_a.log" "$OUT/logs/queue_b.log" >&2
-  exit 1
-fi
+bash experiments/study/train_queues.sh "$conf"
 
 stage "predictions and evaluations"
 bash experiments/study/evaluate_runs.sh "$conf"

@@ -107,8 +107,8 @@ std::string CpuDescription() {
   return name + (family.empty() ? "" : " (family " + family + ")");
 }
 
-RunRecord ReadRunRecord(const std::string& run_dir, int batch) {
-  RunRecord rec;
+RunHistory ReadRunHistory(const std::string& run_dir, int batch) {
+  RunHistory rec;
   rec.median_step_seconds = std::nan("");
   rec.done = fs::exists(run_dir + "/done");
   if (fs::exists(run_dir + "/log.csv")) {
@@ -127,11 +127,19 @@ RunRecord ReadRunRecord(const std::string& run_dir, int batch) {
       rec.median_step_seconds = seconds[seconds.size() / 2];
     }
   }
+  // A line per timed piece: its seconds, then (since the kill-timed pieces) its start.
   std::ifstream wall(run_dir + "/wall_seconds");
-  double piece;
-  while (wall >> piece) rec.wall_seconds += piece;
+  std::string line;
+  while (std::getline(wall, line)) {
+    std::istringstream fields(line);
+    double seconds;
+    if (!(fields >> seconds)) continue;
+    rec.wall_seconds += seconds;
+    ++rec.timed_pieces;
+  }
   if (fs::exists(run_dir + "/provenance.tsv")) {
     const CsvTable p = ReadCsv(run_dir + "/provenance.tsv", '\t');
+    rec.pieces = static_cast<int>(p.rows.size());
     const int commit = p.Column("commit"), cpu = p.Column("cpu"), changed = p.Column("changed_source_files");
     const int binary = p.Column("train_sha256");  // absent in the provenance of early runs
     for (int r = 0; r < static_cast<int>(p.rows.size()); ++r) {

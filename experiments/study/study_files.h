@@ -6,7 +6,7 @@
 //   <study>/runs/<run>/log.csv               train's log (step, ..., images_per_s, ...)
 //   <study>/runs/<run>/val.csv               train's validation rows (step, ..., abs_rel, d1_all)
 //   <study>/runs/<run>/provenance.tsv        train_runs.sh: commit, CPU, ... per piece
-//   <study>/runs/<run>/wall_seconds          train_runs.sh: seconds per finished piece
+//   <study>/runs/<run>/wall_seconds          train_runs.sh: seconds [and start] per timed piece
 //   <study>/eval/<run>/<protocol>/per_image.csv   evaluate_kitti: one row per test image
 
 #include <map>
@@ -44,11 +44,17 @@ std::map<std::string, double> PerImage(const std::string& study_dir, const std::
 // value; empty without val.csv.
 std::vector<std::pair<long, double>> ValidationCurve(const std::string& run_dir, const std::string& column);
 
-struct RunRecord {
+// What a run's files say of how it was trained (not src/training/run_state.h's RunRecord,
+// the checkpoint's record of a run's options).
+struct RunHistory {
   bool started = false, done = false;
   long last_step = 0;
   double median_step_seconds = 0.0;  // NaN without logged steps
-  double wall_seconds = 0.0;         // of the finished pieces
+  // A piece is one (resumed) train process: a provenance.tsv row. A piece is timed when
+  // wall_seconds has its line; a piece a kill ended before train_runs.sh could time it is not,
+  // and then wall_seconds is a lower bound of the run's wall time.
+  double wall_seconds = 0.0;  // of the timed pieces
+  int pieces = 0, timed_pieces = 0;
   std::vector<std::string> commits;  // in order, without repeats
   std::vector<std::string> cpus;
   // train_runs.sh's hash of the train program per piece (in order, without repeats): the same
@@ -62,7 +68,7 @@ std::string CpuDescription();
 
 // batch: images per step (the median step is batch / images_per_s over the logged rows
 // after step 1).
-RunRecord ReadRunRecord(const std::string& run_dir, int batch);
+RunHistory ReadRunHistory(const std::string& run_dir, int batch);
 
 }  // namespace zdepth
 

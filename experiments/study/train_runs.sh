@@ -49,6 +49,21 @@ provenance() {  # run_dir
     >> "$1/provenance.tsv"
 }
 
+# wall_seconds: a line per piece, "seconds start" (start as in provenance.tsv). A piece that a
+# kill ended (a session's end, a clean stop) has no line; when its run resumes, it is timed
+# from its start to the last write of log.csv, which is at most LOG_EVERY steps before the kill.
+# (Lines of a bare number are from before pieces carried their start; a piece without a line
+# before that stays untimed, and the report marks the run's wall time as a lower bound.)
+time_killed_piece() {  # run_dir
+  local run=$1 started
+  [[ -f $run/provenance.tsv && -f $run/log.csv ]] || return 0
+  started=$(tail -n 1 "$run/provenance.tsv" | cut -f6)
+  [[ $started == started ]] && return 0
+  if [[ ! -f $run/wall_seconds ]] || ! grep -q " $started\$" "$run/wall_seconds"; then
+    echo "$(( $(stat -c %Y "$run/log.csv") - $(date -d "$started" +%s) )) $started" >> "$run/wall_seconds"
+  fi
+}
+
 # A run is trained when its done marker holds the .conf's STEPS and its checkpoint is there: a
 # fresh clone has the committed markers and logs of the study but no checkpoints, and trains
 # again. The budget a run was started with is in its 'budget' file; a run started with
@@ -72,6 +87,7 @@ train_one() {  # name loss world seed
               ${TRAIN_FLAGS[@]+"${TRAIN_FLAGS[@]}"})  # the .conf's extra flags of every run (bf16.conf)
   if [[ -f $out/checkpoints/latest.ckpt ]] && same_budget "$out"; then
     echo "== $name: resuming"; args+=(--resume)
+    time_killed_piece "$out"
   else
     [[ -d $out ]] && echo "== $name: was started with $(cat "$out/budget" 2>/dev/null || echo another number of) steps, not $STEPS: training again from step 0"
     rm -rf "$out"; mkdir -p "$out"
@@ -80,7 +96,7 @@ train_one() {  # name loss world seed
   local start=$(date +%s) status=0
   provenance "$out"
   "$bin/train" "${args[@]}" || status=$?
-  echo "$(( $(date +%s) - start ))" >> "$out/wall_seconds"   # one line per (resumed) piece
+  echo "$(( $(date +%s) - start )) $(tail -n 1 "$out/provenance.tsv" | cut -f6)" >> "$out/wall_seconds"
   [[ $status -eq 0 ]] || { echo "== $name: train failed ($status)" >&2; exit "$status"; }
   echo "$STEPS" > "$out/done"
   flock -u "$claim"
