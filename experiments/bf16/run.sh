@@ -15,14 +15,7 @@ source experiments/bf16/fp32.conf
 mkdir -p "$OUT/logs"
 train_arm() {  # conf name
   echo "== bf16/run.sh: the $2 runs (logs: $OUT/logs/$2_{a,b}.log)"
-  bash experiments/study/train_runs.sh "$1" > "$OUT/logs/$2_a.log" 2>&1 &
-  local a=$!
-  sleep 1  # the first queue makes the world and the untrained run under their locks
-  bash experiments/study/train_runs.sh "$1" > "$OUT/logs/$2_b.log" 2>&1 &
-  local b=$! status=0
-  wait "$a" || status=$?
-  wait "$b" || status=$?
-  [[ $status -eq 0 ]] || { echo "bf16/run.sh: a $2 queue failed:" >&2; tail -n 5 "$OUT/logs/$2"_*.log >&2; exit 1; }
+  bash experiments/study/train_queues.sh "$1" "$2"
 }
 start=$(date +%s)
 train_arm experiments/bf16/fp32.conf fp32
