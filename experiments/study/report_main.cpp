@@ -352,7 +352,7 @@ void WriteLearningCurves(Study& study, const std::string& path) {
         const CurveBand b = Band(study, g, column);
         if (b.steps.empty()) continue;
         const int seeds = static_cast<int>(g.runs.size());
-        p.series.push_back({g.loss + " mean (" + std::to_string(seeds) + " seeds)", b.steps, b.mean,
+        p.series.push_back({g.loss + (seeds > 1 ? " mean (" + std::to_string(seeds) + " seeds)" : " (1 seed)"), b.steps, b.mean,
                             LossColour(g.loss), 2, false});
         if (seeds > 1) {  // the envelope: along the minima, back along the maxima
           std::vector<double> x = b.steps, y = b.lo;
