@@ -50,6 +50,14 @@ void WriteValidation(const KittiTempDir& dir, const std::string& run, double at_
             "def456\t0\t0123456789abcdef\tTest CPU\t1\t2026-01-02T00:00:00Z\n");
 }
 
+// study_report on the fixture study in dir (runs.txt there, no Aloe statistics).
+testing::Outcome RunReport(const KittiTempDir& dir) {
+  return testing::RunProgram(std::string(ZDEPTH_BINARY_DIR) + "/experiments/study_report",
+                             {"--study_dir", dir.path(), "--runs_file", dir.File("runs.txt"), "--aloe_stats",
+                              dir.File("none.json"), "--replicates", "500"},
+                             dir.File("log.txt"), 120);
+}
+
 TEST(StudyReport, CellsOverThreeSeedsComparisonsAndCurvesFollowFromTheFiles) {
   KittiTempDir dir;
   dir.Write("runs.txt",
@@ -66,11 +74,7 @@ TEST(StudyReport, CellsOverThreeSeedsComparisonsAndCurvesFollowFromTheFiles) {
     WriteValidation(dir, z, 0.30, 0.20);
     WriteValidation(dir, l, 0.25 + 0.01 * s, 0.22);
   }
-  const testing::Outcome o = testing::RunProgram(
-      std::string(ZDEPTH_BINARY_DIR) + "/experiments/study_report",
-      {"--study_dir", dir.path(), "--runs_file", dir.File("runs.txt"), "--aloe_stats", dir.File("none.json"),
-       "--replicates", "500"},
-      dir.File("log.txt"), 120);
+  const testing::Outcome o = RunReport(dir);
   ASSERT_EQ(o.code, 0) << o.output;
   const std::string report = testing::ReadFile(dir.File("report.md"));
   // The eigen80 cell of zncc: mean 0.24, s 0.12166 (not the two-seed 0.310 ± 0.010).
@@ -111,11 +115,7 @@ TEST(StudyReport, TheSetUpTableTimesEveryPieceAndMarksARunWithAnUntimedOne) {
   dir.Write("runs/zncc_s1/wall_seconds", "600 2026-01-01T00:00:00Z\n1200 2026-01-02T00:00:00Z\n");
   // The first piece was killed before pieces were timed on resume: only the second's 600 s.
   dir.Write("runs/l1_s1/wall_seconds", "600\n");
-  const testing::Outcome o = testing::RunProgram(
-      std::string(ZDEPTH_BINARY_DIR) + "/experiments/study_report",
-      {"--study_dir", dir.path(), "--runs_file", dir.File("runs.txt"), "--aloe_stats", dir.File("none.json"),
-       "--replicates", "500"},
-      dir.File("log.txt"), 120);
+  const testing::Outcome o = RunReport(dir);
   ASSERT_EQ(o.code, 0) << o.output;
   const std::string report = testing::ReadFile(dir.File("report.md"));
   EXPECT_NE(report.find("| zncc_s1 | zncc | default | 1 | 150 | 600 | 0.800 | 30.0 | abc123 |"), std::string::npos)
