@@ -15,6 +15,11 @@
 # and the predictions of seed 1 of each loss on the default world (test/ and kitti2015/
 # disparities.npy; zncc_s1's confidence stacks too); the other runs' predictions stay local,
 # and their per-image evaluations are what the report's comparisons read.
+# A run's evaluation ends with eval/<run>/evaluated, a copy of its done marker: a run evaluated
+# at its budget is skipped (REEVALUATE=1 redoes those that still have a checkpoint), so a
+# finished and evaluated run needs its checkpoint no more, and a fresh clone keeps it.
+# train_runs.sh evaluates each run as it finishes; two may do so at once (the lists and the
+# random confidence are written under a lock, and renamed into place).
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 conf=$1; shift
@@ -23,18 +28,29 @@ only=("$@")
 wanted() { [[ ${#only[@]} -eq 0 || " ${only[*]} " == *" $1 "* ]]; }
 bin=build/experiments
 lists=$OUT/lists
-mkdir -p "$lists"
+mkdir -p "$lists" "$OUT/predictions"
 
 # The test frames; kitti2015/frames.txt maps each KITTI 2015 id to its drive frame.
-awk -v s="$TEST_STRIDE" '(NR - 1) % s == 0' "$WORLD_DEFAULT/splits/test_files.txt" > "$lists/test_files.txt"
-awk 'NR == FNR { want[$1] = 1; next } ($2 in want) { id = $1; sub(/\.png$/, "", id);
-     print "training/image_2/" id ".png training/image_3/" id ".png" }' \
-    <(cut -d' ' -f1 "$lists/test_files.txt") "$WORLD_DEFAULT/kitti2015/frames.txt" > "$lists/kitti2015_all.txt"
-n_kitti=$(wc -l < "$lists/kitti2015_all.txt")
-[[ $n_kitti -gt 0 ]] || { echo "evaluate_runs: no KITTI 2015 frame among the test frames" >&2; exit 1; }
-awk -v n="$n_kitti" -v k="$OPTIMIZER_PAIRS" 'BEGIN { for (i = 0; i < k; ++i) pick[int(i * n / k) + 1] = 1 }
-     (FNR in pick)' "$lists/kitti2015_all.txt" > "$lists/kitti2015_files.txt"
-rm "$lists/kitti2015_all.txt"
+write_lists() {
+  local tmp
+  tmp=$(mktemp -d "$lists/.tmp.XXXXXX")
+  awk -v s="$TEST_STRIDE" '(NR - 1) % s == 0' "$WORLD_DEFAULT/splits/test_files.txt" > "$tmp/test_files.txt"
+  awk 'NR == FNR { want[$1] = 1; next } ($2 in want) { id = $1; sub(/\.png$/, "", id);
+       print "training/image_2/" id ".png training/image_3/" id ".png" }' \
+      <(cut -d' ' -f1 "$tmp/test_files.txt") "$WORLD_DEFAULT/kitti2015/frames.txt" > "$tmp/kitti2015_all.txt"
+  local n_kitti
+  n_kitti=$(wc -l < "$tmp/kitti2015_all.txt")
+  [[ $n_kitti -gt 0 ]] || { echo "evaluate_runs: no KITTI 2015 frame among the test frames" >&2; rm -rf "$tmp"; exit 1; }
+  awk -v n="$n_kitti" -v k="$OPTIMIZER_PAIRS" 'BEGIN { for (i = 0; i < k; ++i) pick[int(i * n / k) + 1] = 1 }
+       (FNR in pick)' "$tmp/kitti2015_all.txt" > "$tmp/kitti2015_files.txt"
+  mv "$tmp/test_files.txt" "$lists/test_files.txt"
+  mv "$tmp/kitti2015_files.txt" "$lists/kitti2015_files.txt"
+  rm -rf "$tmp"
+}
+exec {lists_lock}> "$OUT/predictions/lists.lock"
+flock "$lists_lock"
+write_lists
+flock -u "$lists_lock"
 echo "== $(wc -l < "$lists/test_files.txt") test frames, $(wc -l < "$lists/kitti2015_files.txt") KITTI 2015 frames"
 
 world_of() { case $1 in *_camera_*) echo "$WORLD_CAMERA" ;; *) echo "$WORLD_DEFAULT" ;; esac; }
@@ -69,24 +85,39 @@ evaluate_confidence() {  # name world disp kind conf
 
 names=(untrained)
 while read -r name _; do [[ -z $name || $name == \#* ]] || names+=("$name"); done < "${RUNS_FILE:-experiments/study/runs.txt}"
+evaluated() { [[ -f $OUT/eval/$1/evaluated && -f $OUT/runs/$1/done && $(cat "$OUT/eval/$1/evaluated") == "$(cat "$OUT/runs/$1/done")" ]]; }
+
+random_confidences() {  # like: a ConfidenceNet stack of the test frames, for the shape
+  local r=$OUT/predictions/random
+  exec {random_lock}> "$OUT/predictions/random.lock"
+  flock "$random_lock"
+  if [[ ! -f $r/confidences.npy ]]; then
+    mkdir -p "$r"
+    "$bin/study_references" --mode random --like "$1" --seed 1 --out "$r/.confidences.npy" > /dev/null
+    mv "$r/.confidences.npy" "$r/confidences.npy"
+  fi
+  flock -u "$random_lock"
+}
+
 for name in "${names[@]}"; do
   wanted "$name" || continue
   run=$OUT/runs/$name
+  if evaluated "$name" && [[ -z ${REEVALUATE:-} || ! -f $run/checkpoints/latest.ckpt ]]; then
+    echo "== $name: evaluated at its budget ($(cat "$run/done")), skipped"; continue
+  fi
   if [[ ! -f $run/done || ! -f $run/checkpoints/latest.ckpt ]]; then
     echo "== $name: not trained (no $run/done or no checkpoint), skipped"; continue
   fi
   w=$(world_of "$name") p=$OUT/predictions/$name
   echo "== $name: predict, evaluate"
+  rm -rf "$OUT/eval/$name"
   predict_run "$name" "$run/checkpoints/latest.ckpt" "$w"
   evaluate "$name" "$w" "$p/test/disparities.npy" "$p/kitti2015/disparities.npy"
   evaluate_confidence "$name" "$w" "$p/test/disparities.npy" net "$p/test/confidences.npy"
   evaluate_confidence "$name" "$w" "$p/test/disparities.npy" pm "$p/test/pm_confidences.npy"
-  if [[ ! -f $OUT/predictions/random/confidences.npy ]]; then
-    mkdir -p "$OUT/predictions/random"
-    "$bin/study_references" --mode random --like "$p/test/confidences.npy" --seed 1 \
-      --out "$OUT/predictions/random/confidences.npy" > /dev/null
-  fi
+  random_confidences "$p/test/confidences.npy"
   evaluate_confidence "$name" "$w" "$p/test/disparities.npy" random "$OUT/predictions/random/confidences.npy"
+  cp "$run/done" "$OUT/eval/$name/evaluated"
 done
 
 wanted references || { echo "== evaluations in $OUT/eval"; exit 0; }

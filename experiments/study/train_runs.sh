@@ -64,13 +64,20 @@ time_killed_piece() {  # run_dir
   fi
 }
 
-# A run is trained when its done marker holds the .conf's STEPS and its checkpoint is there: a
-# fresh clone has the committed markers and logs of the study but no checkpoints, and trains
-# again. The budget a run was started with is in its 'budget' file; a run started with
+# A run is trained when its done marker holds the .conf's STEPS and either its checkpoint is
+# there or its evaluation at that budget is (evaluate_runs.sh's eval/<name>/evaluated, which
+# train_one writes as soon as the run finishes): a fresh clone keeps the committed, evaluated
+# runs and trains only the others. The budget a run was started with is in its 'budget' file; a run started with
 # another budget (or before the file existed) is trained again from step 0, because the
 # paper's schedule decays the learning rate at half of the steps: resuming it with a larger
 # --max_steps would not be the schedule of a run of that budget.
-trained() { [[ -f $1/done && $(cat "$1/done") == "$STEPS" && -f $1/checkpoints/latest.ckpt ]]; }
+evaluated() {  # run_dir
+  local e=$OUT/eval/$(basename "$1")/evaluated
+  [[ -f $e && $(cat "$e") == "$STEPS" ]]
+}
+trained() {  # run_dir
+  [[ -f $1/done && $(cat "$1/done") == "$STEPS" ]] && { [[ -f $1/checkpoints/latest.ckpt ]] || evaluated "$1"; }
+}
 same_budget() { [[ -f $1/budget && $(cat "$1/budget") == "$STEPS" ]]; }
 
 train_one() {  # name loss world seed
@@ -99,6 +106,8 @@ train_one() {  # name loss world seed
   echo "$(( $(date +%s) - start )) $(tail -n 1 "$out/provenance.tsv" | cut -f6)" >> "$out/wall_seconds"
   [[ $status -eq 0 ]] || { echo "== $name: train failed ($status)" >&2; exit "$status"; }
   echo "$STEPS" > "$out/done"
+  # Evaluated now, so that a session's end or a new machine loses no finished run.
+  bash experiments/study/evaluate_runs.sh "$conf" "$name"
   flock -u "$claim"
 }
 
