@@ -82,10 +82,13 @@ same_budget() { [[ -f $1/budget && $(cat "$1/budget") == "$STEPS" ]]; }
 
 train_one() {  # name loss world seed
   local name=$1 loss=$2 world=$3 seed=$4 out=$OUT/runs/$1
-  if trained "$out"; then echo "== $name: done, skipped"; return; fi
+  if trained "$out" && evaluated "$out"; then echo "== $name: done, skipped"; return; fi
   exec {claim}> "$OUT/runs/$name.lock"
   if ! flock -n "$claim"; then echo "== $name: another queue trains it, skipped"; return; fi
-  if trained "$out"; then flock -u "$claim"; return; fi
+  if trained "$out"; then  # trained, and its evaluation was interrupted
+    evaluated "$out" || bash experiments/study/evaluate_runs.sh "$conf" "$name"
+    flock -u "$claim"; return
+  fi
   local args=(--data_path "$world" --filenames_file "$world/splits/train_files.txt"
               --val_filenames_file "$world/splits/val_files.txt" --loss "$loss" --net "$NET"
               --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH"
