@@ -25,6 +25,7 @@ cd "$(dirname "$0")/../.."
 conf=$1; shift
 source "$conf"
 only=("$@")
+source experiments/study/run_markers.sh
 wanted() { [[ ${#only[@]} -eq 0 || " ${only[*]} " == *" $1 "* ]]; }
 bin=build/experiments
 lists=$OUT/lists
@@ -85,7 +86,6 @@ evaluate_confidence() {  # name world disp kind conf
 
 names=(untrained)
 while read -r name _; do [[ -z $name || $name == \#* ]] || names+=("$name"); done < "${RUNS_FILE:-experiments/study/runs.txt}"
-evaluated() { [[ -f $OUT/eval/$1/evaluated && -f $OUT/runs/$1/done && $(cat "$OUT/eval/$1/evaluated") == "$(cat "$OUT/runs/$1/done")" ]]; }
 
 random_confidences() {  # like: a ConfidenceNet stack of the test frames, for the shape
   local r=$OUT/predictions/random
@@ -102,7 +102,7 @@ random_confidences() {  # like: a ConfidenceNet stack of the test frames, for th
 for name in "${names[@]}"; do
   wanted "$name" || continue
   run=$OUT/runs/$name
-  if evaluated "$name" && [[ -z ${REEVALUATE:-} || ! -f $run/checkpoints/latest.ckpt ]]; then
+  if evaluated "$OUT" "$name" && [[ -z ${REEVALUATE:-} || ! -f $run/checkpoints/latest.ckpt ]]; then
     echo "== $name: evaluated at its budget ($(cat "$run/done")), skipped"; continue
   fi
   if [[ ! -f $run/done || ! -f $run/checkpoints/latest.ckpt ]]; then

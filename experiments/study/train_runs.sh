@@ -15,6 +15,7 @@ cd "$(dirname "$0")/../.."
 conf=$1; shift
 source "$conf"
 only=("$@")
+source experiments/study/run_markers.sh
 bin=build/experiments
 
 make_world() {  # folder [generator flags...]; a lock keeps two queues from writing one world
@@ -71,22 +72,18 @@ time_killed_piece() {  # run_dir
 # another budget (or before the file existed) is trained again from step 0, because the
 # paper's schedule decays the learning rate at half of the steps: resuming it with a larger
 # --max_steps would not be the schedule of a run of that budget.
-evaluated() {  # run_dir
-  local e=$OUT/eval/$(basename "$1")/evaluated
-  [[ -f $e && $(cat "$e") == "$STEPS" ]]
-}
 trained() {  # run_dir
-  [[ -f $1/done && $(cat "$1/done") == "$STEPS" ]] && { [[ -f $1/checkpoints/latest.ckpt ]] || evaluated "$1"; }
+  [[ -f $1/done && $(cat "$1/done") == "$STEPS" ]] && { [[ -f $1/checkpoints/latest.ckpt ]] || evaluated "$OUT" "$(basename "$1")"; }
 }
 same_budget() { [[ -f $1/budget && $(cat "$1/budget") == "$STEPS" ]]; }
 
 train_one() {  # name loss world seed
   local name=$1 loss=$2 world=$3 seed=$4 out=$OUT/runs/$1
-  if trained "$out" && evaluated "$out"; then echo "== $name: done, skipped"; return; fi
+  if trained "$out" && evaluated "$OUT" "$name"; then echo "== $name: done, skipped"; return; fi
   exec {claim}> "$OUT/runs/$name.lock"
   if ! flock -n "$claim"; then echo "== $name: another queue trains it, skipped"; return; fi
   if trained "$out"; then  # trained, and its evaluation was interrupted
-    evaluated "$out" || bash experiments/study/evaluate_runs.sh "$conf" "$name"
+    evaluated "$OUT" "$name" || bash experiments/study/evaluate_runs.sh "$conf" "$name"
     flock -u "$claim"; return
   fi
   local args=(--data_path "$world" --filenames_file "$world/splits/train_files.txt"
