@@ -5,7 +5,7 @@
 #   3. the loss landscape on the world's KITTI 2015 pairs (loss_landscape/kitti2015.sh), and
 #      the training losses of uniform disparity fields there (uniform_disparity_loss)
 #   4. the confidence figure and the report (report.md)
-#   bash experiments/study/study.sh experiments/study/quick.conf     # scripts/reproduce.sh
+#   bash experiments/study/study.sh experiments/study/quick.conf     # scripts/reproduce.sh --smoke
 #   bash experiments/study/study.sh experiments/study/full.conf      # scripts/reproduce.sh --full
 # Resumable: finished runs are skipped, unfinished ones continue from their checkpoint.
 set -euo pipefail
