@@ -6,12 +6,22 @@
 #   bash experiments/scaling/measure.sh [WORLD] [NET] [STEPS]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
-world=${1:-data/study_quick/default}
+world=${1:-}
 net=${2:-half}
 steps=${3:-20}
 out=results/scaling
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
+if [[ -z $world ]]; then
+  # The default: the quick study's small world (quick.conf), made here when absent, so that
+  # scripts/reproduce.sh --experiments needs no earlier --smoke.
+  source experiments/study/quick.conf
+  world=$WORLD_DEFAULT
+  if [[ ! -f $world/README.md ]]; then
+    rm -rf "$world"
+    build/experiments/synthesize_kitti --out "$world" "${WORLD_FLAGS[@]}"
+  fi
+fi
 [[ -f $world/splits/train_files.txt ]] || { echo "measure.sh: no world at '$world' (make one with synthesize_kitti)" >&2; exit 1; }
 command -v mpirun > /dev/null || { echo "measure.sh: mpirun not found (scripts/setup.sh installs openmpi-bin)" >&2; exit 1; }
 export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
