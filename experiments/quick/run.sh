@@ -38,9 +38,7 @@ aloe=(--left data/middlebury/aloe/aloeL.jpg --right data/middlebury/aloe/aloeR.j
       --gt data/middlebury/aloe/aloeGT.png --gt_scale 1 --scale 0.5)
 landscape() { rm -rf "$out/landscape"; "$bin/loss_landscape" --stats --pixels 2000 --seed 1 "${aloe[@]}" --out "$out/landscape" > /dev/null; }
 solve() { rm -rf "$out/optimize_disparity"; "$bin/optimize_disparity" --threads "$threads" --out "$out/optimize_disparity" > /dev/null; }
-make_world() {
-  if [[ ! -f $world/README.md ]]; then rm -rf "$world"; "$bin/synthesize_kitti" --out "$world" --threads "$threads"; fi
-}
+source experiments/synthesize_kitti/make_world.sh
 train_args=(--data_path "$world" --filenames_file "$world/splits/train_files.txt"
             --val_filenames_file "$world/splits/val_files.txt" --net half --input_width 256 --input_height 128
             --batch_size 4 --seed 1 --loss zncc --threads "$threads")
@@ -88,7 +86,7 @@ figure() {
 start=$(date +%s)
 stage landscape landscape
 stage solve solve
-stage world make_world
+stage world make_world "$world" "$threads"
 stage train train
 stage evaluate evaluate
 stage figure figure

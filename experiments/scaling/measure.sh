@@ -16,11 +16,9 @@ if [[ -z $world ]]; then
   # The default: the quick study's small world (quick.conf), made here when absent, so that
   # scripts/reproduce.sh --experiments needs no earlier --smoke.
   source experiments/study/quick.conf
+  source experiments/synthesize_kitti/make_world.sh
   world=$WORLD_DEFAULT
-  if [[ ! -f $world/README.md ]]; then
-    rm -rf "$world"
-    build/experiments/synthesize_kitti --out "$world" "${WORLD_FLAGS[@]}"
-  fi
+  make_world "$world" 2 "${WORLD_FLAGS[@]}"
 fi
 [[ -f $world/splits/train_files.txt ]] || { echo "measure.sh: no world at '$world' (make one with synthesize_kitti)" >&2; exit 1; }
 command -v mpirun > /dev/null || { echo "measure.sh: mpirun not found (scripts/setup.sh installs openmpi-bin)" >&2; exit 1; }

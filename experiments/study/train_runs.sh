@@ -18,21 +18,7 @@ only=("$@")
 source experiments/study/run_markers.sh
 bin=build/experiments
 
-make_world() {  # folder [generator flags...]; a lock keeps two queues from writing one world
-  local dir=$1
-  shift
-  mkdir -p "$(dirname "$dir")"
-  exec {lock}> "$dir.lock"
-  flock "$lock"
-  if [[ ! -f $dir/README.md ]]; then
-    echo "== world $dir ($*)"
-    rm -rf "$dir"
-    local start=$(date +%s)
-    "$bin/synthesize_kitti" --out "$dir" "${WORLD_FLAGS[@]}" "$@" --threads "$THREADS"
-    echo "== world $dir: $(( $(date +%s) - start )) s"
-  fi
-  flock -u "$lock"
-}
+source experiments/synthesize_kitti/make_world.sh
 
 # One line per (resumed) piece of a run, written as it starts (a piece that a session's end
 # kills keeps its line): the commit, how many files of what the step computes differed from
@@ -126,14 +112,14 @@ untrained() {  # the reference point: --max_steps 0 with seed 1, the same net
 }
 
 mkdir -p "$OUT/runs"
-make_world "$WORLD_DEFAULT"
+make_world "$WORLD_DEFAULT" "$THREADS" "${WORLD_FLAGS[@]}"
 untrained
 while read -r name loss world seed; do
   [[ -z $name || $name == \#* ]] && continue
   if [[ ${#only[@]} -gt 0 && ! " ${only[*]} " == *" $name "* ]]; then continue; fi
   case $world in
     default) dir=$WORLD_DEFAULT ;;
-    camera) make_world "$WORLD_CAMERA" "${CAMERA_EFFECTS[@]}"; dir=$WORLD_CAMERA ;;
+    camera) make_world "$WORLD_CAMERA" "$THREADS" "${WORLD_FLAGS[@]}" "${CAMERA_EFFECTS[@]}"; dir=$WORLD_CAMERA ;;
     *) echo "runs.txt: unknown world '$world'" >&2; exit 1 ;;
   esac
   train_one "$name" "$loss" "$dir" "$seed"
