@@ -7,12 +7,7 @@
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 
-bin=build/experiments/synthesize_kitti
+source experiments/synthesize_kitti/make_world.sh
 world=data/synthetic_kitti
-if [[ -f "$world/README.md" ]]; then
-  echo "synthesize_kitti: $world present, not regenerated (delete it to regenerate)"
-else
-  rm -rf "$world"
-  "$bin" --out "$world"
-fi
-"$bin" --out "$world" --figure results/synthetic_kitti/frames.png
+make_world "$world" 0   # 0: all cores
+build/experiments/synthesize_kitti --out "$world" --figure results/synthetic_kitti/frames.png
