@@ -46,6 +46,8 @@ DEFINE_string(conf, "", "The .conf the study ran with, quoted in the set-up sect
 DEFINE_int32(batch, 4, "Images per training step (the .conf's BATCH): images seen = steps x batch.");
 DEFINE_int32(budget_every, 1000, "The ranking table's budgets: every this many steps, and the last.");
 DEFINE_int32(replicates, 10000, "Bootstrap replicates of each paired comparison.");
+DEFINE_string(title, "The study: ZNCC against L1 and SSIM+L1, and the confidence", "The report's heading.");
+DEFINE_string(made_by, "experiments/study/study.sh", "The script whose files the report reads, named in its first line.");
 
 namespace zdepth {
 namespace {
@@ -671,6 +673,21 @@ void StartSection(std::ostream& out, const std::string& dir) {
   out << "\n![uniform disparity profile](uniform_disparity_loss/profile.png)\n\n";
 }
 
+// narrow_foreground's two summaries (the test frames' dense GT, the KITTI 2015 frames' GT),
+// copied as they are.
+void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
+  out << "## Thin structures: poles, trunks, far cars\n\n";
+  bool any = false;
+  for (const char* split : {"dense", "kitti"}) {
+    const std::string file = "narrow_foreground/" + std::string(split) + "/summary.md";
+    std::ifstream summary(dir + "/" + file);
+    if (!summary) continue;
+    any = true;
+    out << "`narrow_foreground --split " << split << "` ([summary](" << file << ")): " << summary.rdbuf() << "\n";
+  }
+  if (!any) out << "No `narrow_foreground/*/summary.md` in this study (not run yet, or not part of it).\n\n";
+}
+
 void FiguresSection(std::ostream& out, const std::string& dir) {
   out << "## Figures\n\n";
   if (fs::exists(dir + "/confidence_figure.png"))
@@ -687,11 +704,12 @@ int Main() {
     throw InputError("need --batch >= 1, --budget_every >= 1 and --replicates >= 100");
   Study study(FLAGS_study_dir, runs);
   std::ostringstream out;
-  out << "# The study: ZNCC against L1 and SSIM+L1, and the confidence\n\n"
+  out << "# " << FLAGS_title << "\n\n"
       << "Made by `build/experiments/study_report --study_dir " << FLAGS_study_dir << " --runs_file "
       << FLAGS_runs_file << " --aloe_stats " << FLAGS_aloe_stats << (FLAGS_conf.empty() ? "" : " --conf " + FLAGS_conf)
-      << (FLAGS_reading.empty() ? "" : " --reading " + FLAGS_reading)
-      << "` from the files of `experiments/study/study.sh` (scripts/reproduce.sh --full). Every depth and "
+      << " --batch " << FLAGS_batch << " --budget_every " << FLAGS_budget_every
+      << (FLAGS_reading.empty() ? "" : " --reading " + FLAGS_reading) << "` from the files of `" << FLAGS_made_by
+      << "`. Every depth and "
          "confidence number comes from `eval/<run>/<protocol>/` (metrics.json, per_image.csv); rerun "
          "`evaluate_kitti` with the protocol recorded there to check any cell.\n\n";
   if (!FLAGS_reading.empty()) {
@@ -708,6 +726,7 @@ int Main() {
   StereoSection(out, study);
   LandscapeSection(out, FLAGS_study_dir);
   StartSection(out, FLAGS_study_dir);
+  NarrowForegroundSection(out, FLAGS_study_dir);
   FiguresSection(out, FLAGS_study_dir);
   const std::string path = FLAGS_study_dir + "/report.md";
   std::ofstream file(path);

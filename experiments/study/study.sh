@@ -4,7 +4,7 @@
 #   2. predictions and evaluations of every run and reference point (evaluate_runs.sh)
 #   3. the loss landscape on the world's KITTI 2015 pairs (loss_landscape/kitti2015.sh), and
 #      the training losses of uniform disparity fields there (uniform_disparity_loss)
-#   4. the confidence figure and the report (report.md)
+#   4. the confidence figure, the thin-structure scores (narrow_foreground.sh) and the report (report.md)
 #   bash experiments/study/study.sh experiments/study/quick.conf     # scripts/reproduce.sh --smoke
 #   bash experiments/study/study.sh experiments/study/full.conf      # scripts/reproduce.sh --full
 # Resumable: finished runs are skipped, unfinished ones continue from their checkpoint.
@@ -31,10 +31,11 @@ build/experiments/uniform_disparity_loss --kitti2015_dir "$WORLD_DEFAULT/kitti20
   --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --threads 2 --out "$OUT/uniform_disparity_loss" \
   > "$OUT/logs/uniform_disparity_loss.log"
 
-stage "confidence figure and report"
+stage "confidence figure, thin structures and report"
 build/experiments/confidence_figure --data_path "$WORLD_DEFAULT" --filenames_file "$OUT/lists/test_files.txt" \
   --run_a "$OUT/predictions/zncc_s1/test" --run_b "$OUT/predictions/ssim_l1_s1/test" \
   --out "$OUT/confidence_figure.png" > /dev/null
+bash experiments/study/narrow_foreground.sh "$conf"
 reading=()
 [[ -n ${READING:-} && -f ${READING:-} ]] && reading=(--reading "$READING")
 build/experiments/study_report --study_dir "$OUT" --runs_file "${RUNS_FILE:-experiments/study/runs.txt}" \

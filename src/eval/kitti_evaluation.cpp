@@ -29,14 +29,14 @@ void CheckFinite(const Image& map, const std::string& what, const std::string& n
   }
 }
 
+}  // namespace
+
 Image DisparityInPixels(const Image& prediction, int width, int height) {
   Image d = ResizeBilinear(prediction, width, height);
   const float w = static_cast<float>(width);
   for (float& v : d.data) v *= w;  // float, as the script's float32 array times its width
   return d;
 }
-
-}  // namespace
 
 void CheckStackFinite(const kitti::NpyFloatStack& stack, const std::string& what, const std::string& path) {
   for (std::size_t i = 0; i < stack.data.size(); ++i) {

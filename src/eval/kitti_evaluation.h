@@ -62,6 +62,9 @@ struct ImageEvaluation {
 // value of the stack that is not finite (the program checks its inputs before any work).
 void CheckStackFinite(const kitti::NpyFloatStack& stack, const std::string& what, const std::string& path);
 
+// Step 1: a prediction (width fractions, any size) as px at the GT's width x height.
+Image DisparityInPixels(const Image& prediction, int width, int height);
+
 // The prediction's depth after steps 1-3, for the whole image (tests, pictures).
 Image PredictedDepth(EvalSplit split, const Image& disparity_px, double focal_baseline, double min_depth,
                      double max_depth);
