@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <string>
+#include <vector>
 
 #include "tests/child_process.h"
 #include "tests/kitti_test_files.h"
@@ -56,11 +57,12 @@ class Bf16Compare : public ::testing::Test {
       WritePerImage(dir_.File("bf16"), bf16, "kitti", true, 30.0 + s, alternate);
     }
   }
-  testing::Outcome Run(const std::string& bf16_runs) {
-    return testing::RunProgram(std::string(ZDEPTH_BINARY_DIR) + "/experiments/bf16_compare",
-                               {"--fp32_dir", dir_.File("fp32"), "--fp32_runs", "zncc_s1,zncc_s2", "--bf16_dir",
-                                dir_.File("bf16"), "--bf16_runs", bf16_runs, "--out", dir_.File("report.md"),
-                                "--replicates", "500"},
+  testing::Outcome Run(const std::string& bf16_runs, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> args = {"--fp32_dir", dir_.File("fp32"), "--fp32_runs", "zncc_s1,zncc_s2", "--bf16_dir",
+                                     dir_.File("bf16"), "--bf16_runs", bf16_runs, "--out", dir_.File("report.md"),
+                                     "--replicates", "500"};
+    args.insert(args.end(), extra.begin(), extra.end());
+    return testing::RunProgram(std::string(ZDEPTH_BINARY_DIR) + "/experiments/bf16_compare", args,
                                dir_.File("log.txt"), 120);
   }
   KittiTempDir dir_;
@@ -91,6 +93,26 @@ TEST_F(Bf16Compare, CellsIntervalsAndReadingFollowFromThePerImageValues) {
                         "spread (1.00"),
             std::string::npos)
       << report;
+}
+
+TEST_F(Bf16Compare, OtherArmsAreNamedByTheirLabels) {
+  // experiments/smoothness/run.sh compares two smoothness weights with the same program.
+  const testing::Outcome o = Run("zncc_bf16_s1,zncc_bf16_s2", {"--fp32_label", "w_d=0.1", "--bf16_label", "w_d=0.01",
+                                                               "--title", "Smoothness", "--about", "Two weights"});
+  ASSERT_EQ(o.code, 0) << o.output;
+  const std::string report = testing::ReadFile(dir_.File("report.md"));
+  EXPECT_EQ(report.rfind("# Smoothness\n", 0), 0u) << report;
+  EXPECT_NE(report.find("--fp32_label w_d=0.1 --bf16_label w_d=0.01` (`experiments/bf16/run.sh`). Two weights; seed s"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("| measure | w_d=0.1 runs | w_d=0.01 runs | w_d=0.1 | w_d=0.01 | w_d=0.01 - w_d=0.1 |"),
+            std::string::npos)
+      << report;
+  EXPECT_NE(report.find("- **dense abs_rel**: w_d=0.01 - w_d=0.1 = 0.0500, 95 % interval [0.0500, 0.0500]: w_d=0.01 "
+                        "is worse."),
+            std::string::npos)
+      << report;
+  EXPECT_EQ(report.find("bf16 - fp32"), std::string::npos) << report;
 }
 
 TEST_F(Bf16Compare, AMissingEvaluationOrAnUnevenRunListIsAClearError) {

@@ -37,6 +37,15 @@ DEFINE_string(bf16_dir, "results/bf16", "The folder of the bf16 runs (experiment
 DEFINE_string(bf16_runs, "zncc_bf16_s1,zncc_bf16_s2", "The bf16 runs, in the seed order of --fp32_runs.");
 DEFINE_string(out, "results/bf16/report.md", "The Markdown report.");
 DEFINE_int32(replicates, 10000, "Bootstrap replicates of each paired comparison.");
+// The two arms need not be precisions: experiments/smoothness/run.sh compares two w_d with
+// the same program, its own labels and text.
+DEFINE_string(fp32_label, "fp32", "Name of the --fp32_runs arm (the baseline) in the report.");
+DEFINE_string(bf16_label, "bf16", "Name of the --bf16_runs arm (the one compared) in the report.");
+DEFINE_string(title, "bf16 against fp32 training", "The report's heading.");
+DEFINE_string(about, "The bf16 runs are the fp32 runs' settings with `--precision bf16` "
+                     "(`experiments/bf16/fp32.conf`, `bf16.conf`)",
+              "What the arms are: the sentence after the command line.");
+DEFINE_string(made_by, "experiments/bf16/run.sh", "The script that runs this, named after the command line.");
 
 namespace zdepth {
 namespace {
@@ -125,37 +134,40 @@ double Spread(const std::vector<double>& v) {
 std::string Reading(const Measure& m, const MeasureResult& r) {
   const PairedComparison& c = r.paired;
   const double spread = std::max(Spread(r.fp32), Spread(r.bf16));
+  const std::string& a = FLAGS_fp32_label;
+  const std::string& b = FLAGS_bf16_label;
   std::ostringstream s;
-  s << "- **" << m.label << "**: bf16 - fp32 = " << Fixed(c.mean, m.digits) << ", 95 % interval ["
+  s << "- **" << m.label << "**: " << b << " - " << a << " = " << Fixed(c.mean, m.digits) << ", 95 % interval ["
     << Fixed(c.lo, m.digits) << ", " << Fixed(c.hi, m.digits) << "]: ";
   if (c.lo <= 0.0 && c.hi >= 0.0)
     s << "it contains 0, so no difference was measured";
   else
-    s << "bf16 is " << (c.hi < 0.0 ? "better" : "worse");
+    s << b << " is " << (c.hi < 0.0 ? "better" : "worse");
   s << ". The difference is " << (std::abs(c.mean) > spread ? "larger" : "not larger")
-    << " than the seed spread (" << Fixed(spread, m.digits) << ", the larger of the two precisions').\n";
+    << " than the seed spread (" << Fixed(spread, m.digits) << ", the larger of the two arms').\n";
   return s.str();
 }
 
 void WriteReport(const Arm& fp32, const Arm& bf16, const std::string& path) {
   std::ostringstream out;
-  out << "# bf16 against fp32 training\n\n"
+  const std::string& a = FLAGS_fp32_label;
+  const std::string& b = FLAGS_bf16_label;
+  out << "# " << FLAGS_title << "\n\n"
       << "Made by `build/experiments/bf16_compare --fp32_dir " << fp32.dir << " --fp32_runs " << Join(fp32.runs, ",")
       << " --bf16_dir " << bf16.dir << " --bf16_runs " << Join(bf16.runs, ",")
-      << "` (`experiments/bf16/run.sh`). The bf16 runs are the fp32 runs' settings with `--precision bf16` "
-         "(`experiments/bf16/fp32.conf`, `bf16.conf`); seed s of one precision is paired with seed s of the other, image "
-         "with image. Each run's value is the mean over the test images of `eval/<run>/<protocol>/per_image.csv`; "
+      << (a == "fp32" && b == "bf16" ? "" : " --fp32_label " + a + " --bf16_label " + b) << "` (`" << FLAGS_made_by
+      << "`). " << FLAGS_about << "; seed s of one arm is paired with seed s of the other, image with image. Each run's value is the mean over the test images of `eval/<run>/<protocol>/per_image.csv`; "
          "the interval is the paired bootstrap's (images and seeds resampled), the seed spread the largest minus "
-         "the smallest run of a precision.\n\n";
+         "the smallest run of an arm.\n\n";
   MarkdownTable table({{"measure", MarkdownTable::Align::kLeft},
-                       {"fp32 runs", MarkdownTable::Align::kRight},
-                       {"bf16 runs", MarkdownTable::Align::kRight},
-                       {"fp32", MarkdownTable::Align::kRight},
-                       {"bf16", MarkdownTable::Align::kRight},
-                       {"bf16 - fp32", MarkdownTable::Align::kRight},
+                       {a + " runs", MarkdownTable::Align::kRight},
+                       {b + " runs", MarkdownTable::Align::kRight},
+                       {a, MarkdownTable::Align::kRight},
+                       {b, MarkdownTable::Align::kRight},
+                       {b + " - " + a, MarkdownTable::Align::kRight},
                        {"95 % interval", MarkdownTable::Align::kRight},
                        {"seeds x images", MarkdownTable::Align::kRight},
-                       {"bf16 is", MarkdownTable::Align::kLeft}});
+                       {b + " is", MarkdownTable::Align::kLeft}});
   std::string reading;
   for (const Measure& m : kMeasures) {
     const MeasureResult r = Compare(fp32, bf16, m);

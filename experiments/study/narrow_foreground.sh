@@ -19,9 +19,22 @@ with() {  # set: the names whose predictions of that set exist, comma-separated
   for name in "${names[@]}"; do [[ -f $p/$name/$1/disparities.npy ]] && out+=("$name"); done
   (IFS=,; echo "${out[*]}")
 }
-build/experiments/narrow_foreground --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$OUT/lists/test_files.txt" \
-  --predictions_dir "$p" --runs "$(with test)" --out "$OUT/narrow_foreground/dense" > /dev/null
-build/experiments/narrow_foreground --split kitti --gt_path "$WORLD_DEFAULT/kitti2015" \
-  --filenames_file "$OUT/lists/kitti2015_files.txt" --predictions_dir "$p" --runs "$(with kitti2015)" \
-  --out "$OUT/narrow_foreground/kitti" > /dev/null
-echo "narrow foreground: $OUT/narrow_foreground/{dense,kitti}/summary.md"
+score() {  # split gt list set
+  local out=$OUT/narrow_foreground/$1 runs
+  runs=$(with "$4")
+  # A fresh clone has the predictions of seed 1 only (What is committed, docs/study.md): keep
+  # a summary that scored runs whose predictions are gone rather than shrink it.
+  if [[ -f $out/summary.csv ]]; then
+    local lost
+    lost=$(tail -n +2 "$out/summary.csv" | cut -d, -f1 | grep -vxF -f <(tr , '\n' <<< "$runs") || true)
+    if [[ -n $lost ]]; then
+      echo "narrow foreground: kept $out (no predictions now of: $(paste -sd' ' <<< "$lost"))"
+      return
+    fi
+  fi
+  build/experiments/narrow_foreground --split "$1" --gt_path "$2" --filenames_file "$OUT/lists/$3" \
+    --predictions_dir "$p" --runs "$runs" --out "$out" > /dev/null
+  echo "narrow foreground: $out/summary.md"
+}
+score dense "$WORLD_DEFAULT" test_files.txt test
+score kitti "$WORLD_DEFAULT/kitti2015" kitti2015_files.txt kitti2015

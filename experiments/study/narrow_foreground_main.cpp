@@ -31,7 +31,8 @@ DEFINE_string(split, "dense", "dense: the world's dense GT, <run>/test/; kitti: 
 DEFINE_string(gt_path, "", "World root (dense) or its kitti2015 folder (kitti), as for evaluate_kitti.");
 DEFINE_string(filenames_file, "", "monodepth list the runs predicted, '<left> <right>' per line.");
 DEFINE_string(predictions_dir, "", "Folder of predict outputs: <run>/test/ or <run>/kitti2015/disparities.npy.");
-DEFINE_string(runs, "", "Comma-separated run names under --predictions_dir, in report order.");
+DEFINE_string(runs, "", "Comma-separated runs in report order: a name under --predictions_dir, or label=folder "
+                        "for a predict output elsewhere.");
 DEFINE_int32(offset, 25, "o: px at the GT's width to each side; objects narrower than 2 o count.");
 DEFINE_double(ratio, 1.5, "r: an object counts when its GT disparity exceeds r x its background's.");
 DEFINE_string(out, "", "Output folder: summary.csv, summary.md, per_image.csv.");
@@ -55,8 +56,11 @@ std::vector<std::string> SplitCommas(const std::string& text) {
 
 std::vector<RunStack> LoadRuns(std::size_t frames, const std::string& set) {
   std::vector<RunStack> runs;
-  for (const std::string& name : SplitCommas(FLAGS_runs)) {
-    const std::string path = FLAGS_predictions_dir + "/" + name + "/" + set + "/disparities.npy";
+  for (const std::string& entry : SplitCommas(FLAGS_runs)) {
+    const std::size_t eq = entry.find('=');
+    const std::string name = eq == std::string::npos ? entry : entry.substr(0, eq);
+    const std::string folder = eq == std::string::npos ? FLAGS_predictions_dir + "/" + entry : entry.substr(eq + 1);
+    const std::string path = folder + "/" + set + "/disparities.npy";
     if (!std::filesystem::exists(path)) throw InputError("run '" + name + "': no '" + path + "'");
     RunStack run{name, kitti::ReadNpyFloatStack(path)};
     if (static_cast<std::size_t>(run.disparities.count) != frames) {
@@ -82,8 +86,8 @@ std::string Percent(double share) {
 }
 
 int Run() {
-  if (FLAGS_gt_path.empty() || FLAGS_filenames_file.empty() || FLAGS_predictions_dir.empty() || FLAGS_out.empty()) {
-    throw InputError("need --gt_path, --filenames_file, --predictions_dir, --runs and --out");
+  if (FLAGS_gt_path.empty() || FLAGS_filenames_file.empty() || FLAGS_out.empty()) {
+    throw InputError("need --gt_path, --filenames_file, --runs and --out");
   }
   const NarrowForegroundOptions options{FLAGS_offset, FLAGS_ratio};
   TestSetOptions test_set;
