@@ -27,6 +27,7 @@ stage "confidence figure, thin structures and report"
 build/experiments/confidence_figure --data_path "$WORLD_DEFAULT" --filenames_file "$OUT/lists/test_files.txt" \
   --run_a "$OUT/predictions/zncc_paper/test" --run_b "$OUT/predictions/l1_paper/test" --label_b l1 \
   --tile_width "$INPUT_WIDTH" --out "$OUT/confidence_figure.png" > /dev/null
+bash experiments/study/thin_structures.sh "$conf"
 bash experiments/study/narrow_foreground.sh "$conf"
 reading=()
 [[ -n ${READING:-} && -f ${READING:-} ]] && reading=(--reading "$READING")

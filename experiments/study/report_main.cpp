@@ -673,17 +673,22 @@ void StartSection(std::ostream& out, const std::string& dir) {
   out << "\n![uniform disparity profile](uniform_disparity_loss/profile.png)\n\n";
 }
 
-// narrow_foreground's two summaries (the test frames' dense GT, the KITTI 2015 frames' GT),
-// copied as they are.
+// narrow_foreground's summaries (narrow_foreground.sh: the test frames' dense GT, the KITTI
+// 2015 frames'; thin_structures.sh: training frames), copied as they are.
 void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
   out << "## Thin structures: poles, trunks, far cars\n\n";
   bool any = false;
-  for (const char* split : {"dense", "kitti"}) {
-    const std::string file = "narrow_foreground/" + std::string(split) + "/summary.md";
+  const std::pair<const char*, const char*> sets[] = {
+      {"dense", "the test frames (`narrow_foreground.sh`)"},
+      {"kitti", "the KITTI 2015 frames (`narrow_foreground.sh`; `optimizer` is the per-image optimiser of Eq. 2 "
+                "at 621 px, `optimizer_<W>px` the same at the nets' input widths, by `thin_structures.sh`)"},
+      {"train", "training frames, the nets' own data (`thin_structures.sh`)"}};
+  for (const auto& [set, what] : sets) {
+    const std::string file = "narrow_foreground/" + std::string(set) + "/summary.md";
     std::ifstream summary(dir + "/" + file);
     if (!summary) continue;
     any = true;
-    out << "`narrow_foreground --split " << split << "` ([summary](" << file << ")): " << summary.rdbuf() << "\n";
+    out << "**On " << what << "** ([summary](" << file << ")). " << summary.rdbuf() << "\n";
   }
   if (!any) out << "No `narrow_foreground/*/summary.md` in this study (not run yet, or not part of it).\n\n";
 }

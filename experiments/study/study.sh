@@ -35,6 +35,7 @@ stage "confidence figure, thin structures and report"
 build/experiments/confidence_figure --data_path "$WORLD_DEFAULT" --filenames_file "$OUT/lists/test_files.txt" \
   --run_a "$OUT/predictions/zncc_s1/test" --run_b "$OUT/predictions/ssim_l1_s1/test" \
   --out "$OUT/confidence_figure.png" > /dev/null
+bash experiments/study/thin_structures.sh "$conf"
 bash experiments/study/narrow_foreground.sh "$conf"
 reading=()
 [[ -n ${READING:-} && -f ${READING:-} ]] && reading=(--reading "$READING")
