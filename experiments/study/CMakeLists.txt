@@ -10,3 +10,24 @@ zdepth_add_experiment(study_report report_main.cpp)
 target_link_libraries(study_report PRIVATE zdepth_study)
 zdepth_add_experiment(narrow_foreground narrow_foreground_main.cpp)
 target_include_directories(narrow_foreground PRIVATE ${PROJECT_SOURCE_DIR})
+
+# Bad input is a clear error and a non-zero exit (the loss_landscape CLI test driver).
+if(ZDEPTH_BUILD_TESTS)
+  enable_testing()
+  set(cli_test ${PROJECT_SOURCE_DIR}/experiments/loss_landscape/cli_test.sh)
+  set(test_list ${PROJECT_SOURCE_DIR}/results/study/lists/test_files.txt)
+  function(narrow_foreground_cli_fails name pattern)
+    add_test(NAME NarrowForegroundCli.${name}
+             COMMAND bash ${cli_test} fails $<TARGET_FILE:narrow_foreground> "${pattern}"
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/narrow_foreground_cli_out ${ARGN})
+  endfunction()
+  narrow_foreground_cli_fails(NoFlags "need --gt_path, --filenames_file, --runs and --out")
+  narrow_foreground_cli_fails(EigenSplit "--split eigen has sparse GT"
+                              --split eigen --gt_path /nonexistent --filenames_file ${test_list} --runs a)
+  narrow_foreground_cli_fails(MissingList "file list '/nonexistent.txt': no such file"
+                              --gt_path /nonexistent --filenames_file /nonexistent.txt --runs a)
+  narrow_foreground_cli_fails(MissingRun "run 'nosuchrun': no '/nonexistent/nosuchrun/test/disparities.npy'"
+                              --gt_path /nonexistent --filenames_file ${test_list} --predictions_dir /nonexistent
+                              --runs nosuchrun)
+  narrow_foreground_cli_fails(NoRun "--runs names no run" --gt_path /nonexistent --filenames_file ${test_list} --runs ,)
+endif()
