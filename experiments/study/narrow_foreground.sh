@@ -11,7 +11,7 @@ cd "$(dirname "$0")/../.."
 source "$1"
 p=$OUT/predictions
 names=()
-for name in untrained median_depth optimizer optimizer_256px optimizer_512px $(awk '!/^#/ && NF {print $1}' "$RUNS_FILE"); do
+for name in untrained median_depth optimizer optimizer_256px optimizer_512px optimizer_256px_local $(awk '!/^#/ && NF {print $1}' "$RUNS_FILE"); do
   names+=("$name")
 done
 with() {  # set: the names whose predictions of that set exist, comma-separated

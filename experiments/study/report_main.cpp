@@ -674,7 +674,7 @@ void StartSection(std::ostream& out, const std::string& dir) {
 }
 
 // narrow_foreground's summaries (narrow_foreground.sh: the test frames' dense GT, the KITTI
-// 2015 frames'; thin_structures.sh: training frames), copied as they are.
+// 2015 frames'; thin_structures.sh: training frames, the one-frame fit), copied as they are.
 void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
   out << "## Thin structures: poles, trunks, far cars\n\n";
   bool any = false;
@@ -682,9 +682,11 @@ void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
       {"dense", "the test frames (`narrow_foreground.sh`)"},
       {"kitti", "the KITTI 2015 frames (`narrow_foreground.sh`; `optimizer` is the per-image optimiser of Eq. 2 "
                 "at 621 px, `optimizer_<W>px` the same at the nets' input widths, by `thin_structures.sh`)"},
-      {"train", "training frames, the nets' own data (`thin_structures.sh`)"}};
+      {"train", "training frames, the nets' own data (`thin_structures.sh`)"},
+      {"../overfit_one_frame/narrow_foreground",
+       "the one test frame a `zncc` net of the study's size was fitted to alone (`thin_structures.sh`)"}};
   for (const auto& [set, what] : sets) {
-    const std::string file = "narrow_foreground/" + std::string(set) + "/summary.md";
+    const std::string file = fs::path("narrow_foreground/" + std::string(set) + "/summary.md").lexically_normal().string();
     std::ifstream summary(dir + "/" + file);
     if (!summary) continue;
     any = true;

@@ -6,36 +6,45 @@
 #      the .conf's KITTI 2015 frames: $OUT/optimizer_<W>px/<id>/ (its text files and
 #      disp_ceres.png), stacked as $OUT/predictions/optimizer_<W>px/kitti2015/disparities.npy,
 #      which narrow_foreground.sh then scores beside the nets;
+#      and at 256 px with the least discrete search it allows (optimizer_256px_local);
 #   2. the seed-1 nets of each loss on the default world (and the paper net's, if trained)
 #      on every 13th training frame (52 of 665), scored like the test frames:
-#      $OUT/narrow_foreground/train/ (the predictions in $OUT/predictions/train_frames/).
+#      $OUT/narrow_foreground/train/ (the predictions in $OUT/predictions/train_frames/);
+#   3. the .conf's net trained on the 13th test frame alone (OVERFIT_STEPS, default 1500) and
+#      scored on it: $OUT/overfit_one_frame/ (its log, curves and narrow_foreground/; once).
 #   bash experiments/study/thin_structures.sh experiments/study/full.conf
 # Needs the runs' checkpoints (a fresh clone has none: then step 2 keeps what is committed).
-# About 2 minutes on 2 cores.
+# About 2 minutes on 2 cores, and the first time 5 more for step 3 with the half net.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source "$1"
 bin=build/experiments
 lists=$OUT/lists
-for width in 256 512; do
-  o=$OUT/optimizer_${width}px pngs=()
+optimise() {  # name width [optimize_disparity flags]
+  local name=$1 width=$2 o=$OUT/$1 pngs=() scale
+  shift 2
   scale=$(awk -v w="$width" 'BEGIN { printf "%.6f", w / 1242 }')  # the world's frames are 1242 px wide
   while read -r left right; do
     id=$(basename "$left" .png)
     if [[ ! -f $o/$id/disp_ceres.png ]]; then  # a fresh clone has its figures only: redo (seconds)
       "$bin/optimize_disparity" --left "$WORLD_DEFAULT/kitti2015/$left" --right "$WORLD_DEFAULT/kitti2015/$right" \
         --gt "$WORLD_DEFAULT/kitti2015/training/disp_noc_0/$id.png" --gt_scale 256 --scale "$scale" --threads 2 \
-        --out "$o/$id" > "$o.$id.log" 2>&1 || { cat "$o.$id.log" >&2; exit 1; }
+        "$@" --out "$o/$id" > "$o.$id.log" 2>&1 || { cat "$o.$id.log" >&2; exit 1; }
       rm -f "$o.$id.log"
       find "$o/$id" -name '*.png' ! -name disp_ceres.png -delete
     fi
     pngs+=("$o/$id/disp_ceres.png")
   done < <(mkdir -p "$o"; cat "$lists/kitti2015_files.txt")
-  mkdir -p "$OUT/predictions/optimizer_${width}px/kitti2015"
+  mkdir -p "$OUT/predictions/$name/kitti2015"
   "$bin/study_references" --mode stack --pngs "$(IFS=,; echo "${pngs[*]}")" \
-    --out "$OUT/predictions/optimizer_${width}px/kitti2015/disparities.npy" > /dev/null
-  echo "thin structures: the optimiser at ${width} px in $o"
-done
+    --out "$OUT/predictions/$name/kitti2015/disparities.npy" > /dev/null
+  echo "thin structures: $name in $o"
+}
+optimise optimizer_256px 256
+optimise optimizer_512px 512
+# The least discrete search the optimiser allows: no local offsets, no propagation, only the
+# upsampled values 1 px away; the rest is the coarsest level's winner-take-all and Ceres.
+optimise optimizer_256px_local 256 --search_radius 0 --search_spread 1 --propagation_sweeps 0
 
 t=$OUT/predictions/train_frames
 awk '(NR - 1) % 13 == 0' "$WORLD_DEFAULT/splits/train_files.txt" > "$lists/train_frames.txt"
@@ -48,6 +57,26 @@ for run in zncc_s1 l1_s1 ssim_l1_s1 zncc_paper l1_paper; do
       --pictures=false --pm_confidence=false --out "$t/$run/test" > /dev/null
   runs+=("$run=$t/$run")
 done
+# A net of the .conf fitted to one test frame alone (4 copies a batch, OVERFIT_STEPS steps from
+# seed 1): can it resolve that frame's thin structures when it need not generalise?
+o=$OUT/overfit_one_frame
+if (( ${OVERFIT_STEPS:-1500} > 0 )) && [[ ! -f $o/done ]]; then
+  mkdir -p "$o"
+  sed -n 13p "$lists/test_files.txt" > "$o/frame.txt"
+  for i in 1 2 3; do sed -n 13p "$lists/test_files.txt"; done >> "$o/frame.txt"
+  "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$o/frame.txt" --loss zncc --net "$NET" \
+    --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size 4 --seed 1 --threads 2 \
+    --learning_rate "$LEARNING_RATE" --max_steps "${OVERFIT_STEPS:-1500}" --save_every_steps "${OVERFIT_STEPS:-1500}" \
+    --log_every_steps 250 --out "$o/run" > "$o/train.log" 2>&1 || { cat "$o/train.log" >&2; exit 1; }
+  head -n 1 "$o/frame.txt" > "$o/frame_once.txt"
+  "$bin/predict" --checkpoint "$o/run/checkpoints/latest.ckpt" --data_path "$WORLD_DEFAULT" \
+    --filenames_file "$o/frame_once.txt" --pictures=false --pm_confidence=false --out "$t/overfit_zncc/test" > /dev/null
+  "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
+    --predictions_dir "$t" --runs "overfit_zncc" --out "$o/narrow_foreground" > /dev/null
+  rm -rf "$o/run/checkpoints" "$o/run/samples.png"  # the study stays within 60 MB
+  touch "$o/done"
+  echo "thin structures: a net fitted to one frame in $o/narrow_foreground"
+fi
 if (( ${#runs[@]} )); then
   "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$lists/train_frames.txt" \
     --predictions_dir "$t" --runs "$(IFS=,; echo "${runs[*]}")" --out "$OUT/narrow_foreground/train" > /dev/null
