@@ -8,14 +8,23 @@
 #include <random>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "experiments/study/markdown_table.h"
 #include "experiments/study/paired_bootstrap.h"
 #include "experiments/study/seed_statistics.h"
+#include "experiments/study/study_files.h"
 
 namespace zdepth {
 namespace {
+
+TEST(SplitCommaList, KeepsEveryItemInOrderAndDropsEmptyOnes) {
+  EXPECT_EQ(SplitCommaList("a,b c,,d,"), (std::vector<std::string>{"a", "b c", "d"}));
+  EXPECT_EQ(SplitCommaList("w_d 0.1 s1=results/x,y"), (std::vector<std::string>{"w_d 0.1 s1=results/x", "y"}));
+  EXPECT_TRUE(SplitCommaList(",").empty());
+  EXPECT_TRUE(SplitCommaList("").empty());
+}
 
 TEST(SeedCell, IsTheMeanAndTheSampleStandardDeviationOfEverySeed) {
   // Three seeds, the middle one far from the others: mean 0.24; deviations 0.06, -0.14,

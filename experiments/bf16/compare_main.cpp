@@ -60,14 +60,6 @@ const std::vector<Measure> kMeasures = {{"eigen80", "abs_rel", "eigen80 abs_rel"
                                         {"dense", "abs_rel", "dense abs_rel", 4},
                                         {"kitti", "d1_all", "kitti D1-all %", 2}};
 
-std::vector<std::string> SplitList(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
-
 std::string Join(const std::vector<std::string>& items, const std::string& separator) {
   std::string out;
   for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
@@ -191,7 +183,7 @@ void WriteReport(const Arm& fp32, const Arm& bf16, const std::string& path) {
 }
 
 int Main() {
-  const Arm fp32{FLAGS_fp32_dir, SplitList(FLAGS_fp32_runs)}, bf16{FLAGS_bf16_dir, SplitList(FLAGS_bf16_runs)};
+  const Arm fp32{FLAGS_fp32_dir, SplitCommaList(FLAGS_fp32_runs)}, bf16{FLAGS_bf16_dir, SplitCommaList(FLAGS_bf16_runs)};
   if (fp32.runs.empty() || fp32.runs.size() != bf16.runs.size())
     throw InputError("--fp32_runs and --bf16_runs need the same number (>= 1) of runs, one per seed");
   for (const Arm* arm : {&fp32, &bf16})

@@ -5,11 +5,11 @@ target_include_directories(zdepth_study PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(zdepth_study PUBLIC zdepth_core)
 
 zdepth_add_experiment(study_references references_main.cpp)
-target_include_directories(study_references PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(study_references PRIVATE zdepth_study)
 zdepth_add_experiment(study_report report_main.cpp)
 target_link_libraries(study_report PRIVATE zdepth_study)
 zdepth_add_experiment(narrow_foreground narrow_foreground_main.cpp)
-target_include_directories(narrow_foreground PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(narrow_foreground PRIVATE zdepth_study)
 
 # Bad input is a clear error and a non-zero exit (the loss_landscape CLI test driver).
 if(ZDEPTH_BUILD_TESTS)
@@ -30,4 +30,6 @@ if(ZDEPTH_BUILD_TESTS)
                               --gt_path /nonexistent --filenames_file ${test_list} --predictions_dir /nonexistent
                               --runs nosuchrun)
   narrow_foreground_cli_fails(NoRun "--runs names no run" --gt_path /nonexistent --filenames_file ${test_list} --runs ,)
+  narrow_foreground_cli_fails(NameWithoutFolder "run 'a' is a name, but no --predictions_dir holds it"
+                              --gt_path /nonexistent --filenames_file ${test_list} --runs a)
 endif()

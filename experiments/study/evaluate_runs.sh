@@ -137,25 +137,9 @@ fi
 
 # The per-image Ceres optimiser of Eq. 2 on the KITTI 2015 frames (a stereo method: an
 # upper reference), at image scale 0.5, then as width fractions.
-o=$OUT/optimizer
-pngs=()
-while read -r left right; do
-  id=$(basename "$left" .png)
-  if [[ ! -f $o/$id/summary.json ]]; then
-    echo "== optimize_disparity $id"
-    "$bin/optimize_disparity" --left "$WORLD_DEFAULT/kitti2015/$left" --right "$WORLD_DEFAULT/kitti2015/$right" \
-      --gt "$WORLD_DEFAULT/kitti2015/training/disp_noc_0/$id.png" --gt_scale 256 --scale 0.5 --threads 2 \
-      --out "$o/$id" > "$o.$id.log" 2>&1 || { cat "$o.$id.log" >&2; exit 1; }
-    rm -f "$o.$id.log"
-  fi
-  pngs+=("$o/$id/disp_ceres.png")
-done < <(mkdir -p "$o"; cat "$lists/kitti2015_files.txt")
-mkdir -p "$OUT/predictions/optimizer/kitti2015"
-"$bin/study_references" --mode stack --pngs "$(IFS=,; echo "${pngs[*]}")" \
-  --out "$OUT/predictions/optimizer/kitti2015/disparities.npy" > /dev/null
+source experiments/study/optimizer_stack.sh
+optimizer_stack optimizer 0.5
 "$bin/evaluate_kitti" --split kitti --gt_path "$WORLD_DEFAULT/kitti2015" --filenames_file "$lists/kitti2015_files.txt" \
   --d1_rule monodepth --predicted_disp_path "$OUT/predictions/optimizer/kitti2015/disparities.npy" \
   --out "$OUT/eval/optimizer/kitti" > /dev/null
-# Keep the optimiser's numbers and disparity, not its pictures.
-find "$o" -name '*.png' ! -name disp_ceres.png -delete
 echo "== evaluations in $OUT/eval"

@@ -12,7 +12,6 @@
 
 #include <cstdio>
 #include <filesystem>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <string>
@@ -21,9 +20,11 @@
 #include <gflags/gflags.h>
 #include <glog/logging.h>
 
+#include "experiments/study/study_files.h"
 #include "src/eval/kitti_evaluation.h"
 #include "src/eval/kitti_test_set.h"
 #include "src/eval/narrow_foreground.h"
+#include "src/io/file_bytes.h"
 #include "src/io/stereo_pair.h"
 #include "src/kitti/npy.h"
 
@@ -45,19 +46,13 @@ struct RunStack {
   kitti::NpyFloatStack disparities;
 };
 
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> out;
-  std::stringstream in(text);
-  for (std::string item; std::getline(in, item, ',');) {
-    if (!item.empty()) out.push_back(item);
-  }
-  return out;
-}
-
 std::vector<RunStack> LoadRuns(std::size_t frames, const std::string& set) {
   std::vector<RunStack> runs;
-  for (const std::string& entry : SplitCommas(FLAGS_runs)) {
+  for (const std::string& entry : SplitCommaList(FLAGS_runs)) {
     const std::size_t eq = entry.find('=');
+    if (eq == std::string::npos && FLAGS_predictions_dir.empty()) {
+      throw InputError("run '" + entry + "' is a name, but no --predictions_dir holds it");
+    }
     const std::string name = eq == std::string::npos ? entry : entry.substr(0, eq);
     const std::string folder = eq == std::string::npos ? FLAGS_predictions_dir + "/" + entry : entry.substr(eq + 1);
     const std::string path = folder + "/" + set + "/disparities.npy";
@@ -72,11 +67,6 @@ std::vector<RunStack> LoadRuns(std::size_t frames, const std::string& set) {
   }
   if (runs.empty()) throw InputError("--runs names no run");
   return runs;
-}
-
-void WriteText(const std::string& path, const std::string& text) {
-  std::ofstream out(path);
-  if (!(out << text)) throw std::runtime_error("cannot write '" + path + "'");
 }
 
 std::string Percent(double share) {
@@ -136,9 +126,9 @@ int Run() {
     std::printf("%-22s resolved %5s %%  D1 inliers %5s %%  of %zu pixels\n", runs[r].name.c_str(),
                 Percent(t.resolved_share()).c_str(), Percent(t.d1_inlier_share()).c_str(), t.pixels);
   }
-  WriteText(FLAGS_out + "/summary.csv", csv);
-  WriteText(FLAGS_out + "/summary.md", md.str());
-  WriteText(FLAGS_out + "/per_image.csv", per_image);
+  WriteFileBytes(FLAGS_out + "/summary.csv", "summary", csv);
+  WriteFileBytes(FLAGS_out + "/summary.md", "summary", md.str());
+  WriteFileBytes(FLAGS_out + "/per_image.csv", "per-image scores", per_image);
   std::printf("narrow_foreground: wrote summary.csv, summary.md, per_image.csv in %s\n", FLAGS_out.c_str());
   return 0;
 }

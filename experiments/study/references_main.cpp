@@ -19,7 +19,6 @@
 #include <cstdio>
 #include <fstream>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
@@ -27,6 +26,7 @@
 #include <glog/logging.h>
 #include <nlohmann/json.hpp>
 
+#include "experiments/study/study_files.h"
 #include "src/eval/median_depth.h"
 #include "src/io/disparity_png.h"
 #include "src/io/json_writer.h"
@@ -47,15 +47,6 @@ DEFINE_string(pngs, "", "stack: comma-separated 16-bit disparity PNGs, in test-l
 
 namespace zdepth {
 namespace {
-
-std::vector<std::string> SplitCommas(const std::string& text) {
-  std::vector<std::string> items;
-  std::stringstream in(text);
-  std::string item;
-  while (std::getline(in, item, ','))
-    if (!item.empty()) items.push_back(item);
-  return items;
-}
 
 kitti::NpyFloatStack EmptyLike(const std::string& path) {
   if (path.empty()) throw InputError("--like is required with --mode " + FLAGS_mode);
@@ -105,7 +96,7 @@ kitti::NpyFloatStack RandomConfidence() {
 }
 
 kitti::NpyFloatStack StackDisparityPngs() {
-  const std::vector<std::string> pngs = SplitCommas(FLAGS_pngs);
+  const std::vector<std::string> pngs = SplitCommaList(FLAGS_pngs);
   if (pngs.empty()) throw InputError("--mode stack needs --pngs");
   std::vector<Image> fractions;
   for (const std::string& p : pngs) {

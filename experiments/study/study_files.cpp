@@ -29,6 +29,13 @@ void AddOnce(std::vector<std::string>* list, const std::string& value) {
 
 }  // namespace
 
+std::vector<std::string> SplitCommaList(const std::string& text) {
+  std::vector<std::string> items;
+  for (std::string& item : SplitLine(text, ','))
+    if (!item.empty()) items.push_back(std::move(item));
+  return items;
+}
+
 std::vector<StudyRun> ReadRuns(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw InputError("cannot read '" + path + "'");

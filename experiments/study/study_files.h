@@ -23,6 +23,9 @@ struct StudyRun {
 // Throws InputError naming the file for a missing file or a malformed line.
 std::vector<StudyRun> ReadRuns(const std::string& path);
 
+// A flag's comma-separated list ("a,b,,c" -> a, b, c: empty items dropped).
+std::vector<std::string> SplitCommaList(const std::string& text);
+
 // A CSV file with a header row; cells as text.
 struct CsvTable {
   std::vector<std::string> header;

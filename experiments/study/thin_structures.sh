@@ -20,25 +20,13 @@ cd "$(dirname "$0")/../.."
 source "$1"
 bin=build/experiments
 lists=$OUT/lists
+source experiments/study/optimizer_stack.sh
 optimise() {  # name width [optimize_disparity flags]
-  local name=$1 width=$2 o=$OUT/$1 pngs=() scale
+  local name=$1 width=$2
   shift 2
-  scale=$(awk -v w="$width" 'BEGIN { printf "%.6f", w / 1242 }')  # the world's frames are 1242 px wide
-  while read -r left right; do
-    id=$(basename "$left" .png)
-    if [[ ! -f $o/$id/disp_ceres.png ]]; then  # a fresh clone has its figures only: redo (seconds)
-      "$bin/optimize_disparity" --left "$WORLD_DEFAULT/kitti2015/$left" --right "$WORLD_DEFAULT/kitti2015/$right" \
-        --gt "$WORLD_DEFAULT/kitti2015/training/disp_noc_0/$id.png" --gt_scale 256 --scale "$scale" --threads 2 \
-        "$@" --out "$o/$id" > "$o.$id.log" 2>&1 || { cat "$o.$id.log" >&2; exit 1; }
-      rm -f "$o.$id.log"
-      find "$o/$id" -name '*.png' ! -name disp_ceres.png -delete
-    fi
-    pngs+=("$o/$id/disp_ceres.png")
-  done < <(mkdir -p "$o"; cat "$lists/kitti2015_files.txt")
-  mkdir -p "$OUT/predictions/$name/kitti2015"
-  "$bin/study_references" --mode stack --pngs "$(IFS=,; echo "${pngs[*]}")" \
-    --out "$OUT/predictions/$name/kitti2015/disparities.npy" > /dev/null
-  echo "thin structures: $name in $o"
+  # The world's frames are 1242 px wide.
+  optimizer_stack "$name" "$(awk -v w="$width" 'BEGIN { printf "%.6f", w / 1242 }')" "$@"
+  echo "thin structures: $name in $OUT/$name"
 }
 optimise optimizer_256px 256
 optimise optimizer_512px 512
