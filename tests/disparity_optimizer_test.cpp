@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <random>
+#include <stdexcept>
 #include <vector>
 
 #include "src/common/gradient_comparison.h"
@@ -124,6 +125,79 @@ TEST(DisparityOptimizer, RecoversPiecewiseConstantDisparity) {
     EXPECT_TRUE(level.refined);
     EXPECT_LE(level.solve.after.total, level.solve.before.total) << "level " << level.level;
   }
+}
+
+// Interior pixels of the rectangle whose 5x5 patch lies on it alone.
+std::vector<int> RectangleInterior(const SyntheticPair& pair) {
+  std::vector<int> out;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x)
+      if (InRect(x, y) && PatchOnOneSurface(pair, x, y)) out.push_back(y * kWidth + x);
+  return out;
+}
+
+DisparityOptimizerOptions LocalDescentOptions() {
+  DisparityOptimizerOptions options;
+  options.max_disparity = 20.0;
+  options.solve.max_iterations = 100;
+#if defined(__SANITIZE_ADDRESS__)
+  options.solve.max_iterations = 25;
+#endif
+  return options;
+}
+
+// Worked by hand: d_l = 1 1 1 3 3 1 1 1 carries x = 1..7 to x - d = 0 1 0 1 4 5 6; the 3s
+// win at 0 and 1, the background lands on 4, 5, 6; 2 and 3 (uncovered) take min(3, 1) and 7
+// (nothing lands right of it) its left neighbour's 1.
+TEST(RightFromLeft, CarriesNearestSurfaceAndFillsWithBackground) {
+  const std::vector<double> left = {1, 1, 1, 3, 3, 1, 1, 1};
+  const std::vector<double> right = RightFromLeft(left, 8, 1);
+  EXPECT_EQ(right, (std::vector<double>{3, 3, 1, 1, 1, 1, 1, 1}));
+  EXPECT_EQ(RightFromLeft({9, 9}, 2, 1), (std::vector<double>{0, 0})) << "a row nothing lands on";
+}
+
+// From the truth moved by 0.4 px the descent returns to it: within the basin it converges.
+TEST(RefineDisparity, ConvergesWithinTheBasin) {
+  const SyntheticPair pair = MakePair();
+  DisparityFields initial(kWidth, kHeight);
+  initial.left = pair.disparity;
+  initial.right = RightFromLeft(pair.disparity, kWidth, kHeight);
+  for (View v : {View::kLeft, View::kRight})
+    for (double& d : initial.of(v)) d += 0.4;
+  const DisparityOptimizerResult result = RefineDisparity(pair.left, pair.right, LocalDescentOptions(), initial);
+  ASSERT_EQ(result.levels.size(), 1u);
+  ASSERT_EQ(result.fields.width, kWidth);
+  EXPECT_LT(result.levels[0].solve.after.total, result.levels[0].solve.before.total);
+  int interior = 0, wrong = 0;
+  for (int y = 0; y < kHeight; ++y)
+    for (int x = 0; x < kWidth; ++x) {
+      if (!PatchOnOneSurface(pair, x, y)) continue;
+      const int i = y * kWidth + x;
+      ++interior;
+      wrong += std::abs(result.fields.left[i] - pair.disparity[i]) > 0.25;
+    }
+  EXPECT_LE(wrong, interior / 100) << "of " << interior << " interior pixels";
+}
+
+// From the background's 4 px everywhere the rectangle at 12 px is 8 px away from every
+// pixel's estimate: local descent leaves it near the background (the coarse-to-fine search
+// above finds it), which is what a local minimum of Eq. 2 means.
+TEST(RefineDisparity, StaysInTheBasinItStartsIn) {
+  const SyntheticPair pair = MakePair();
+  const DisparityOptimizerResult result =
+      RefineDisparity(pair.left, pair.right, LocalDescentOptions(), DisparityFields(kWidth, kHeight, kBackground));
+  std::vector<double> rect;
+  for (int i : RectangleInterior(pair)) rect.push_back(result.fields.left[i]);
+  ASSERT_GT(rect.size(), 500u);
+  std::nth_element(rect.begin(), rect.begin() + rect.size() / 2, rect.end());
+  EXPECT_LT(rect[rect.size() / 2], 0.5 * (kBackground + kForeground)) << "median rectangle disparity";
+  EXPECT_LE(result.levels[0].solve.after.total, result.levels[0].solve.before.total);
+}
+
+TEST(RefineDisparity, RejectsEmptyInitialFields) {
+  const SyntheticPair pair = MakePair();
+  EXPECT_THROW(RefineDisparity(pair.left, pair.right, LocalDescentOptions(), DisparityFields()),
+               std::invalid_argument);
 }
 
 // d Surrogate / d x against central differences at points whose samples stay off the

@@ -10,6 +10,8 @@ zdepth_add_experiment(study_report report_main.cpp)
 target_link_libraries(study_report PRIVATE zdepth_study)
 zdepth_add_experiment(narrow_foreground narrow_foreground_main.cpp)
 target_link_libraries(narrow_foreground PRIVATE zdepth_study)
+zdepth_add_experiment(local_descent local_descent_main.cpp)
+target_link_libraries(local_descent PRIVATE zdepth_study)
 
 # Bad input is a clear error and a non-zero exit (the loss_landscape CLI test driver).
 if(ZDEPTH_BUILD_TESTS)
@@ -32,4 +34,22 @@ if(ZDEPTH_BUILD_TESTS)
   narrow_foreground_cli_fails(NoRun "--runs names no run" --gt_path /nonexistent --filenames_file ${test_list} --runs ,)
   narrow_foreground_cli_fails(NameWithoutFolder "run 'a' is a name, but no --predictions_dir holds it"
                               --gt_path /nonexistent --filenames_file ${test_list} --runs a)
+  function(local_descent_cli_fails name pattern)
+    add_test(NAME LocalDescentCli.${name}
+             COMMAND bash ${cli_test} fails $<TARGET_FILE:local_descent> "${pattern}"
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/local_descent_cli_out ${ARGN})
+  endfunction()
+  set(kitti_list ${PROJECT_SOURCE_DIR}/results/study/lists/kitti2015_files.txt)
+  set(zncc_kitti ${PROJECT_SOURCE_DIR}/results/study/predictions/zncc_s1/kitti2015/disparities.npy)
+  local_descent_cli_fails(NoFlags "need --gt_path, --filenames_file, --predictions and --out")
+  local_descent_cli_fails(EigenSplit "--split eigen has sparse GT"
+                          --split eigen --gt_path /nonexistent --filenames_file ${kitti_list} --predictions x.npy)
+  local_descent_cli_fails(BadHeight "--height 0 or >= 16"
+                          --gt_path /nonexistent --filenames_file ${kitti_list} --predictions x.npy --height 8)
+  local_descent_cli_fails(MissingPredictions "predictions '/nonexistent.npy': no such file"
+                          --gt_path /nonexistent --filenames_file ${kitti_list} --predictions /nonexistent.npy)
+  # The KITTI 2015 stack (20 frames) against the one-frame list of the dense split.
+  local_descent_cli_fails(CountMismatch "has 20 images, the list 1" --split dense --gt_path /nonexistent
+                          --filenames_file ${PROJECT_SOURCE_DIR}/results/study/overfit_one_frame/frame_once.txt
+                          --predictions ${zncc_kitti})
 endif()

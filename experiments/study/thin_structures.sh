@@ -11,10 +11,16 @@
 #      on every 13th training frame (52 of 665), scored like the test frames:
 #      $OUT/narrow_foreground/train/ (the predictions in $OUT/predictions/train_frames/);
 #   3. the .conf's net trained on the 13th test frame alone (OVERFIT_STEPS, default 1500) and
-#      scored on it: $OUT/overfit_one_frame/ (its log, curves and narrow_foreground/; once).
+#      scored on it: $OUT/overfit_one_frame/ (its log, curves and narrow_foreground/; once);
+#   4. is a net's prediction a local minimum of Eq. 2 without the poles? local_descent from
+#      the KITTI 2015 predictions of the .conf's LOCAL_DESCENT_RUNS ("name w_p" pairs; none by
+#      default) and from the one-frame fit's prediction of its frame, at the nets' input size:
+#      $OUT/local_descent/<name>/ (summary.md, objective.csv; its stacks stay local), scored
+#      into $OUT/local_descent/narrow_foreground/{kitti,one_frame}/.
 #   bash experiments/study/thin_structures.sh experiments/study/full.conf
 # Needs the runs' checkpoints (a fresh clone has none: then step 2 keeps what is committed).
-# About 2 minutes on 2 cores, and the first time 5 more for step 3 with the half net.
+# About 2 minutes on 2 cores, the first time 5 more for step 3 with the half net and 3 a run
+# for step 4.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source "$1"
@@ -71,4 +77,43 @@ if (( ${#runs[@]} )); then
   echo "thin structures: the nets on training frames in $OUT/narrow_foreground/train"
 else
   echo "thin structures: no checkpoints in $OUT/runs; kept $OUT/narrow_foreground/train"
+fi
+
+# Step 4. d: the local_descent output; a run whose stacks exist is not descended again.
+d=$OUT/local_descent
+descend() {  # name split gt_path list predictions [local_descent flags]
+  local name=$1 split=$2 gt=$3 list=$4 predictions=$5 set=kitti2015
+  shift 5
+  [[ $split == dense ]] && set=test
+  [[ -f $d/$name/pasted_descended/$set/disparities.npy ]] && return 0
+  mkdir -p "$d"
+  "$bin/local_descent" --split "$split" --gt_path "$gt" --filenames_file "$list" --predictions "$predictions" \
+    --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" "$@" --out "$d/$name" > "$d/$name.log" 2>&1 ||
+    { cat "$d/$name.log" >&2; exit 1; }
+  rm "$d/$name.log"
+}
+states() {  # name: its four states as narrow_foreground's label=folder runs
+  local s out=()
+  for s in net net_descended pasted pasted_descended; do out+=("$1_$s=$d/$1/$s"); done
+  (IFS=,; echo "${out[*]}")
+}
+descended=()
+while read -r run w_p; do
+  [[ -n $run ]] || continue
+  p=$OUT/predictions/$run/kitti2015/disparities.npy
+  [[ -f $p ]] || { echo "thin structures: no $p; kept $d/$run"; continue; }
+  descend "$run" kitti "$WORLD_DEFAULT/kitti2015" "$lists/kitti2015_files.txt" "$p" --w_p "$w_p"
+  descended+=("$(states "$run")")
+done < <(tr ',' '\n' <<< "${LOCAL_DESCENT_RUNS:-}")
+if (( ${#descended[@]} )); then
+  "$bin/narrow_foreground" --split kitti --gt_path "$WORLD_DEFAULT/kitti2015" --filenames_file "$lists/kitti2015_files.txt" \
+    --runs "$(IFS=,; echo "${descended[*]}")" --out "$d/narrow_foreground/kitti" > /dev/null
+  echo "thin structures: local descent from the nets in $d/narrow_foreground/kitti"
+fi
+p=$t/overfit_zncc/test/disparities.npy
+if [[ -n ${LOCAL_DESCENT_RUNS:-} && -f $p ]]; then
+  descend one_frame dense "$WORLD_DEFAULT" "$o/frame_once.txt" "$p"
+  "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
+    --runs "$(states one_frame)" --out "$d/narrow_foreground/one_frame" > /dev/null
+  echo "thin structures: local descent from the one-frame fit in $d/narrow_foreground/one_frame"
 fi

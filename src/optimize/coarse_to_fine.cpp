@@ -120,4 +120,37 @@ DisparityOptimizerResult OptimizeDisparity(const Image& left, const Image& right
   return result;
 }
 
+DisparityOptimizerResult RefineDisparity(const Image& left, const Image& right,
+                                         const DisparityOptimizerOptions& options,
+                                         const DisparityFields& initial) {
+  ValidateOptimizerOptions(options);
+  if (initial.width < 1 || initial.height < 1 ||
+      initial.left.size() != static_cast<std::size_t>(initial.width) * initial.height ||
+      initial.right.size() != initial.left.size()) {
+    throw std::invalid_argument("the initial disparity fields are empty or inconsistent");
+  }
+  const auto start = std::chrono::steady_clock::now();
+  const StereoLevel level = BuildStereoLevels(left, right, 1)[0];
+  DisparityOptimizerResult result;
+  result.fields = initial.width == level.width() && initial.height == level.height()
+                      ? initial
+                      : UpsampleFields(initial, level.width(), level.height());
+  LevelReport report;
+  report.width = level.width();
+  report.height = level.height();
+  report.patch_size = options.patch_sizes[0];
+  report.max_disparity = options.max_disparity * DisparityScale(left.width, level.width());
+  PaperEnergy energy(level, report.patch_size, options.weights, options.surrogate, options.unit, result.fields);
+  report.after_search = energy.Objective(FlattenFields(result.fields).data());
+  if (options.solve.max_iterations > 0) {
+    LevelSolveOptions solve = options.solve;
+    solve.max_disparity = report.max_disparity;
+    report.solve = SolveLevel(&energy, solve, &result.fields);
+    report.refined = true;
+  }
+  result.levels.push_back(std::move(report));
+  result.seconds = Since(start);
+  return result;
+}
+
 }  // namespace zdepth

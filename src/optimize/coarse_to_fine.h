@@ -66,6 +66,18 @@ DisparityOptimizerResult OptimizeDisparity(
     const Image& left, const Image& right, const DisparityOptimizerOptions& options,
     const std::function<void(const std::string&)>& progress = nullptr);
 
+// Local descent of Eq. 2 from given fields, and nothing else: level 0 only (the pair as
+// given, patch_sizes[0]), the Ceres minimisation of its surrogate as above (options.solve;
+// options.search, fill_occlusions and the coarser patch sizes are not used). initial is
+// resampled to the pair's size (UpsampleFields). What it converges to is the minimum of
+// the basin initial lies in: the photometric terms see a disparity change only through the
+// bilinear sampler's two taps, so a pixel whose estimate is several px off its match is not
+// drawn to it. It answers whether a state (a net's prediction) is a local minimum of Eq. 2.
+// Throws std::invalid_argument as ValidateOptimizerOptions, or for empty initial fields.
+DisparityOptimizerResult RefineDisparity(const Image& left, const Image& right,
+                                         const DisparityOptimizerOptions& options,
+                                         const DisparityFields& initial);
+
 }  // namespace zdepth
 
 #endif  // ZDEPTH_SRC_OPTIMIZE_COARSE_TO_FINE_H_

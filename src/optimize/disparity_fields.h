@@ -33,6 +33,15 @@ DisparityFields UpsampleFields(const DisparityFields& coarse, int width, int hei
 
 Image FieldToImage(const std::vector<double>& field, int width, int height);
 
+// The right view's disparity implied by a left one (px): every left pixel x is carried to
+// x_r = round(x - d_l(x)) of its row, the largest disparity winning where several land
+// (the nearer surface hides the farther). A right pixel nothing lands on (a disocclusion,
+// or the strip no left pixel reaches) takes the smaller of its row's nearest landed values
+// to the left and to the right: what is uncovered there is the background. A row nothing
+// lands on is 0. For initialising the optimiser from a left-only estimate (a net's
+// prediction, a GT).
+std::vector<double> RightFromLeft(const std::vector<double>& left, int width, int height);
+
 }  // namespace zdepth
 
 #endif  // ZDEPTH_SRC_OPTIMIZE_DISPARITY_FIELDS_H_
