@@ -684,7 +684,12 @@ void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
                 "at 621 px, `optimizer_<W>px` the same at the nets' input widths, by `thin_structures.sh`)"},
       {"train", "training frames, the nets' own data (`thin_structures.sh`)"},
       {"../overfit_one_frame/narrow_foreground",
-       "the one test frame a `zncc` net of the study's size was fitted to alone (`thin_structures.sh`)"}};
+       "the one test frame a `zncc` net of the study's size was fitted to alone (`thin_structures.sh`)"},
+      {"../local_descent/narrow_foreground/kitti",
+       "the KITTI 2015 frames at the nets' input size, after local descent of Eq. 2 (`local_descent`, "
+       "`thin_structures.sh` step 4): `<run>_net` is the net's prediction, `_net_descended` the descent from it, "
+       "`_pasted` it with the GT on these pixels, `_pasted_descended` the descent from that"},
+      {"../local_descent/narrow_foreground/one_frame", "the one-frame fit's frame, the same four states"}};
   for (const auto& [set, what] : sets) {
     const std::string file = fs::path("narrow_foreground/" + std::string(set) + "/summary.md").lexically_normal().string();
     std::ifstream summary(dir + "/" + file);
@@ -693,6 +698,18 @@ void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
     out << "**On " << what << "** ([summary](" << file << ")). " << summary.rdbuf() << "\n";
   }
   if (!any) out << "No `narrow_foreground/*/summary.md` in this study (not run yet, or not part of it).\n\n";
+  // local_descent's objectives of the four states, a summary per descended prediction.
+  std::vector<std::string> descents;
+  if (fs::is_directory(dir + "/local_descent"))
+    for (const fs::directory_entry& e : fs::directory_iterator(dir + "/local_descent"))
+      if (fs::exists(e.path() / "summary.md")) descents.push_back(e.path().filename().string());
+  std::sort(descents.begin(), descents.end());
+  for (const std::string& name : descents) {
+    const std::string file = "local_descent/" + name + "/summary.md";
+    std::ifstream summary(dir + "/" + file);
+    out << "**Eq. 2 at the four states from `" << name << "`** ([summary](" << file << ")). " << summary.rdbuf()
+        << "\n";
+  }
 }
 
 void FiguresSection(std::ostream& out, const std::string& dir) {
