@@ -161,6 +161,59 @@ TEST_F(StereoLoss, GradientsAccumulateAndForwardOnlyGivesTheSameValues) {
   EXPECT_EQ(forward.total, once.total);
 }
 
+// The left full-scale weight omega (issue 25's diagnostic), from its definition
+// L_X^{0,left} = 1 / (H_0 W_0) sum omega l_X:
+// - omega = 3 everywhere adds 2 L_PM^{0,left} / 2 to the scale's mean over the two views,
+//   L_PM^{0,left} being the mean of the unweighted confidence-target map;
+// - the weighted total's derivative at a pixel of weight 5, one of weight 0 and one of
+//   weight 1 matches central differences, and the unweighted derivative at the weight-5
+//   pixel does not (the negative control);
+// - other scales and the right view are untouched.
+TEST_F(StereoLoss, LeftWeightScalesEachPixelsAppearanceTerms) {
+  const std::size_t pixels = static_cast<std::size_t>(kW) * kH;
+  Disparities<double> d(pyramid_, 7.3 / kW, 6.1 / kW);
+  for (int s = 0; s < kPyramidLevels; ++s)
+    for (std::size_t k = 0; k < d.value[s].size(); ++k) d.value[s][k] *= 1.0 + 0.2 * std::sin(0.37 * k);
+  std::vector<double> lpm(pixels);
+  const LossTerms plain = StereoLossForwardBackward<double>(pyramid_, d.values(), d.grads(), 1.0, {}, lpm.data());
+  const std::vector<double> plain_grad = d.grad[0];
+  double lpm_mean = 0.0;
+  for (double v : lpm) lpm_mean += v / pixels;
+
+  const std::vector<float> threes(pixels, 3.0f);
+  const LossTerms three = StereoLossForwardBackward<double>(pyramid_, d.values(), {}, 1.0, {}, nullptr, nullptr,
+                                                            threes.data());
+  EXPECT_NEAR(three.per_scale[0].pm - plain.per_scale[0].pm, lpm_mean, 1e-12);
+  for (int s = 1; s < kPyramidLevels; ++s) EXPECT_EQ(three.per_scale[s].pm, plain.per_scale[s].pm) << s;
+
+  const std::size_t heavy = 20 * kW + 40, zero = 30 * kW + 70, one = 40 * kW + 90;
+  std::vector<float> weight(pixels, 1.0f);
+  weight[heavy] = 5.0f;
+  weight[zero] = 0.0f;
+  Disparities<double> g(pyramid_, 0.0, 0.0);
+  g.value = d.value;
+  StereoLossForwardBackward<double>(pyramid_, g.values(), g.grads(), 1.0, {}, nullptr, nullptr, weight.data());
+  const double h = 1e-7;
+  auto numeric = [&](std::size_t k) {
+    Disparities<double> p = g;
+    p.value[0][k] += h;
+    const double up = StereoLossForwardBackward<double>(pyramid_, p.values(), {}, 1.0, {}, nullptr, nullptr,
+                                                        weight.data()).total;
+    p.value[0][k] -= 2 * h;
+    const double down = StereoLossForwardBackward<double>(pyramid_, p.values(), {}, 1.0, {}, nullptr, nullptr,
+                                                          weight.data()).total;
+    return (up - down) / (2 * h);
+  };
+  for (std::size_t k : {heavy, zero, one}) {
+    const double n = numeric(k);
+    EXPECT_NEAR(g.grad[0][k], n, 1e-5 * std::abs(n) + 1e-12) << "pixel " << k;
+  }
+  const double n_heavy = numeric(heavy);
+  EXPECT_GT(std::abs(plain_grad[heavy] - n_heavy), 0.1 * std::abs(n_heavy)) << "the unweighted derivative";
+  // The right view's full-scale plane is untouched by a left-view weight.
+  for (std::size_t k = pixels; k < 2 * pixels; k += 97) EXPECT_DOUBLE_EQ(g.grad[0][k], plain_grad[k]);
+}
+
 TEST_F(StereoLoss, NonFiniteDisparityIsAClearError) {
   Disparities<float> d(pyramid_, 0.05, 0.05);
   d.value[2][2 * (kW / 4) * (kH / 4) - 1] = std::numeric_limits<float>::quiet_NaN();

@@ -12,6 +12,7 @@
 #include <iterator>
 
 #include "src/io/stereo_pair.h"
+#include "src/kitti/npy.h"
 #include "src/training/csv_log.h"
 #include "src/training/training_options.h"
 
@@ -88,6 +89,44 @@ TEST(RunRecord, ACheckpointWithoutAPrecisionRanFp32) {
             "checkpoint 'c.ckpt' was made with --precision fp32, this run has --precision bf16");
   EXPECT_EQ(CompareRunOptions(RunDefiningOptions(b, 10), RunDefiningOptions(a, 10), "c.ckpt"),
             "checkpoint 'c.ckpt' was made with --precision bf16, this run has --precision fp32");
+}
+
+// --appearance_weights (issue 25's diagnostic, not the paper's loss): one map of the input
+// size with finite weights >= 0, never with the augmentation's flips, and part of the run
+// record, a checkpoint without it having run without weights.
+TEST(AppearanceWeights, CheckedOnLoadAndPartOfTheRunRecord) {
+  const std::string path = (fs::temp_directory_path() / ("weights_" + std::to_string(getpid()) + ".npy")).string();
+  kitti::NpyFloatStack stack;
+  stack.count = 1;
+  stack.height = 2;
+  stack.width = 3;
+  stack.data = {1, 1, 100, 0, 1, 1};
+  kitti::WriteNpyFloatStack(path, stack);
+  EXPECT_EQ(LoadAppearanceWeights(path, 3, 2), stack.data);
+  EXPECT_THROW(LoadAppearanceWeights(path, 2, 3), std::invalid_argument);
+  for (float bad : {-1.0f, std::nanf("")}) {
+    stack.data[4] = bad;
+    kitti::WriteNpyFloatStack(path, stack);
+    EXPECT_THROW(LoadAppearanceWeights(path, 3, 2), std::invalid_argument) << bad;
+  }
+  fs::remove(path);
+
+  TrainingOptions a;
+  a.filenames_file = "train.txt";
+  a.out = "out";
+  a.input_width = a.input_height = 128;
+  TrainingOptions b = a;
+  b.appearance_weights = path;
+  EXPECT_NE(ValidateTrainingOptions(b).find("--augment=false"), std::string::npos);
+  b.augment = false;
+  EXPECT_EQ(ValidateTrainingOptions(b), "");
+  std::map<std::string, std::string> old = RunDefiningOptions(a, 10);
+  old.erase("appearance_weights");
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(a, 10), "c.ckpt"), "");
+  b.augment = true;
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(b, 10), "c.ckpt"),
+            "checkpoint 'c.ckpt' was made with --appearance_weights none, this run has --appearance_weights " + path);
+  EXPECT_NE(CompareRunOptions(RunDefiningOptions(b, 10), RunDefiningOptions(a, 10), "c.ckpt"), "");
 }
 
 TEST(CsvLog, AResumedLogKeepsTheRowsUpToTheCheckpointStep) {

@@ -68,6 +68,9 @@ DEFINE_int32(offset, 25, "Narrow foreground's o, px at the GT's width (src/eval/
 DEFINE_double(ratio, 1.5, "Narrow foreground's r.");
 DEFINE_int32(threads, 2, "Threads for the Ceres evaluations.");
 DEFINE_string(out, "", "Output folder.");
+DEFINE_string(weights_out, "", "Also write train --appearance_weights: per frame 1 on the pair's pixels and "
+                               "--thin_weight on those pasted with the GT (a stack; one frame for a one-frame fit).");
+DEFINE_double(thin_weight, 100.0, "The weight of the narrow-foreground pixels in --weights_out.");
 
 namespace zdepth {
 namespace {
@@ -80,6 +83,7 @@ struct FrameResult {
   std::size_t pasted_pixels = 0;  // level pixels set to the GT
   std::array<PaperObjective, 4> objective;
   std::array<Image, 4> disparity;  // width fractions
+  Image weights;                   // 1, or --thin_weight where pasted
   double seconds = 0.0;
 };
 
@@ -93,6 +97,7 @@ void Validate() {
   if (FLAGS_max_iterations < 0 || FLAGS_max_rounds < 1) throw InputError("--max_iterations >= 0 and --max_rounds >= 1");
   if (!(FLAGS_max_disparity > 0.0 && FLAGS_max_disparity <= 1.0)) throw InputError("--max_disparity must be in (0, 1]");
   if (FLAGS_threads < 1) throw InputError("--threads must be >= 1");
+  if (!(FLAGS_thin_weight >= 0.0) || !std::isfinite(FLAGS_thin_weight)) throw InputError("--thin_weight must be >= 0");
 }
 
 DisparityOptimizerOptions DescentOptions(int width) {
@@ -115,8 +120,10 @@ std::vector<double> ToField(const Image& px) { return std::vector<double>(px.dat
 
 // The GT (full size, px) on the narrow-foreground pixels, each level pixel reading the full
 // pixel at its centre: a 12 px pole at 1242 keeps its 2-3 columns at 256.
+// weights: 1, and --thin_weight where pasted.
 std::size_t PasteNarrowForeground(const Image& gt, const NarrowForeground& narrow, int width, int height,
-                                  std::vector<double>* left) {
+                                  std::vector<double>* left, Image* weights) {
+  *weights = Image(width, height, 1, 1.0f);
   std::size_t pasted = 0;
   const double to_level = static_cast<double>(width) / gt.width;
   for (int y = 0; y < height; ++y) {
@@ -125,6 +132,7 @@ std::size_t PasteNarrowForeground(const Image& gt, const NarrowForeground& narro
       const int X = std::min(gt.width - 1, static_cast<int>((x + 0.5) * gt.width / width));
       if (!narrow.mask[static_cast<std::size_t>(Y) * gt.width + X]) continue;
       (*left)[static_cast<std::size_t>(y) * width + x] = to_level * gt.at(0, Y, X);
+      weights->at(0, y, x) = static_cast<float>(FLAGS_thin_weight);
       ++pasted;
     }
   }
@@ -163,7 +171,7 @@ FrameResult DescendFrame(const kitti::StereoListEntry& entry, const std::string&
   net.right = RightFromLeft(net.left, w, h);
   DisparityFields pasted = net;
   const NarrowForeground narrow = FindNarrowForeground(gt, NarrowForegroundOptions{FLAGS_offset, FLAGS_ratio});
-  r.pasted_pixels = PasteNarrowForeground(gt, narrow, w, h, &pasted.left);
+  r.pasted_pixels = PasteNarrowForeground(gt, narrow, w, h, &pasted.left, &r.weights);
   pasted.right = RightFromLeft(pasted.left, w, h);
 
   for (int s : {0, 2}) {
@@ -277,6 +285,12 @@ int Run() {
   }
   const std::string set = test_set.split == EvalSplit::kDense ? "test" : "kitti2015";
   WriteResults(frames, set);
+  if (!FLAGS_weights_out.empty()) {
+    std::vector<Image> weights;
+    for (const FrameResult& f : frames) weights.push_back(f.weights);
+    kitti::WriteNpyFloatStack(FLAGS_weights_out, kitti::StackImages(weights));
+    std::printf("local_descent: wrote the appearance weights %s\n", FLAGS_weights_out.c_str());
+  }
   std::printf("local_descent: wrote objective.csv, summary.md and %s/<state>/%s/disparities.npy\n",
               FLAGS_out.c_str(), set.c_str());
   return 0;

@@ -689,7 +689,11 @@ void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
        "the KITTI 2015 frames at the nets' input size, after local descent of Eq. 2 (`local_descent`, "
        "`thin_structures.sh` step 4): `<run>_net` is the net's prediction, `_net_descended` the descent from it, "
        "`_pasted` it with the GT on these pixels, `_pasted_descended` the descent from that"},
-      {"../local_descent/narrow_foreground/one_frame", "the one-frame fit's frame, the same four states"}};
+      {"../local_descent/narrow_foreground/one_frame", "the one-frame fit's frame, the same four states"},
+      {"../thin_weight/narrow_foreground",
+       "the one-frame fit's frame, fitted again without augmentation: `unweighted`, and `weighted_<K>` with the "
+       "frame's narrow-foreground pixels weighted K times in the full-scale left L_PM and L_VR (not the paper's "
+       "loss; `thin_structures.sh` step 5)"}};
   for (const auto& [set, what] : sets) {
     const std::string file = fs::path("narrow_foreground/" + std::string(set) + "/summary.md").lexically_normal().string();
     std::ifstream summary(dir + "/" + file);

@@ -16,11 +16,16 @@
 #      the KITTI 2015 predictions of the .conf's LOCAL_DESCENT_RUNS ("name w_p" pairs; none by
 #      default) and from the one-frame fit's prediction of its frame, at the nets' input size:
 #      $OUT/local_descent/<name>/ (summary.md, objective.csv; its stacks stay local), scored
-#      into $OUT/local_descent/narrow_foreground/{kitti,one_frame}/.
+#      into $OUT/local_descent/narrow_foreground/{kitti,one_frame}/;
+#   5. do the nets resolve them once the loss pays for them? Not the paper's loss: the one-frame
+#      fit of step 3 again without augmentation, once as it is and once with the frame's
+#      narrow-foreground pixels weighted K times in the full-scale left L_PM and L_VR, for each K
+#      of THIN_WEIGHTS (train --appearance_weights; unset: skipped): $OUT/thin_weight/ (logs,
+#      log.csv, narrow_foreground/; once).
 #   bash experiments/study/thin_structures.sh experiments/study/full.conf
 # Needs the runs' checkpoints (a fresh clone has none: then step 2 keeps what is committed).
 # About 2 minutes on 2 cores, the first time 5 more for step 3 with the half net and 3 a run
-# for step 4.
+# for step 4, the first time 5 a fit for step 5.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 source "$1"
@@ -116,4 +121,34 @@ if [[ -n ${LOCAL_DESCENT_RUNS:-} && -f $p ]]; then
   "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
     --runs "$(states one_frame)" --out "$d/narrow_foreground/one_frame" > /dev/null
   echo "thin structures: local descent from the one-frame fit in $d/narrow_foreground/one_frame"
+fi
+
+# Step 5: the one-frame fits one after the other (2 threads each): unweighted, and
+# weighted_<K> for each K of THIN_WEIGHTS.
+w=$OUT/thin_weight
+if [[ -n ${THIN_WEIGHTS:-} && -f $p && ! -f $w/done ]]; then
+  mkdir -p "$w"
+  arms=()
+  for arm in unweighted $(for k in $THIN_WEIGHTS; do echo "weighted_$k"; done); do
+    flags=()
+    if [[ $arm == weighted_* ]]; then
+      "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
+        --predictions "$p" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
+        --thin_weight "${arm#weighted_}" --weights_out "$w/$arm.npy" --out "$w/mask" > /dev/null
+      flags=(--appearance_weights "$w/$arm.npy")
+    fi
+    "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$o/frame.txt" --loss zncc --net "$NET" \
+      --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size 4 --seed 1 --threads 2 --augment=false \
+      --learning_rate "$LEARNING_RATE" --max_steps "${OVERFIT_STEPS:-1500}" --save_every_steps "${OVERFIT_STEPS:-1500}" \
+      --log_every_steps 250 "${flags[@]}" --out "$w/$arm" > "$w/$arm.log" 2>&1 || { cat "$w/$arm.log" >&2; exit 1; }
+    "$bin/predict" --checkpoint "$w/$arm/checkpoints/latest.ckpt" --data_path "$WORLD_DEFAULT" \
+      --filenames_file "$o/frame_once.txt" --pictures=false --pm_confidence=false --out "$w/predictions/$arm/test" > /dev/null
+    rm -rf "$w/$arm/checkpoints" "$w/$arm/samples.png" "$w/$arm/curves.png"  # within 60 MB: log.csv has the curve
+    arms+=("$arm=$w/predictions/$arm")
+  done
+  "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
+    --runs "$(IFS=,; echo "${arms[*]}")" --out "$w/narrow_foreground" > /dev/null
+  rm -rf "$w/mask"
+  touch "$w/done"
+  echo "thin structures: the one-frame fits with the thin pixels weighted in $w/narrow_foreground"
 fi

@@ -52,6 +52,9 @@ DEFINE_int64(log_every_steps, 50, "Progress line and log.csv row interval in ste
 DEFINE_int64(val_every_steps, 500, "Validation interval in steps (with --val_filenames_file).");
 DEFINE_int32(threads, 2, "OpenMP threads of the training step.");
 DEFINE_int32(prefetch_batches, 2, "Batches decoded ahead on a background thread; 0 loads on the training thread.");
+DEFINE_string(appearance_weights, "",
+              "Not the paper's: a .npy of one input_height x input_width map, the weight >= 0 of each pixel's "
+              "full-scale left L_PM and L_VR (issue 25's diagnostic of the thin structures; needs --augment=false).");
 DEFINE_bool(augment, true, "Godard et al.'s augmentation (flip-swap, gamma, brightness, colour; p = 0.5 each).");
 DEFINE_int32(max_nonfinite_steps, 10, "This many non-finite (skipped) steps in a row stop the run with an error.");
 DEFINE_double(mpi_bucket_mb, 4.0, "Under mpirun: gradient bucket size in MB; each bucket's MPI_Iallreduce starts "
@@ -124,6 +127,7 @@ TrainingOptions OptionsFromFlags() {
   o.threads = FLAGS_threads;
   o.prefetch_batches = FLAGS_prefetch_batches;
   o.augment = FLAGS_augment;
+  o.appearance_weights = FLAGS_appearance_weights;
   o.max_nonfinite_steps = FLAGS_max_nonfinite_steps;
   o.sample_images = FLAGS_sample_images;
   o.ranks = zdepth::dist::Communicator::World().size();

@@ -1,9 +1,11 @@
 #include "src/losses/stereo_loss.h"
 
+#include <array>
 #include <cmath>
 #include <cstddef>
 #include <sstream>
 #include <stdexcept>
+#include <vector>
 
 namespace zdepth {
 
@@ -45,6 +47,21 @@ struct RowScratch {
 
 constexpr int kSsimTerm = 4;  // index of LossTerm::kSsim in kLossTerms
 
+// A row of per-pixel values of type T for the weighted terms (one per thread and slot).
+template <typename T>
+T* RowValues(int slot, int width) {
+  thread_local std::array<std::vector<T>, 2> rows;
+  if (static_cast<int>(rows[slot].size()) < width) rows[slot].resize(width);
+  return rows[slot].data();
+}
+
+template <typename T>
+double WeightedRowSum(const float* weight, const T* values, int width) {
+  double sum = 0.0;
+  for (int x = 0; x < width; ++x) sum += static_cast<double>(weight[x]) * static_cast<double>(values[x]);
+  return sum;
+}
+
 // Row y of scale s, both views, every term: the row sums into sums[term * 2 + view] and,
 // if grad is non-null, the row's gradient (L_SSIM's: its window coefficients into
 // ssim_coefficients[view], gathered by SsimGradientRow). factor[t]: d L_total / d (the
@@ -54,7 +71,7 @@ template <typename T>
 void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T* grad,
                const StereoLossOptions& options, const std::array<double, kLossTermCount>& factor,
                double pixels_per_unit, T* lpm_left_full, RowScratch* scratch, double* sums,
-               const std::array<double*, kLossViews>& ssim_coefficients) {
+               const std::array<double*, kLossViews>& ssim_coefficients, const float* left_weight) {
   const int width = pyramid.width(s);
   const std::size_t plane = pyramid.left[s].plane_size(), row = static_cast<std::size_t>(y) * width;
   const bool backward = grad != nullptr;
@@ -64,12 +81,22 @@ void FinishRow(const StereoPyramid& pyramid, int s, int y, const T* disparity, T
     const T* d = disparity + v * plane;
     const T* d_other = disparity + (1 - v) * plane;
     T* lpm_row = (s == 0 && view == View::kLeft && lpm_left_full != nullptr) ? lpm_left_full + row : nullptr;
+    const float* weight = (s == 0 && view == View::kLeft && left_weight != nullptr) ? left_weight + row : nullptr;
+    if (weight != nullptr && lpm_row == nullptr) lpm_row = RowValues<T>(0, width);
+    T* lvr_row = weight != nullptr ? RowValues<T>(1, width) : nullptr;
     sums[0 * 2 + v] = PatchMatchingRow(pyramid.grey(view, s), pyramid.grey(other, s), view, options.patch_sizes[s],
                                        options.zncc_epsilon, d, pixels_per_unit, y, lpm_row,
                                        backward ? scratch->pm.data() : nullptr);
     sums[1 * 2 + v] = ViewReconstructionRow(pyramid.colour(view, s), pyramid.colour(other, s), view, d,
-                                            pixels_per_unit, y, static_cast<T*>(nullptr),
-                                            backward ? scratch->vr.data() : nullptr);
+                                            pixels_per_unit, y, lvr_row, backward ? scratch->vr.data() : nullptr);
+    if (weight != nullptr) {
+      // Each pixel's l_PM and l_VR depend on its own disparity only (the fronto-parallel
+      // patch and the sample at x -+ d), so omega scales its value and its derivative.
+      sums[0 * 2 + v] = WeightedRowSum(weight, lpm_row, width);
+      sums[1 * 2 + v] = WeightedRowSum(weight, lvr_row, width);
+      if (backward)
+        for (int x = 0; x < width; ++x) scratch->pm[x] *= weight[x], scratch->vr[x] *= weight[x];
+    }
     sums[2 * 2 + v] = DisparitySmoothnessRow(pyramid.edges(view, s), d, pixels_per_unit, y, static_cast<T*>(nullptr));
     sums[3 * 2 + v] = LrConsistencyRow(view, width, d, d_other, pixels_per_unit, y, static_cast<T*>(nullptr),
                                        backward ? scratch->dc.data() : nullptr);
@@ -116,7 +143,7 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
                                     const std::array<const T*, kPyramidLevels>& disparity,
                                     const std::array<T*, kPyramidLevels>& grad, double scale,
                                     const StereoLossOptions& options, T* lpm_left_full,
-                                    StereoLossWorkspace* workspace) {
+                                    StereoLossWorkspace* workspace, const float* left_weight) {
   const std::string invalid = ValidateStereoLossOptions(options);
   if (!invalid.empty()) throw std::invalid_argument("StereoLoss: " + invalid);
   thread_local StereoLossWorkspace own_workspace;
@@ -170,7 +197,7 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
       while (r >= row_start[s + 1]) ++s;
       FinishRow(pyramid, s, r - row_start[s], disparity[s], grad[s], options, factor[s],
                 static_cast<double>(pyramid.width(s)), lpm_left_full, &scratch, ws.row_sums[r].data(),
-                ssim_coefficients[s]);
+                ssim_coefficients[s], left_weight);
     }
     // The implicit barrier above: every row's SSIM window coefficients are stored.
     if (ssim && backward) {
@@ -201,10 +228,12 @@ LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
 template LossTerms StereoLossForwardBackward<float>(const StereoPyramid&,
                                                     const std::array<const float*, kPyramidLevels>&,
                                                     const std::array<float*, kPyramidLevels>&, double,
-                                                    const StereoLossOptions&, float*, StereoLossWorkspace*);
+                                                    const StereoLossOptions&, float*, StereoLossWorkspace*,
+                                                    const float*);
 template LossTerms StereoLossForwardBackward<double>(const StereoPyramid&,
                                                      const std::array<const double*, kPyramidLevels>&,
                                                      const std::array<double*, kPyramidLevels>&, double,
-                                                     const StereoLossOptions&, double*, StereoLossWorkspace*);
+                                                     const StereoLossOptions&, double*, StereoLossWorkspace*,
+                                                     const float*);
 
 }  // namespace zdepth

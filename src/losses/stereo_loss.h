@@ -66,13 +66,17 @@ struct StereoLossWorkspace {
 // lpm_left_full:   (H_0, W_0) or null: per-pixel L_PM of the left view at full resolution,
 //                  the ConfidenceNet target (Eq. 8-9)
 // workspace:       null: a thread-local one
+// left_weight:     (H_0, W_0) or null: a weight omega >= 0 per pixel of the left view's
+//                  full-scale L_PM and L_VR, L_X^{0,left} = 1 / (H_0 W_0) sum omega l_X.
+//                  Not the paper's: a diagnostic of how much a pixel's share of the loss
+//                  matters (issue 25, the thin structures). lpm_left_full stays unweighted.
 // Throws std::invalid_argument on invalid options or a non-finite disparity.
 template <typename T>
 LossTerms StereoLossForwardBackward(const StereoPyramid& pyramid,
                                     const std::array<const T*, kPyramidLevels>& disparity,
                                     const std::array<T*, kPyramidLevels>& grad, double scale,
                                     const StereoLossOptions& options, T* lpm_left_full = nullptr,
-                                    StereoLossWorkspace* workspace = nullptr);
+                                    StereoLossWorkspace* workspace = nullptr, const float* left_weight = nullptr);
 
 }  // namespace zdepth
 

@@ -54,6 +54,11 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
       report.depth.total = report.confidence = NAN;
       return report;
     }
+  const float* left_weight = options_.left_weight.empty() ? nullptr : options_.left_weight.data();
+  if (left_weight != nullptr && options_.left_weight.size() != lpm_.shape.image()) {
+    throw std::invalid_argument("Trainer: the appearance weights have " + std::to_string(options_.left_weight.size()) +
+                                " values, the input " + std::to_string(lpm_.shape.image()) + " pixels");
+  }
   const double per_item = 1.0 / n;
   for (int b = 0; b < n; ++b) {
     std::array<const float*, kPyramidLevels> disparity;
@@ -64,7 +69,8 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
       grad[s] = with_gradients ? depth_.disparity_gradient(s).data() + b * item : nullptr;
     }
     const LossTerms t = StereoLossForwardBackward<float>(batch.pyramids[b], disparity, grad, per_item, options_.loss,
-                                                         lpm_.data() + b * lpm_.shape.image(), &loss_workspace_);
+                                                         lpm_.data() + b * lpm_.shape.image(), &loss_workspace_,
+                                                         left_weight);
     report.depth.pm += per_item * t.pm;
     report.depth.vr += per_item * t.vr;
     report.depth.ds += per_item * t.ds;

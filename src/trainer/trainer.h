@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "src/distributed/communicator.h"
 #include "src/distributed/gradient_buckets.h"
@@ -38,6 +39,10 @@ struct TrainerOptions {
   double decay_factor = 0.5;        // the paper gives none; an assumption (flag)
   std::uint64_t seed = 1;           // Glorot initialisation of both networks
   bool train_confidence = true;
+  // (input_height x input_width) or empty: the weight of each pixel's full-scale left L_PM
+  // and L_VR (StereoLossForwardBackward's left_weight), the same for every item. Not the
+  // paper's: issue 25's diagnostic of the thin structures' share in the loss.
+  std::vector<float> left_weight;
   // Negative control of the learning test only: ConfidenceNet's loss gradient runs with its
   // sign flipped (the depth terms have StereoLossOptions::flipped_backward).
   bool flipped_confidence_backward = false;

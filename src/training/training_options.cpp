@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <vector>
+
+#include "src/kitti/npy.h"
 
 namespace zdepth {
 
@@ -84,7 +88,23 @@ std::string ValidateTrainingOptions(const TrainingOptions& o) {
     return "--mpi_timeout_s must be a finite number > 0";
   const std::string bad_loss = ValidateStereoLossOptions(o.loss_options);
   if (!bad_loss.empty()) return bad_loss;
+  if (!o.appearance_weights.empty() && o.augment)
+    return "--appearance_weights needs --augment=false: a flip would move the weighted pixels";
   return "";
+}
+
+std::vector<float> LoadAppearanceWeights(const std::string& path, int width, int height) {
+  const kitti::NpyFloatStack stack = kitti::ReadNpyFloatStack(path);
+  if (stack.count != 1 || stack.width != width || stack.height != height) {
+    throw std::invalid_argument("--appearance_weights '" + path + "' is " + std::to_string(stack.count) + " x " +
+                                std::to_string(stack.height) + " x " + std::to_string(stack.width) + ", not 1 x " +
+                                std::to_string(height) + " x " + std::to_string(width) + " (the input size)");
+  }
+  for (float v : stack.data)
+    if (!(v >= 0.0f) || !std::isfinite(v))
+      throw std::invalid_argument("--appearance_weights '" + path + "' holds " + std::to_string(v) +
+                                  "; every weight must be finite and >= 0");
+  return stack.data;
 }
 
 TrainerOptions MakeTrainerOptions(const TrainingOptions& o, std::int64_t total_steps) {
@@ -99,6 +119,8 @@ TrainerOptions MakeTrainerOptions(const TrainingOptions& o, std::int64_t total_s
   t.decay_factor = o.decay_factor;
   t.seed = o.seed;
   t.train_confidence = o.train_confidence;
+  if (!o.appearance_weights.empty())
+    t.left_weight = LoadAppearanceWeights(o.appearance_weights, o.input_width, o.input_height);
   return t;
 }
 
@@ -132,6 +154,7 @@ std::map<std::string, std::string> RunDefiningOptions(const TrainingOptions& o, 
           {"seed", std::to_string(o.seed)},
           {"augment", o.augment ? "true" : "false"},
           {"filenames_file", o.filenames_file},
+          {"appearance_weights", o.appearance_weights.empty() ? "none" : o.appearance_weights},
           {"train_pairs", std::to_string(list_pairs)}};
 }
 

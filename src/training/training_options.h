@@ -8,6 +8,7 @@
 #include <cstdint>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "src/losses/stereo_loss.h"
 #include "src/nn/conv_precision.h"
@@ -48,6 +49,10 @@ struct TrainingOptions {
   // Loss.
   AppearanceChoice loss = AppearanceChoice::kZncc;
   StereoLossOptions loss_options;
+  // .npy of one input_height x input_width map, or empty: a weight >= 0 per pixel of the
+  // full-scale left L_PM and L_VR (TrainerOptions::left_weight). A diagnostic, not the
+  // paper's; needs augment = false, since a flip would move the weighted pixels.
+  std::string appearance_weights;
   // Networks.
   NetworkSize net = NetworkSize::kPaper;
   bool train_confidence = true;
@@ -75,7 +80,11 @@ struct TrainingOptions {
 // Empty if usable, else a message naming the flag and its bad value.
 std::string ValidateTrainingOptions(const TrainingOptions& options);
 
-// The trainer's options of a run with total_steps updates.
+// The one map of an --appearance_weights .npy, checked against the input size and for
+// finite weights >= 0 (std::invalid_argument naming the file otherwise).
+std::vector<float> LoadAppearanceWeights(const std::string& path, int width, int height);
+
+// The trainer's options of a run with total_steps updates; reads appearance_weights.
 TrainerOptions MakeTrainerOptions(const TrainingOptions& options, std::int64_t total_steps);
 
 // The options that fix what a run computes, as key -> value text (stored in checkpoints);
