@@ -102,12 +102,12 @@ TEST(AppearanceWeights, CheckedOnLoadAndPartOfTheRunRecord) {
   stack.width = 3;
   stack.data = {1, 1, 100, 0, 1, 1};
   kitti::WriteNpyFloatStack(path, stack);
-  EXPECT_EQ(LoadAppearanceWeights(path, 3, 2), stack.data);
-  EXPECT_THROW(LoadAppearanceWeights(path, 2, 3), std::invalid_argument);
+  EXPECT_EQ(LoadInputMap("--appearance_weights", path, 3, 2), stack.data);
+  EXPECT_THROW(LoadInputMap("--appearance_weights", path, 2, 3), std::invalid_argument);
   for (float bad : {-1.0f, std::nanf("")}) {
     stack.data[4] = bad;
     kitti::WriteNpyFloatStack(path, stack);
-    EXPECT_THROW(LoadAppearanceWeights(path, 3, 2), std::invalid_argument) << bad;
+    EXPECT_THROW(LoadInputMap("--appearance_weights", path, 3, 2), std::invalid_argument) << bad;
   }
   fs::remove(path);
 
@@ -127,6 +127,19 @@ TEST(AppearanceWeights, CheckedOnLoadAndPartOfTheRunRecord) {
   EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(b, 10), "c.ckpt"),
             "checkpoint 'c.ckpt' was made with --appearance_weights none, this run has --appearance_weights " + path);
   EXPECT_NE(CompareRunOptions(RunDefiningOptions(b, 10), RunDefiningOptions(a, 10), "c.ckpt"), "");
+  // --target_disparity the same way, and its weight must be > 0.
+  TrainingOptions c = a;
+  c.target_disparity = path;
+  EXPECT_NE(ValidateTrainingOptions(c).find("--target_disparity needs --augment=false"), std::string::npos);
+  c.augment = false;
+  c.target_weight = 0.0;
+  EXPECT_NE(ValidateTrainingOptions(c).find("--target_weight"), std::string::npos);
+  old = RunDefiningOptions(a, 10);
+  old.erase("target_disparity");
+  old.erase("target_weight");
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(a, 10), "c.ckpt"), "");
+  c.target_weight = 10.0;
+  EXPECT_NE(CompareRunOptions(old, RunDefiningOptions(c, 10), "c.ckpt"), "");
 }
 
 TEST(CsvLog, AResumedLogKeepsTheRowsUpToTheCheckpointStep) {

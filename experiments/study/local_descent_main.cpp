@@ -71,6 +71,8 @@ DEFINE_string(out, "", "Output folder.");
 DEFINE_string(weights_out, "", "Also write train --appearance_weights: per frame 1 on the pair's pixels and "
                                "--thin_weight on those pasted with the GT (a stack; one frame for a one-frame fit).");
 DEFINE_double(thin_weight, 100.0, "The weight of the narrow-foreground pixels in --weights_out.");
+DEFINE_string(gt_out, "", "Also write train --target_disparity: per frame the GT at the pair's size (each pixel "
+                          "the full GT pixel at its centre), width fractions, 0 = unknown (a stack).");
 
 namespace zdepth {
 namespace {
@@ -84,6 +86,7 @@ struct FrameResult {
   std::array<PaperObjective, 4> objective;
   std::array<Image, 4> disparity;  // width fractions
   Image weights;                   // 1, or --thin_weight where pasted
+  Image gt;                        // the GT at the pair's size, width fractions
   double seconds = 0.0;
 };
 
@@ -118,6 +121,21 @@ DisparityOptimizerOptions DescentOptions(int width) {
 
 std::vector<double> ToField(const Image& px) { return std::vector<double>(px.data.begin(), px.data.end()); }
 
+// The full pixel at the centre of level pixel (x, y) of a width x height level.
+int FullColumn(int x, int width, const Image& gt) {
+  return std::min(gt.width - 1, static_cast<int>((x + 0.5) * gt.width / width));
+}
+int FullRow(int y, int height, const Image& gt) {
+  return std::min(gt.height - 1, static_cast<int>((y + 0.5) * gt.height / height));
+}
+
+Image GtAtLevel(const Image& gt, int width, int height) {
+  Image out(width, height, 1, 0.0f);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) out.at(0, y, x) = gt.at(0, FullRow(y, height, gt), FullColumn(x, width, gt)) / gt.width;
+  return out;
+}
+
 // The GT (full size, px) on the narrow-foreground pixels, each level pixel reading the full
 // pixel at its centre: a 12 px pole at 1242 keeps its 2-3 columns at 256.
 // weights: 1, and --thin_weight where pasted.
@@ -127,9 +145,9 @@ std::size_t PasteNarrowForeground(const Image& gt, const NarrowForeground& narro
   std::size_t pasted = 0;
   const double to_level = static_cast<double>(width) / gt.width;
   for (int y = 0; y < height; ++y) {
-    const int Y = std::min(gt.height - 1, static_cast<int>((y + 0.5) * gt.height / height));
+    const int Y = FullRow(y, height, gt);
     for (int x = 0; x < width; ++x) {
-      const int X = std::min(gt.width - 1, static_cast<int>((x + 0.5) * gt.width / width));
+      const int X = FullColumn(x, width, gt);
       if (!narrow.mask[static_cast<std::size_t>(Y) * gt.width + X]) continue;
       (*left)[static_cast<std::size_t>(y) * width + x] = to_level * gt.at(0, Y, X);
       weights->at(0, y, x) = static_cast<float>(FLAGS_thin_weight);
@@ -172,6 +190,7 @@ FrameResult DescendFrame(const kitti::StereoListEntry& entry, const std::string&
   DisparityFields pasted = net;
   const NarrowForeground narrow = FindNarrowForeground(gt, NarrowForegroundOptions{FLAGS_offset, FLAGS_ratio});
   r.pasted_pixels = PasteNarrowForeground(gt, narrow, w, h, &pasted.left, &r.weights);
+  r.gt = GtAtLevel(gt, w, h);
   pasted.right = RightFromLeft(pasted.left, w, h);
 
   for (int s : {0, 2}) {
@@ -290,6 +309,12 @@ int Run() {
     for (const FrameResult& f : frames) weights.push_back(f.weights);
     kitti::WriteNpyFloatStack(FLAGS_weights_out, kitti::StackImages(weights));
     std::printf("local_descent: wrote the appearance weights %s\n", FLAGS_weights_out.c_str());
+  }
+  if (!FLAGS_gt_out.empty()) {
+    std::vector<Image> gts;
+    for (const FrameResult& f : frames) gts.push_back(f.gt);
+    kitti::WriteNpyFloatStack(FLAGS_gt_out, kitti::StackImages(gts));
+    std::printf("local_descent: wrote the GT at the pair's size %s\n", FLAGS_gt_out.c_str());
   }
   std::printf("local_descent: wrote objective.csv, summary.md and %s/<state>/%s/disparities.npy\n",
               FLAGS_out.c_str(), set.c_str());

@@ -20,8 +20,10 @@
 #   5. do the nets resolve them once the loss pays for them? Not the paper's loss: the one-frame
 #      fit of step 3 again without augmentation, once as it is and once with the frame's
 #      narrow-foreground pixels weighted K times in the full-scale left L_PM and L_VR, for each K
-#      of THIN_WEIGHTS (train --appearance_weights; unset: skipped): $OUT/thin_weight/ (logs,
-#      log.csv, narrow_foreground/; once).
+#      of THIN_WEIGHTS (train --appearance_weights; unset: skipped), and, with TARGET_WEIGHT, once
+#      with TARGET_WEIGHT x an L1 pull towards the frame's GT beside Eq. 2 (train
+#      --target_disparity: can the net hold the poles when it is given them?):
+#      $OUT/thin_weight/ (logs, log.csv, narrow_foreground/; each arm once).
 #   bash experiments/study/thin_structures.sh experiments/study/full.conf
 # Needs the runs' checkpoints (a fresh clone has none: then step 2 keeps what is committed).
 # About 2 minutes on 2 cores, the first time 5 more for step 3 with the half net and 3 a run
@@ -124,14 +126,23 @@ if [[ -n ${LOCAL_DESCENT_RUNS:-} && -f $p ]]; then
 fi
 
 # Step 5: the one-frame fits one after the other (2 threads each): unweighted, and
-# weighted_<K> for each K of THIN_WEIGHTS.
+# weighted_<K> for each K of THIN_WEIGHTS, gt_target with TARGET_WEIGHT; an arm with a prediction is kept.
 w=$OUT/thin_weight
-if [[ -n ${THIN_WEIGHTS:-} && -f $p && ! -f $w/done ]]; then
+if [[ -n ${THIN_WEIGHTS:-} && -f $p ]]; then
   mkdir -p "$w"
   arms=()
-  for arm in unweighted $(for k in $THIN_WEIGHTS; do echo "weighted_$k"; done); do
+  targeted=()
+  [[ -n ${TARGET_WEIGHT:-} ]] && targeted=(gt_target)
+  for arm in unweighted $(for k in $THIN_WEIGHTS; do echo "weighted_$k"; done) "${targeted[@]}"; do
     flags=()
-    if [[ $arm == weighted_* ]]; then
+    arms+=("$arm=$w/predictions/$arm")
+    [[ -f $w/predictions/$arm/test/disparities.npy ]] && continue
+    if [[ $arm == gt_target ]]; then
+      "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
+        --predictions "$p" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
+        --gt_out "$w/$arm.npy" --out "$w/mask" > /dev/null
+      flags=(--target_disparity "$w/$arm.npy" --target_weight "$TARGET_WEIGHT")
+    elif [[ $arm == weighted_* ]]; then
       "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
         --predictions "$p" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
         --thin_weight "${arm#weighted_}" --weights_out "$w/$arm.npy" --out "$w/mask" > /dev/null
@@ -144,11 +155,9 @@ if [[ -n ${THIN_WEIGHTS:-} && -f $p && ! -f $w/done ]]; then
     "$bin/predict" --checkpoint "$w/$arm/checkpoints/latest.ckpt" --data_path "$WORLD_DEFAULT" \
       --filenames_file "$o/frame_once.txt" --pictures=false --pm_confidence=false --out "$w/predictions/$arm/test" > /dev/null
     rm -rf "$w/$arm/checkpoints" "$w/$arm/samples.png" "$w/$arm/curves.png"  # within 60 MB: log.csv has the curve
-    arms+=("$arm=$w/predictions/$arm")
   done
   "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
     --runs "$(IFS=,; echo "${arms[*]}")" --out "$w/narrow_foreground" > /dev/null
   rm -rf "$w/mask"
-  touch "$w/done"
   echo "thin structures: the one-frame fits with the thin pixels weighted in $w/narrow_foreground"
 fi

@@ -55,6 +55,11 @@ DEFINE_int32(prefetch_batches, 2, "Batches decoded ahead on a background thread;
 DEFINE_string(appearance_weights, "",
               "Not the paper's: a .npy of one input_height x input_width map, the weight >= 0 of each pixel's "
               "full-scale left L_PM and L_VR (issue 25's diagnostic of the thin structures; needs --augment=false).");
+DEFINE_string(target_disparity, "",
+              "Not the paper's: a .npy of one input_height x input_width map of width fractions (0 = unknown); "
+              "--target_weight x the L1 pull of the full-scale left disparity towards it joins L_total (issue 25's "
+              "capacity control; needs --augment=false).");
+DEFINE_double(target_weight, 1.0, "Weight of the --target_disparity term.");
 DEFINE_bool(augment, true, "Godard et al.'s augmentation (flip-swap, gamma, brightness, colour; p = 0.5 each).");
 DEFINE_int32(max_nonfinite_steps, 10, "This many non-finite (skipped) steps in a row stop the run with an error.");
 DEFINE_double(mpi_bucket_mb, 4.0, "Under mpirun: gradient bucket size in MB; each bucket's MPI_Iallreduce starts "
@@ -128,6 +133,8 @@ TrainingOptions OptionsFromFlags() {
   o.prefetch_batches = FLAGS_prefetch_batches;
   o.augment = FLAGS_augment;
   o.appearance_weights = FLAGS_appearance_weights;
+  o.target_disparity = FLAGS_target_disparity;
+  o.target_weight = FLAGS_target_weight;
   o.max_nonfinite_steps = FLAGS_max_nonfinite_steps;
   o.sample_images = FLAGS_sample_images;
   o.ranks = zdepth::dist::Communicator::World().size();

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "src/losses/confidence_loss.h"
+#include "src/losses/disparity_target_loss.h"
 #include "src/nn/checkpoint.h"
 
 namespace zdepth {
@@ -55,10 +56,12 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
       return report;
     }
   const float* left_weight = options_.left_weight.empty() ? nullptr : options_.left_weight.data();
-  if (left_weight != nullptr && options_.left_weight.size() != lpm_.shape.image()) {
-    throw std::invalid_argument("Trainer: the appearance weights have " + std::to_string(options_.left_weight.size()) +
-                                " values, the input " + std::to_string(lpm_.shape.image()) + " pixels");
-  }
+  const float* left_target = options_.left_target.empty() ? nullptr : options_.left_target.data();
+  for (const std::vector<float>* map : {&options_.left_weight, &options_.left_target})
+    if (!map->empty() && map->size() != lpm_.shape.image()) {
+      throw std::invalid_argument("Trainer: an input map has " + std::to_string(map->size()) + " values, the input " +
+                                  std::to_string(lpm_.shape.image()) + " pixels");
+    }
   const double per_item = 1.0 / n;
   for (int b = 0; b < n; ++b) {
     std::array<const float*, kPyramidLevels> disparity;
@@ -77,6 +80,9 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
     report.depth.dc += per_item * t.dc;
     report.depth.ssim += per_item * t.ssim;
     report.depth.total += per_item * t.total;
+    if (left_target != nullptr)  // the left plane of scale 0 comes first
+      report.depth.total += per_item * DisparityTargetL1(disparity[0], left_target, options_.left_target.size(),
+                                                         options_.target_weight, grad[0], per_item);
     for (int s = 0; s < kPyramidLevels; ++s) {
       report.depth.per_scale[s].pm += per_item * t.per_scale[s].pm;
       report.depth.per_scale[s].vr += per_item * t.per_scale[s].vr;

@@ -43,6 +43,11 @@ struct TrainerOptions {
   // and L_VR (StereoLossForwardBackward's left_weight), the same for every item. Not the
   // paper's: issue 25's diagnostic of the thin structures' share in the loss.
   std::vector<float> left_weight;
+  // (input_height x input_width) width fractions (0 = unknown) or empty: target_weight x the
+  // L1 pull of the full-scale left disparity towards it (src/losses/disparity_target_loss.h),
+  // added to L_total. Not the paper's: issue 25's capacity control.
+  std::vector<float> left_target;
+  double target_weight = 1.0;
   // Negative control of the learning test only: ConfidenceNet's loss gradient runs with its
   // sign flipped (the depth terms have StereoLossOptions::flipped_backward).
   bool flipped_confidence_backward = false;

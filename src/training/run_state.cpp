@@ -86,7 +86,9 @@ std::string CompareRunOptions(const std::map<std::string, std::string>& stored,
                               const std::map<std::string, std::string>& current, const std::string& source) {
   // Options added after checkpoints existed: a checkpoint without them ran their default.
   static const std::map<std::string, std::string> kDefaultWhenAbsent = {{"precision", "fp32"},
-                                                                         {"appearance_weights", "none"}};
+                                                                         {"appearance_weights", "none"},
+                                                                         {"target_disparity", "none"},
+                                                                         {"target_weight", "1"}};
   for (const auto& [key, value] : current) {
     const auto it = stored.find(key);
     const auto fallback = kDefaultWhenAbsent.find(key);

@@ -90,20 +90,24 @@ std::string ValidateTrainingOptions(const TrainingOptions& o) {
   if (!bad_loss.empty()) return bad_loss;
   if (!o.appearance_weights.empty() && o.augment)
     return "--appearance_weights needs --augment=false: a flip would move the weighted pixels";
+  if (!o.target_disparity.empty() && o.augment)
+    return "--target_disparity needs --augment=false: a flip would move the target";
+  if (!(o.target_weight > 0.0) || !std::isfinite(o.target_weight))
+    return "--target_weight must be a finite number > 0, got " + std::to_string(o.target_weight);
   return "";
 }
 
-std::vector<float> LoadAppearanceWeights(const std::string& path, int width, int height) {
+std::vector<float> LoadInputMap(const std::string& flag, const std::string& path, int width, int height) {
   const kitti::NpyFloatStack stack = kitti::ReadNpyFloatStack(path);
   if (stack.count != 1 || stack.width != width || stack.height != height) {
-    throw std::invalid_argument("--appearance_weights '" + path + "' is " + std::to_string(stack.count) + " x " +
+    throw std::invalid_argument(flag + " '" + path + "' is " + std::to_string(stack.count) + " x " +
                                 std::to_string(stack.height) + " x " + std::to_string(stack.width) + ", not 1 x " +
                                 std::to_string(height) + " x " + std::to_string(width) + " (the input size)");
   }
   for (float v : stack.data)
     if (!(v >= 0.0f) || !std::isfinite(v))
-      throw std::invalid_argument("--appearance_weights '" + path + "' holds " + std::to_string(v) +
-                                  "; every weight must be finite and >= 0");
+      throw std::invalid_argument(flag + " '" + path + "' holds " + std::to_string(v) +
+                                  "; every value must be finite and >= 0");
   return stack.data;
 }
 
@@ -120,7 +124,10 @@ TrainerOptions MakeTrainerOptions(const TrainingOptions& o, std::int64_t total_s
   t.seed = o.seed;
   t.train_confidence = o.train_confidence;
   if (!o.appearance_weights.empty())
-    t.left_weight = LoadAppearanceWeights(o.appearance_weights, o.input_width, o.input_height);
+    t.left_weight = LoadInputMap("--appearance_weights", o.appearance_weights, o.input_width, o.input_height);
+  if (!o.target_disparity.empty())
+    t.left_target = LoadInputMap("--target_disparity", o.target_disparity, o.input_width, o.input_height);
+  t.target_weight = o.target_weight;
   return t;
 }
 
@@ -155,6 +162,8 @@ std::map<std::string, std::string> RunDefiningOptions(const TrainingOptions& o, 
           {"augment", o.augment ? "true" : "false"},
           {"filenames_file", o.filenames_file},
           {"appearance_weights", o.appearance_weights.empty() ? "none" : o.appearance_weights},
+          {"target_disparity", o.target_disparity.empty() ? "none" : o.target_disparity},
+          {"target_weight", number(o.target_weight)},
           {"train_pairs", std::to_string(list_pairs)}};
 }
 

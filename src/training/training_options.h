@@ -53,6 +53,12 @@ struct TrainingOptions {
   // full-scale left L_PM and L_VR (TrainerOptions::left_weight). A diagnostic, not the
   // paper's; needs augment = false, since a flip would move the weighted pixels.
   std::string appearance_weights;
+  // .npy of one input_height x input_width map of width fractions (0 = unknown), or empty:
+  // target_weight x the L1 pull of the full-scale left disparity towards it
+  // (src/losses/disparity_target_loss.h). Not the paper's: issue 25's capacity control; needs
+  // augment = false.
+  std::string target_disparity;
+  double target_weight = 1.0;
   // Networks.
   NetworkSize net = NetworkSize::kPaper;
   bool train_confidence = true;
@@ -80,11 +86,12 @@ struct TrainingOptions {
 // Empty if usable, else a message naming the flag and its bad value.
 std::string ValidateTrainingOptions(const TrainingOptions& options);
 
-// The one map of an --appearance_weights .npy, checked against the input size and for
-// finite weights >= 0 (std::invalid_argument naming the file otherwise).
-std::vector<float> LoadAppearanceWeights(const std::string& path, int width, int height);
+// The one map of an .npy given to `flag` (--appearance_weights, --target_disparity), checked
+// against the input size and for finite values >= 0 (std::invalid_argument naming the flag
+// and the file otherwise).
+std::vector<float> LoadInputMap(const std::string& flag, const std::string& path, int width, int height);
 
-// The trainer's options of a run with total_steps updates; reads appearance_weights.
+// The trainer's options of a run with total_steps updates; reads the maps above.
 TrainerOptions MakeTrainerOptions(const TrainingOptions& options, std::int64_t total_steps);
 
 // The options that fix what a run computes, as key -> value text (stored in checkpoints);
