@@ -693,7 +693,8 @@ void NarrowForegroundSection(std::ostream& out, const std::string& dir) {
       {"../thin_weight/narrow_foreground",
        "the one-frame fit's frame, fitted again without augmentation: `unweighted`, and `weighted_<K>` with the "
        "frame's narrow-foreground pixels weighted K times in the full-scale left L_PM and L_VR, `gt_target` with an "
-       "L1 pull towards the frame's GT beside Eq. 2 (neither is the paper's loss; `thin_structures.sh` step 5)"}};
+       "L1 pull towards the frame's GT beside Eq. 2, `hint_target` towards the per-pixel optimiser's disparity "
+       "(`optimizer_hint`) instead (none is the paper's loss; `thin_structures.sh` step 5)"}};
   for (const auto& [set, what] : sets) {
     const std::string file = fs::path("narrow_foreground/" + std::string(set) + "/summary.md").lexically_normal().string();
     std::ifstream summary(dir + "/" + file);

@@ -22,7 +22,8 @@
 #      narrow-foreground pixels weighted K times in the full-scale left L_PM and L_VR, for each K
 #      of THIN_WEIGHTS (train --appearance_weights; unset: skipped), and, with TARGET_WEIGHT, once
 #      with TARGET_WEIGHT x an L1 pull towards the frame's GT beside Eq. 2 (train
-#      --target_disparity: can the net hold the poles when it is given them?):
+#      --target_disparity: can the net hold the poles when it is given them?) and once towards
+#      the per-pixel optimiser's disparity of the frame instead (a hint found without GT):
 #      $OUT/thin_weight/ (logs, log.csv, narrow_foreground/; each arm once).
 #   bash experiments/study/thin_structures.sh experiments/study/full.conf
 # Needs the runs' checkpoints (a fresh clone has none: then step 2 keeps what is committed).
@@ -126,13 +127,32 @@ if [[ -n ${LOCAL_DESCENT_RUNS:-} && -f $p ]]; then
 fi
 
 # Step 5: the one-frame fits one after the other (2 threads each): unweighted, and
-# weighted_<K> for each K of THIN_WEIGHTS, gt_target with TARGET_WEIGHT; an arm with a prediction is kept.
+# weighted_<K> for each K of THIN_WEIGHTS, gt_target and hint_target with TARGET_WEIGHT; an arm
+# with a prediction is kept.
 w=$OUT/thin_weight
 if [[ -n ${THIN_WEIGHTS:-} && -f $p ]]; then
   mkdir -p "$w"
   arms=()
   targeted=()
-  [[ -n ${TARGET_WEIGHT:-} ]] && targeted=(gt_target)
+  if [[ -n ${TARGET_WEIGHT:-} ]]; then
+    targeted=(gt_target hint_target)
+    # The hint: the per-pixel optimiser of Eq. 2 on the frame at the input width (no GT), at
+    # the input size (local_descent's `net` state of it), scored as optimizer_hint.
+    if [[ ! -f $w/predictions/optimizer_hint/test/disparities.npy ]]; then
+      read -r left right < "$o/frame_once.txt"
+      "$bin/optimize_disparity" --left "$WORLD_DEFAULT/$left" --right "$WORLD_DEFAULT/$right" \
+        --scale "$(awk -v w="$INPUT_WIDTH" 'BEGIN { printf "%.6f", w / 1242 }')" --baselines=false --threads 2 \
+        --out "$w/optimizer" > /dev/null
+      "$bin/study_references" --mode stack --pngs "$w/optimizer/disp_ceres.png" --out "$w/optimizer/stack.npy" > /dev/null
+      "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
+        --predictions "$w/optimizer/stack.npy" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
+        --out "$w/mask" > /dev/null
+      mkdir -p "$w/predictions/optimizer_hint/test"
+      cp "$w/mask/net/test/disparities.npy" "$w/predictions/optimizer_hint/test/disparities.npy"
+      rm -rf "$w/optimizer"
+    fi
+    arms+=("optimizer_hint=$w/predictions/optimizer_hint")
+  fi
   for arm in unweighted $(for k in $THIN_WEIGHTS; do echo "weighted_$k"; done) "${targeted[@]}"; do
     flags=()
     arms+=("$arm=$w/predictions/$arm")
@@ -142,6 +162,8 @@ if [[ -n ${THIN_WEIGHTS:-} && -f $p ]]; then
         --predictions "$p" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
         --gt_out "$w/$arm.npy" --out "$w/mask" > /dev/null
       flags=(--target_disparity "$w/$arm.npy" --target_weight "$TARGET_WEIGHT")
+    elif [[ $arm == hint_target ]]; then
+      flags=(--target_disparity "$w/predictions/optimizer_hint/test/disparities.npy" --target_weight "$TARGET_WEIGHT")
     elif [[ $arm == weighted_* ]]; then
       "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
         --predictions "$p" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
