@@ -18,10 +18,14 @@ if(ZDEPTH_BUILD_TESTS)
   enable_testing()
   set(cli_test ${PROJECT_SOURCE_DIR}/experiments/loss_landscape/cli_test.sh)
   set(test_list ${PROJECT_SOURCE_DIR}/results/study/lists/test_files.txt)
+  # study_cli_fails(PROGRAM SUITE NAME PATTERN [flags]): PROGRAM exits non-zero printing PATTERN.
+  function(study_cli_fails program suite name pattern)
+    add_test(NAME ${suite}.${name}
+             COMMAND bash ${cli_test} fails $<TARGET_FILE:${program}> "${pattern}"
+                     --out ${CMAKE_CURRENT_BINARY_DIR}/${program}_cli_out ${ARGN})
+  endfunction()
   function(narrow_foreground_cli_fails name pattern)
-    add_test(NAME NarrowForegroundCli.${name}
-             COMMAND bash ${cli_test} fails $<TARGET_FILE:narrow_foreground> "${pattern}"
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/narrow_foreground_cli_out ${ARGN})
+    study_cli_fails(narrow_foreground NarrowForegroundCli ${name} "${pattern}" ${ARGN})
   endfunction()
   narrow_foreground_cli_fails(NoFlags "need --gt_path, --filenames_file, --runs and --out")
   narrow_foreground_cli_fails(EigenSplit "--split eigen has sparse GT"
@@ -35,9 +39,7 @@ if(ZDEPTH_BUILD_TESTS)
   narrow_foreground_cli_fails(NameWithoutFolder "run 'a' is a name, but no --predictions_dir holds it"
                               --gt_path /nonexistent --filenames_file ${test_list} --runs a)
   function(local_descent_cli_fails name pattern)
-    add_test(NAME LocalDescentCli.${name}
-             COMMAND bash ${cli_test} fails $<TARGET_FILE:local_descent> "${pattern}"
-                     --out ${CMAKE_CURRENT_BINARY_DIR}/local_descent_cli_out ${ARGN})
+    study_cli_fails(local_descent LocalDescentCli ${name} "${pattern}" ${ARGN})
   endfunction()
   set(kitti_list ${PROJECT_SOURCE_DIR}/results/study/lists/kitti2015_files.txt)
   set(zncc_kitti ${PROJECT_SOURCE_DIR}/results/study/predictions/zncc_s1/kitti2015/disparities.npy)

@@ -62,20 +62,28 @@ done
 # A net of the .conf fitted to one test frame alone (4 copies a batch, OVERFIT_STEPS steps from
 # seed 1): can it resolve that frame's thin structures when it need not generalise?
 o=$OUT/overfit_one_frame
+# fit_frame RUN_DIR LOG PREDICTIONS_DIR [train flags]: the .conf's net fitted with zncc to
+# $o/frame.txt from seed 1 (2 threads), and its prediction of the frame into
+# PREDICTIONS_DIR/test/; the checkpoint and samples are deleted (the study stays within 60 MB).
+fit_frame() {
+  local run=$1 log=$2 predictions=$3
+  shift 3
+  "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$o/frame.txt" --loss zncc --net "$NET" \
+    --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size 4 --seed 1 --threads 2 \
+    --learning_rate "$LEARNING_RATE" --max_steps "${OVERFIT_STEPS:-1500}" --save_every_steps "${OVERFIT_STEPS:-1500}" \
+    --log_every_steps 250 "$@" --out "$run" > "$log" 2>&1 || { cat "$log" >&2; exit 1; }
+  "$bin/predict" --checkpoint "$run/checkpoints/latest.ckpt" --data_path "$WORLD_DEFAULT" \
+    --filenames_file "$o/frame_once.txt" --pictures=false --pm_confidence=false --out "$predictions/test" > /dev/null
+  rm -rf "$run/checkpoints" "$run/samples.png"
+}
 if (( ${OVERFIT_STEPS:-1500} > 0 )) && [[ ! -f $o/done ]]; then
   mkdir -p "$o"
   sed -n 13p "$lists/test_files.txt" > "$o/frame.txt"
   for i in 1 2 3; do sed -n 13p "$lists/test_files.txt"; done >> "$o/frame.txt"
-  "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$o/frame.txt" --loss zncc --net "$NET" \
-    --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size 4 --seed 1 --threads 2 \
-    --learning_rate "$LEARNING_RATE" --max_steps "${OVERFIT_STEPS:-1500}" --save_every_steps "${OVERFIT_STEPS:-1500}" \
-    --log_every_steps 250 --out "$o/run" > "$o/train.log" 2>&1 || { cat "$o/train.log" >&2; exit 1; }
   head -n 1 "$o/frame.txt" > "$o/frame_once.txt"
-  "$bin/predict" --checkpoint "$o/run/checkpoints/latest.ckpt" --data_path "$WORLD_DEFAULT" \
-    --filenames_file "$o/frame_once.txt" --pictures=false --pm_confidence=false --out "$t/overfit_zncc/test" > /dev/null
+  fit_frame "$o/run" "$o/train.log" "$t/overfit_zncc"
   "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
     --predictions_dir "$t" --runs "overfit_zncc" --out "$o/narrow_foreground" > /dev/null
-  rm -rf "$o/run/checkpoints" "$o/run/samples.png"  # the study stays within 60 MB
   touch "$o/done"
   echo "thin structures: a net fitted to one frame in $o/narrow_foreground"
 fi
@@ -130,6 +138,13 @@ fi
 # weighted_<K> for each K of THIN_WEIGHTS, gt_target and hint_target with TARGET_WEIGHT; an arm
 # with a prediction is kept.
 w=$OUT/thin_weight
+frame_maps() {  # PREDICTIONS [local_descent flags]: the frame's maps at the input size, into $w/mask
+  local predictions=$1
+  shift
+  "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
+    --predictions "$predictions" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 "$@" \
+    --out "$w/mask" > /dev/null
+}
 if [[ -n ${THIN_WEIGHTS:-} && -f $p ]]; then
   mkdir -p "$w"
   arms=()
@@ -144,9 +159,7 @@ if [[ -n ${THIN_WEIGHTS:-} && -f $p ]]; then
         --scale "$(awk -v w="$INPUT_WIDTH" 'BEGIN { printf "%.6f", w / 1242 }')" --baselines=false --threads 2 \
         --out "$w/optimizer" > /dev/null
       "$bin/study_references" --mode stack --pngs "$w/optimizer/disp_ceres.png" --out "$w/optimizer/stack.npy" > /dev/null
-      "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
-        --predictions "$w/optimizer/stack.npy" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
-        --out "$w/mask" > /dev/null
+      frame_maps "$w/optimizer/stack.npy"
       mkdir -p "$w/predictions/optimizer_hint/test"
       cp "$w/mask/net/test/disparities.npy" "$w/predictions/optimizer_hint/test/disparities.npy"
       rm -rf "$w/optimizer"
@@ -158,25 +171,16 @@ if [[ -n ${THIN_WEIGHTS:-} && -f $p ]]; then
     arms+=("$arm=$w/predictions/$arm")
     [[ -f $w/predictions/$arm/test/disparities.npy ]] && continue
     if [[ $arm == gt_target ]]; then
-      "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
-        --predictions "$p" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
-        --gt_out "$w/$arm.npy" --out "$w/mask" > /dev/null
+      frame_maps "$p" --gt_out "$w/$arm.npy"
       flags=(--target_disparity "$w/$arm.npy" --target_weight "$TARGET_WEIGHT")
     elif [[ $arm == hint_target ]]; then
       flags=(--target_disparity "$w/predictions/optimizer_hint/test/disparities.npy" --target_weight "$TARGET_WEIGHT")
     elif [[ $arm == weighted_* ]]; then
-      "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
-        --predictions "$p" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --max_iterations 0 \
-        --thin_weight "${arm#weighted_}" --weights_out "$w/$arm.npy" --out "$w/mask" > /dev/null
+      frame_maps "$p" --thin_weight "${arm#weighted_}" --weights_out "$w/$arm.npy"
       flags=(--appearance_weights "$w/$arm.npy")
     fi
-    "$bin/train" --data_path "$WORLD_DEFAULT" --filenames_file "$o/frame.txt" --loss zncc --net "$NET" \
-      --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size 4 --seed 1 --threads 2 --augment=false \
-      --learning_rate "$LEARNING_RATE" --max_steps "${OVERFIT_STEPS:-1500}" --save_every_steps "${OVERFIT_STEPS:-1500}" \
-      --log_every_steps 250 "${flags[@]}" --out "$w/$arm" > "$w/$arm.log" 2>&1 || { cat "$w/$arm.log" >&2; exit 1; }
-    "$bin/predict" --checkpoint "$w/$arm/checkpoints/latest.ckpt" --data_path "$WORLD_DEFAULT" \
-      --filenames_file "$o/frame_once.txt" --pictures=false --pm_confidence=false --out "$w/predictions/$arm/test" > /dev/null
-    rm -rf "$w/$arm/checkpoints" "$w/$arm/samples.png" "$w/$arm/curves.png"  # within 60 MB: log.csv has the curve
+    fit_frame "$w/$arm" "$w/$arm.log" "$w/predictions/$arm" --augment=false "${flags[@]}"
+    rm -f "$w/$arm/curves.png"  # within 60 MB: log.csv has the curve
   done
   "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$o/frame_once.txt" \
     --runs "$(IFS=,; echo "${arms[*]}")" --out "$w/narrow_foreground" > /dev/null
