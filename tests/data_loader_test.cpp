@@ -12,6 +12,7 @@
 #include <fstream>
 #include <set>
 
+#include "src/data/augmentation.h"
 #include "src/data/epoch_order.h"
 #include "src/data/stereo_dataset.h"
 #include "src/io/stereo_pair.h"
@@ -111,6 +112,48 @@ TEST_F(DataLoaderTest, PrefetchedBatchesEqualSynchronousOnesAndResumeFromAState)
   bool changed = false;
   for (int i = 0; i < 2; ++i) changed = changed || plain.left[i].data != reference[0].left[i].data;
   EXPECT_TRUE(changed);
+}
+
+// Hints (train --hints) follow their pair: unflipped, the pair's own maps; flip-swapped (seen in
+// the images: left' = mirror(right)), left' = mirror(right hint) and right' = mirror(left hint).
+// Each hint value encodes (pair, view, x, y), so a wrong pair, view or column shows.
+TEST_F(DataLoaderTest, HintsFollowTheirPairThroughTheFlipSwap) {
+  const StereoDataset d = StereoDataset::Open(world_.root, world_.train_list);
+  const int w = 128, h = 64;
+  std::vector<float> hints(2 * static_cast<std::size_t>(d.size()) * w * h);
+  auto value = [&](int pair, int view, int x, int y) { return 1.0f + pair * 1000.0f + view * 500.0f + x + y / 100.0f; };
+  for (int pair = 0; pair < d.size(); ++pair)
+    for (int view = 0; view < 2; ++view)
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) hints[((2 * pair + view) * h + y) * static_cast<std::size_t>(w) + x] = value(pair, view, x, y);
+  BatchLoaderOptions o{2, w, h, 9, true, true, {}};
+  o.augmentation.colour_probability = 0.0;  // the images then show the flip exactly
+  o.hints = &hints;
+  int flipped = 0, kept = 0;
+  LoaderState state;
+  for (int k = 0; k < 6; ++k, state = NextLoaderState(state, 3)) {
+    const LoadedBatch b = LoadBatch(d, o, state);
+    ASSERT_EQ(b.left_hint.size(), 2u);
+    for (int i = 0; i < 2; ++i) {
+      const StereoSample s = d.Load(b.indices[i], w, h);
+      Image mirrored = s.right;
+      MirrorHorizontally(&mirrored);
+      const bool flip = b.left[i].data == mirrored.data;
+      ASSERT_TRUE(flip || b.left[i].data == s.left.data);
+      flip ? ++flipped : ++kept;
+      for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+          EXPECT_EQ(b.left_hint[i].at(0, y, x), flip ? value(b.indices[i], 1, w - 1 - x, y) : value(b.indices[i], 0, x, y));
+          EXPECT_EQ(b.right_hint[i].at(0, y, x), flip ? value(b.indices[i], 0, w - 1 - x, y) : value(b.indices[i], 1, x, y));
+        }
+    }
+  }
+  EXPECT_GT(flipped, 0);
+  EXPECT_GT(kept, 0);
+  // Hints of another size than the list's pairs at the load size are an error.
+  const std::vector<float> short_stack(hints.begin(), hints.end() - 1);
+  o.hints = &short_stack;
+  EXPECT_THROW(LoadBatch(d, o, {}), std::invalid_argument);
 }
 
 TEST_F(DataLoaderTest, AMissingListOrImageIsAnErrorNamingIt) {

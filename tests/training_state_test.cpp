@@ -94,6 +94,48 @@ TEST(RunRecord, ACheckpointWithoutAPrecisionRanFp32) {
 // --appearance_weights (issue 25's diagnostic, not the paper's loss): one map of the input
 // size with finite weights >= 0, never with the augmentation's flips, and part of the run
 // record, a checkpoint without it having run without weights.
+// --hints: 2 maps per training pair at the input size, checked on load; part of the run record
+// (a checkpoint without the keys ran without hints); its weight must be > 0; works with the
+// augmentation (the loader flips the hints with their pair).
+TEST(Hints, CheckedOnLoadAndPartOfTheRunRecord) {
+  const std::string path = (fs::temp_directory_path() / ("hints_" + std::to_string(getpid()) + ".npy")).string();
+  kitti::NpyFloatStack stack;
+  stack.count = 4;  // 2 pairs
+  stack.height = 2;
+  stack.width = 3;
+  stack.data.assign(24, 0.05f);
+  kitti::WriteNpyFloatStack(path, stack);
+  EXPECT_EQ(LoadHints(path, 2, 3, 2), stack.data);
+  EXPECT_THROW(LoadHints(path, 3, 3, 2), std::invalid_argument);  // another list
+  EXPECT_THROW(LoadHints(path, 2, 2, 3), std::invalid_argument);  // another input size
+  for (float bad : {-1.0f, std::nanf("")}) {
+    stack.data[7] = bad;
+    kitti::WriteNpyFloatStack(path, stack);
+    EXPECT_THROW(LoadHints(path, 2, 3, 2), std::invalid_argument) << bad;
+  }
+  fs::remove(path);
+
+  TrainingOptions a;
+  a.filenames_file = "train.txt";
+  a.out = "out";
+  a.input_width = a.input_height = 128;
+  TrainingOptions b = a;
+  b.hints = path;
+  EXPECT_EQ(ValidateTrainingOptions(b), "");
+  b.hint_weight = 0.0;
+  EXPECT_NE(ValidateTrainingOptions(b).find("--hint_weight"), std::string::npos);
+  b.hint_weight = 1.0;
+  std::map<std::string, std::string> old = RunDefiningOptions(a, 10);
+  old.erase("hints");
+  old.erase("hint_weight");
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(a, 10), "c.ckpt"), "");
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(b, 10), "c.ckpt"),
+            "checkpoint 'c.ckpt' was made with --hints none, this run has --hints " + path);
+  b.hint_weight = 10.0;
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(b, 10), "c.ckpt"),
+            "checkpoint 'c.ckpt' was made with --hint_weight 1, this run has --hint_weight 10");
+}
+
 TEST(AppearanceWeights, CheckedOnLoadAndPartOfTheRunRecord) {
   const std::string path = (fs::temp_directory_path() / ("weights_" + std::to_string(getpid()) + ".npy")).string();
   kitti::NpyFloatStack stack;

@@ -60,6 +60,12 @@ DEFINE_string(target_disparity, "",
               "--target_weight x the L1 pull of the full-scale left disparity towards it joins L_total (issue 25's "
               "capacity control; needs --augment=false).");
 DEFINE_double(target_weight, 1.0, "Weight of the --target_disparity term.");
+DEFINE_string(hints, "",
+              "Not the paper's: Depth Hints (Watson et al. 2019). A .npy of 2 maps per training pair at the input "
+              "size (left, right; width fractions, 0 = none), as depth_hints writes them; where a hint explains the "
+              "views better than the net's disparity, --hint_weight x the L1 pull towards it joins L_total "
+              "(src/losses/hint_loss.h). Follows the flips: works with --augment.");
+DEFINE_double(hint_weight, 1.0, "w_H of the --hints term.");
 DEFINE_bool(augment, true, "Godard et al.'s augmentation (flip-swap, gamma, brightness, colour; p = 0.5 each).");
 DEFINE_int32(max_nonfinite_steps, 10, "This many non-finite (skipped) steps in a row stop the run with an error.");
 DEFINE_double(mpi_bucket_mb, 4.0, "Under mpirun: gradient bucket size in MB; each bucket's MPI_Iallreduce starts "
@@ -135,6 +141,8 @@ TrainingOptions OptionsFromFlags() {
   o.appearance_weights = FLAGS_appearance_weights;
   o.target_disparity = FLAGS_target_disparity;
   o.target_weight = FLAGS_target_weight;
+  o.hints = FLAGS_hints;
+  o.hint_weight = FLAGS_hint_weight;
   o.max_nonfinite_steps = FLAGS_max_nonfinite_steps;
   o.sample_images = FLAGS_sample_images;
   o.ranks = zdepth::dist::Communicator::World().size();

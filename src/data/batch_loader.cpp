@@ -1,6 +1,8 @@
 #include "src/data/batch_loader.h"
 
+#include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -12,6 +14,15 @@ namespace zdepth {
 namespace {
 double Seconds(std::chrono::steady_clock::time_point since) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - since).count();
+}
+
+// Map `view` (0 left, 1 right) of pair `index` of a (size, 2, H, W) hint stack.
+Image HintMap(const std::vector<float>& hints, int index, int view, int width, int height) {
+  Image map(width, height, 1);
+  const std::size_t plane = static_cast<std::size_t>(width) * height;
+  const auto first = hints.begin() + static_cast<std::ptrdiff_t>((2 * static_cast<std::size_t>(index) + view) * plane);
+  std::copy(first, first + static_cast<std::ptrdiff_t>(plane), map.data.begin());
+  return map;
 }
 }  // namespace
 
@@ -31,14 +42,31 @@ LoadedBatch LoadBatch(const StereoDataset& dataset, const BatchLoaderOptions& o,
   b.state = state;
   if (o.ranks < 1 || o.rank < 0 || o.rank >= o.ranks)
     throw std::invalid_argument("LoadBatch: rank " + std::to_string(o.rank) + " of " + std::to_string(o.ranks));
+  const std::size_t hint_values = 2 * static_cast<std::size_t>(dataset.size()) * o.width * o.height;
+  if (o.hints != nullptr && o.hints->size() != hint_values)
+    throw std::invalid_argument("LoadBatch: the hints hold " + std::to_string(o.hints->size()) + " values, not " +
+                                std::to_string(hint_values) + " (2 maps of " + std::to_string(o.width) + "x" +
+                                std::to_string(o.height) + " for each of the list's " +
+                                std::to_string(dataset.size()) + " pairs)");
   for (int k = 0; k < o.batch_size; ++k) {
     const std::int64_t position =
         state.batch * static_cast<std::int64_t>(o.batch_size) * o.ranks + static_cast<std::int64_t>(o.rank) * o.batch_size + k;
     const int index = order.at(position);
     StereoSample s = dataset.Load(index, o.width, o.height);
+    Image left_hint, right_hint;
+    if (o.hints != nullptr) {
+      left_hint = HintMap(*o.hints, index, 0, o.width, o.height);
+      right_hint = HintMap(*o.hints, index, 1, o.width, o.height);
+    }
     if (o.augment) {
       std::mt19937_64 rng = SampleGenerator(o.seed, state.epoch, position);
-      Augment(DrawAugmentation(o.augmentation, &rng), &s.left, &s.right);
+      const AugmentationDraw draw = DrawAugmentation(o.augmentation, &rng);
+      Augment(draw, &s.left, &s.right);
+      if (o.hints != nullptr && draw.flip_swap) FlipSwap(&left_hint, &right_hint);
+    }
+    if (o.hints != nullptr) {
+      b.left_hint.push_back(std::move(left_hint));
+      b.right_hint.push_back(std::move(right_hint));
     }
     b.indices.push_back(index);
     b.left.push_back(std::move(s.left));

@@ -34,12 +34,18 @@ struct BatchLoaderOptions {
   // + batch_size). The augmentation draw depends on the epoch position only, so the pairs
   // and draws a step sees do not depend on how many ranks share it.
   int ranks = 1, rank = 0;
+  // Not the paper's (train --hints, src/losses/hint_loss.h): every pair's left and right hint
+  // maps at width x height, (dataset size, 2, height, width) width fractions; null: none. A
+  // hint follows its pair through the flip-swap: left' = mirror(right hint), right' =
+  // mirror(left hint), the disparities of the flipped pair (augmentation.h).
+  const std::vector<float>* hints = nullptr;
 };
 
 struct LoadedBatch {
   LoaderState state;            // the position this batch was loaded from
   std::vector<int> indices;     // dataset indices, batch order
   std::vector<Image> left, right;
+  std::vector<Image> left_hint, right_hint;  // (1, H, W) each, with options.hints
   double load_seconds = 0.0;    // decode + resize + augment time of this batch
 };
 
@@ -47,7 +53,8 @@ struct LoadedBatch {
 // ranks); throws InputError naming the list if that is 0.
 std::int64_t BatchesPerEpoch(const StereoDataset& dataset, int batch_size);
 
-// Loads batch state.batch of epoch state.epoch. Throws InputError for unreadable images.
+// Loads batch state.batch of epoch state.epoch. Throws InputError for unreadable images and
+// std::invalid_argument for hints of another size than the dataset's pairs at width x height.
 LoadedBatch LoadBatch(const StereoDataset& dataset, const BatchLoaderOptions& options, const LoaderState& state);
 
 class BatchPrefetcher {

@@ -1,5 +1,7 @@
 #include "src/trainer/stereo_batch.h"
 
+#include <algorithm>
+#include <cstddef>
 #include <cstring>
 #include <stdexcept>
 #include <string>
@@ -19,6 +21,7 @@ void StereoBatch::Set(const std::vector<const Image*>& lefts, const std::vector<
                                     "x" + std::to_string(view->height) + "x" + std::to_string(view->channels) +
                                     ", item 0 is " + std::to_string(first.width) + "x" +
                                     std::to_string(first.height) + "x" + std::to_string(first.channels));
+  hints.clear();
   left.Reshape({n, first.channels, first.height, first.width});
   pyramids.resize(n);
   // One item per thread (the pyramid code runs serially inside a parallel region).
@@ -28,6 +31,25 @@ void StereoBatch::Set(const std::vector<const Image*>& lefts, const std::vector<
     std::memcpy(left.data() + b * left.shape.image(), lefts[b]->data.data(), left.shape.image() * sizeof(float));
     BuildStereoPyramid(*lefts[b], *rights[b], &pyramids[b]);
   }
+}
+
+void StereoBatch::SetHints(const std::vector<Image>& lefts, const std::vector<Image>& rights) {
+  const int n = size();
+  if (static_cast<int>(lefts.size()) != n || static_cast<int>(rights.size()) != n)
+    throw std::invalid_argument("StereoBatch: " + std::to_string(lefts.size()) + " left and " +
+                                std::to_string(rights.size()) + " right hints for " + std::to_string(n) + " items");
+  const std::size_t plane = static_cast<std::size_t>(width()) * height();
+  hints.resize(2 * plane * n);
+  for (int b = 0; b < n; ++b)
+    for (int v = 0; v < 2; ++v) {
+      const Image& map = v == 0 ? lefts[b] : rights[b];
+      if (map.width != width() || map.height != height() || map.channels != 1)
+        throw std::invalid_argument("StereoBatch: the hint of item " + std::to_string(b) + " is " +
+                                    std::to_string(map.width) + "x" + std::to_string(map.height) + "x" +
+                                    std::to_string(map.channels) + ", not " + std::to_string(width()) + "x" +
+                                    std::to_string(height()) + "x1");
+      std::copy(map.data.begin(), map.data.end(), hints.begin() + static_cast<std::ptrdiff_t>((2 * b + v) * plane));
+    }
 }
 
 }  // namespace zdepth

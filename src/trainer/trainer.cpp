@@ -7,6 +7,7 @@
 
 #include "src/losses/confidence_loss.h"
 #include "src/losses/disparity_target_loss.h"
+#include "src/losses/hint_loss.h"
 #include "src/nn/checkpoint.h"
 
 namespace zdepth {
@@ -62,6 +63,8 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
       throw std::invalid_argument("Trainer: an input map has " + std::to_string(map->size()) + " values, the input " +
                                   std::to_string(lpm_.shape.image()) + " pixels");
     }
+  if (!batch.hints.empty() && batch.hints.size() != 2 * static_cast<std::size_t>(n) * lpm_.shape.image())
+    throw std::invalid_argument("Trainer: the batch's hints are not 2 maps of the input size per item");
   const double per_item = 1.0 / n;
   for (int b = 0; b < n; ++b) {
     std::array<const float*, kPyramidLevels> disparity;
@@ -83,6 +86,14 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
     if (left_target != nullptr)  // the left plane of scale 0 comes first
       report.depth.total += per_item * DisparityTargetL1(disparity[0], left_target, options_.left_target.size(),
                                                          options_.target_weight, grad[0], per_item);
+    if (!batch.hints.empty()) {  // both views of scale 0, as the disparity's planes
+      const HintLossReport h =
+          HintLossForwardBackward(batch.pyramids[b], disparity[0], batch.hints.data() + 2 * b * lpm_.shape.image(),
+                                  options_.loss, options_.hint_weight, grad[0], per_item);
+      report.hint += per_item * h.loss;
+      report.hinted += per_item * h.hinted_fraction;
+      report.depth.total += per_item * h.loss;
+    }
     for (int s = 0; s < kPyramidLevels; ++s) {
       report.depth.per_scale[s].pm += per_item * t.per_scale[s].pm;
       report.depth.per_scale[s].vr += per_item * t.per_scale[s].vr;
@@ -105,11 +116,12 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
 
 namespace {
 // The report's numbers in a fixed order, for the ranks' sum: [0] = skipped, then the terms.
-constexpr int kReportValues = 1 + 7 + 5 * kLossScales;
+constexpr int kReportValues = 1 + 9 + 5 * kLossScales;
 void PackReport(const StepReport& r, double* v) {
   int k = 0;
   v[k++] = r.skipped ? 1.0 : 0.0;
-  for (double x : {r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc, r.depth.ssim, r.depth.total, r.confidence})
+  for (double x : {r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc, r.depth.ssim, r.depth.total, r.confidence, r.hint,
+                   r.hinted})
     v[k++] = r.skipped ? 0.0 : x;
   for (const ScaleLossTerms& s : r.depth.per_scale)
     for (double x : {s.pm, s.vr, s.ds, s.dc, s.ssim}) v[k++] = r.skipped ? 0.0 : x;
@@ -118,7 +130,7 @@ void UnpackReport(const double* v, int ranks, StepReport* r) {
   int k = 1;
   const double mean = 1.0 / ranks;
   for (double* x : {&r->depth.pm, &r->depth.vr, &r->depth.ds, &r->depth.dc, &r->depth.ssim, &r->depth.total,
-                    &r->confidence})
+                    &r->confidence, &r->hint, &r->hinted})
     *x = v[k++] * mean;
   for (ScaleLossTerms& s : r->depth.per_scale)
     for (double* x : {&s.pm, &s.vr, &s.ds, &s.dc, &s.ssim}) *x = v[k++] * mean;

@@ -48,6 +48,9 @@ struct TrainerOptions {
   // added to L_total. Not the paper's: issue 25's capacity control.
   std::vector<float> left_target;
   double target_weight = 1.0;
+  // w_H of the hint term (src/losses/hint_loss.h), added to L_total for a batch that carries
+  // hints (StereoBatch::hints). Not the paper's: issue 25's Depth Hints.
+  double hint_weight = 1.0;
   // Negative control of the learning test only: ConfidenceNet's loss gradient runs with its
   // sign flipped (the depth terms have StereoLossOptions::flipped_backward).
   bool flipped_confidence_backward = false;
@@ -56,6 +59,8 @@ struct TrainerOptions {
 struct StepReport {
   LossTerms depth;             // mean over the batch items
   double confidence = 0.0;     // L_conf, mean over the batch items
+  double hint = 0.0;           // L_H (in depth.total), mean over the items; 0 without hints
+  double hinted = 0.0;         // share of the pixels the hints supervise, mean over the items
   double learning_rate = 0.0;  // of this step's update
   // A step whose network outputs, losses or gradients are not all finite makes no update
   // (neither network, neither Adam state); skip_reason says which was not finite.

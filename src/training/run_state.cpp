@@ -88,7 +88,9 @@ std::string CompareRunOptions(const std::map<std::string, std::string>& stored,
   static const std::map<std::string, std::string> kDefaultWhenAbsent = {{"precision", "fp32"},
                                                                          {"appearance_weights", "none"},
                                                                          {"target_disparity", "none"},
-                                                                         {"target_weight", "1"}};
+                                                                         {"target_weight", "1"},
+                                                                         {"hints", "none"},
+                                                                         {"hint_weight", "1"}};
   for (const auto& [key, value] : current) {
     const auto it = stored.find(key);
     const auto fallback = kDefaultWhenAbsent.find(key);

@@ -94,6 +94,8 @@ std::string ValidateTrainingOptions(const TrainingOptions& o) {
     return "--target_disparity needs --augment=false: a flip would move the target";
   if (!(o.target_weight > 0.0) || !std::isfinite(o.target_weight))
     return "--target_weight must be a finite number > 0, got " + std::to_string(o.target_weight);
+  if (!(o.hint_weight > 0.0) || !std::isfinite(o.hint_weight))
+    return "--hint_weight must be a finite number > 0, got " + std::to_string(o.hint_weight);
   return "";
 }
 
@@ -107,6 +109,22 @@ std::vector<float> LoadInputMap(const std::string& flag, const std::string& path
   for (float v : stack.data)
     if (!(v >= 0.0f) || !std::isfinite(v))
       throw std::invalid_argument(flag + " '" + path + "' holds " + std::to_string(v) +
+                                  "; every value must be finite and >= 0");
+  return stack.data;
+}
+
+std::vector<float> LoadHints(const std::string& path, int pairs, int width, int height) {
+  const kitti::NpyFloatStack stack = kitti::ReadNpyFloatStack(path);
+  if (stack.count != 2 * pairs || stack.width != width || stack.height != height) {
+    throw std::invalid_argument("--hints '" + path + "' is " + std::to_string(stack.count) + " x " +
+                                std::to_string(stack.height) + " x " + std::to_string(stack.width) + ", not " +
+                                std::to_string(2 * pairs) + " x " + std::to_string(height) + " x " +
+                                std::to_string(width) + " (left and right of each of the list's " +
+                                std::to_string(pairs) + " pairs at the input size)");
+  }
+  for (float v : stack.data)
+    if (!(v >= 0.0f) || !std::isfinite(v))
+      throw std::invalid_argument("--hints '" + path + "' holds " + std::to_string(v) +
                                   "; every value must be finite and >= 0");
   return stack.data;
 }
@@ -128,6 +146,7 @@ TrainerOptions MakeTrainerOptions(const TrainingOptions& o, std::int64_t total_s
   if (!o.target_disparity.empty())
     t.left_target = LoadInputMap("--target_disparity", o.target_disparity, o.input_width, o.input_height);
   t.target_weight = o.target_weight;
+  t.hint_weight = o.hint_weight;
   return t;
 }
 
@@ -164,6 +183,8 @@ std::map<std::string, std::string> RunDefiningOptions(const TrainingOptions& o, 
           {"appearance_weights", o.appearance_weights.empty() ? "none" : o.appearance_weights},
           {"target_disparity", o.target_disparity.empty() ? "none" : o.target_disparity},
           {"target_weight", number(o.target_weight)},
+          {"hints", o.hints.empty() ? "none" : o.hints},
+          {"hint_weight", number(o.hint_weight)},
           {"train_pairs", std::to_string(list_pairs)}};
 }
 

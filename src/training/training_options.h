@@ -59,6 +59,12 @@ struct TrainingOptions {
   // augment = false.
   std::string target_disparity;
   double target_weight = 1.0;
+  // .npy of 2 x (training pairs) input_height x input_width maps (map 2n the left hint of pair
+  // n, 2n + 1 its right; width fractions, 0 = none), or empty: hint_weight x the Depth Hints
+  // term (src/losses/hint_loss.h), the hints following the flips. Not the paper's: issue 25's
+  // test of a target found by search (experiments/study/depth_hints_main.cpp writes them).
+  std::string hints;
+  double hint_weight = 1.0;
   // Networks.
   NetworkSize net = NetworkSize::kPaper;
   bool train_confidence = true;
@@ -90,6 +96,10 @@ std::string ValidateTrainingOptions(const TrainingOptions& options);
 // against the input size and for finite values >= 0 (std::invalid_argument naming the flag
 // and the file otherwise).
 std::vector<float> LoadInputMap(const std::string& flag, const std::string& path, int width, int height);
+
+// The hint stack of --hints for a list of `pairs` pairs: 2 x pairs maps of width x height,
+// checked as LoadInputMap's (std::invalid_argument naming the file otherwise); (pairs, 2, H, W).
+std::vector<float> LoadHints(const std::string& path, int pairs, int width, int height);
 
 // The trainer's options of a run with total_steps updates; reads the maps above.
 TrainerOptions MakeTrainerOptions(const TrainingOptions& options, std::int64_t total_steps);

@@ -42,6 +42,13 @@ const std::vector<std::string> kLogColumns = {"step", "epoch", "total", "pm", "v
                                               "images_per_s", "load_wait_s", "skipped"};
 const std::vector<std::string> kValColumns = {"step", "total", "pm", "vr", "ds", "dc", "ssim", "conf", "abs_rel", "d1_all"};
 
+// The progress line's hint term: L_H and the share of the pixels the hints supervised.
+std::string HintText(const StepReport& r) {
+  char text[64];
+  std::snprintf(text, sizeof(text), " hint %.5f (%.1f %% hinted)", r.hint, 100.0 * r.hinted);
+  return text;
+}
+
 std::string Duration(double seconds) {
   if (!std::isfinite(seconds) || seconds < 0) return "?";
   const long s = std::lround(seconds);
@@ -118,6 +125,12 @@ class Run {
   void Save(const std::string& path);
   void WritePictures();
   void LogStep(const StepReport& r, const LoaderState& from, double images_per_s, double wait);
+  // kLogColumns, and with --hints the hint term L_H and the share of pixels it supervised.
+  std::vector<std::string> LogColumns() const {
+    std::vector<std::string> columns = kLogColumns;
+    if (!hints_.empty()) columns.insert(columns.end(), {"hint", "hinted"});
+    return columns;
+  }
   void ValidateAndKeepBest();
   void Say(const std::string& line) {  // rank 0 alone reports
     if (!root_) return;
@@ -135,6 +148,7 @@ class Run {
   dist::Communicator* comm_;
   const bool root_;
   std::optional<StereoDataset> train_, val_;
+  std::vector<float> hints_;  // --hints: (pairs, 2, H, W), or empty
   std::optional<std::vector<DenseGroundTruth>> val_gt_;
   std::int64_t batches_per_epoch_ = 0, total_steps_ = 0;
   std::map<std::string, std::string> defining_;
@@ -196,6 +210,7 @@ void Run::OpenCheckpoint() {
 void Run::Open() {
   train_ = StereoDataset::Open(o_.data_path, o_.filenames_file);
   batches_per_epoch_ = BatchesPerEpoch(*train_, o_.batch_size * o_.ranks);
+  if (!o_.hints.empty()) hints_ = LoadHints(o_.hints, train_->size(), o_.input_width, o_.input_height);
   if (!o_.val_filenames_file.empty()) {
     val_ = StereoDataset::Open(o_.data_path, o_.val_filenames_file);
     val_gt_ = FindDenseGroundTruth(*val_);
@@ -208,7 +223,7 @@ void Run::Open() {
   if (comm_->distributed()) trainer_->Distribute(comm_, o_.bucket_bytes);
   if (!root_) return;
 
-  log_ = std::make_unique<CsvLog>(o_.out + "/log.csv", kLogColumns, o_.resume, state_.step);
+  log_ = std::make_unique<CsvLog>(o_.out + "/log.csv", LogColumns(), o_.resume, state_.step);
   if (val_) val_log_ = std::make_unique<CsvLog>(o_.out + "/val.csv", kValColumns, o_.resume, state_.step);
 
   const StereoDataset& source = val_ ? *val_ : *train_;
@@ -255,8 +270,11 @@ void Run::WritePictures() {
 void Run::LogStep(const StepReport& r, const LoaderState& from, double images_per_s, double wait) {
   if (!root_) return;
   const double epoch = static_cast<double>(from.epoch + 1);
-  log_->Append({static_cast<double>(state_.step), epoch, r.depth.total, r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
-                r.depth.ssim, r.confidence, r.learning_rate, images_per_s, wait, static_cast<double>(state_.skipped_steps)});
+  std::vector<double> row = {static_cast<double>(state_.step), epoch, r.depth.total, r.depth.pm, r.depth.vr, r.depth.ds,
+                             r.depth.dc, r.depth.ssim, r.confidence, r.learning_rate, images_per_s, wait,
+                             static_cast<double>(state_.skipped_steps)};
+  if (!hints_.empty()) row.insert(row.end(), {r.hint, r.hinted});
+  log_->Append(row);
 }
 
 void Run::ValidateAndKeepBest() {
@@ -307,6 +325,7 @@ void Run::AnnounceRun() {
 
 BatchLoaderOptions Run::LoaderOptions() const {
   BatchLoaderOptions loader_options{o_.batch_size, o_.input_width, o_.input_height, o_.seed, true, o_.augment, {}};
+  if (!hints_.empty()) loader_options.hints = &hints_;
   loader_options.ranks = comm_->size();
   loader_options.rank = comm_->rank();
   return loader_options;
@@ -324,6 +343,7 @@ TrainedStep Run::TrainStep(BatchPrefetcher* loader, StepTimes* times) {
     rights.push_back(&loaded.right[b]);
   }
   train_batch_.Set(lefts, rights);
+  if (!loaded.left_hint.empty()) train_batch_.SetHints(loaded.left_hint, loaded.right_hint);
   TrainedStep step{trainer_->Step(train_batch_), loaded.state};
   ++state_.step;
   state_.loader = NextLoaderState(loaded.state, batches_per_epoch_);
@@ -361,14 +381,14 @@ void Run::ReportProgress(const TrainedStep& step, StepTimes* times) {
   LogStep(r, step.from, images_per_s, times->window_wait / times->window_steps);
   char line[400];
   std::snprintf(line, sizeof(line),
-                "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f%s  conf %.5f  lr %.1e  "
+                "epoch %lld/%lld  step %lld/%lld  total %.5f  pm %.5f vr %.5f ds %.5f dc %.5f%s%s  conf %.5f  lr %.1e  "
                 "%.2f img/s%s  ETA %s",
                 static_cast<long long>(step.from.epoch + 1),
                 static_cast<long long>((total_steps_ + batches_per_epoch_ - 1) / batches_per_epoch_),
                 static_cast<long long>(state_.step), static_cast<long long>(total_steps_), r.depth.total,
                 r.depth.pm, r.depth.vr, r.depth.ds, r.depth.dc,
                 o_.loss == AppearanceChoice::kSsimL1 ? (" ssim " + std::to_string(r.depth.ssim)).c_str() : "",
-                r.confidence, r.learning_rate, images_per_s,
+                hints_.empty() ? "" : HintText(r).c_str(), r.confidence, r.learning_rate, images_per_s,
                 comm_->distributed()
                     ? ("  comm " + std::to_string(times->window_comm / times->window_steps).substr(0, 5) + " s/step")
                           .c_str()

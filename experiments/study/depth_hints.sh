@@ -1,0 +1,73 @@
+#!/usr/bin/env bash
+# Issue 25: does a target found by search bring the thin structures (poles, trunks, far cars)
+# into a net? Not the paper's loss: Depth Hints (train --hints, src/losses/hint_loss.h), the
+# search the per-image optimiser of Eq. 2. Into $OUT of depth_hints.conf:
+#   1. the hints: depth_hints on the default world's training pairs at the input size ($HINTS,
+#      git-ignored), and the left hints of thin_structures.sh's 52 training frames (every 13th)
+#      scored like the nets there, beside the study's zncc_s1 where its prediction is local:
+#      $OUT/narrow_foreground/train/;
+#   2. the run of depth_hints_runs.txt (train_runs.sh with the .conf's TRAIN_FLAGS: resumable,
+#      evaluated on the study's test frames when it ends; the untrained net comes with it);
+#   3. its thin-structure scores on the study's test (dense) and KITTI 2015 frames beside the
+#      study's zncc_s1 (and the per-image optimiser, where its stacks are local):
+#      $OUT/narrow_foreground/{dense,kitti}/;
+#   4. the paired comparison with zncc_s1 over the test images (compare_runs): $OUT/comparison/;
+#   5. the confidence figure, zncc_hints_s1 against zncc_s1: $OUT/confidence_figure.png.
+#   bash experiments/study/depth_hints.sh [experiments/study/depth_hints.conf]
+# About 10 minutes of hints and an hour of training on 2 cores; nothing else may compute
+# meanwhile. Rerun after an interruption: the run resumes from its checkpoint. The prediction
+# stacks are not committed: on a fresh clone steps 3 and 5 keep what is committed.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+conf=${1:-experiments/study/depth_hints.conf}
+source "$conf"
+bin=build/experiments
+start=$(date +%s)
+stage() { echo "== depth hints: $1 (at $(( $(date +%s) - start )) s)"; }
+p=$OUT/predictions
+run=$(awk '!/^#/ && NF {print $1; exit}' "$RUNS_FILE")
+
+stage "hints: $HINTS"
+source experiments/synthesize_kitti/make_world.sh
+make_world "$WORLD_DEFAULT" "$THREADS" "${WORLD_FLAGS[@]}"
+[[ -f $HINTS ]] ||
+  "$bin/depth_hints" --data_path "$WORLD_DEFAULT" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
+    --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --threads "$THREADS" --out "$HINTS"
+frames=$STUDY/lists/train_frames.txt
+[[ -f $p/train_frames/hints/test/disparities.npy ]] ||
+  "$bin/depth_hints" --data_path "$WORLD_DEFAULT" --filenames_file "$frames" --width "$INPUT_WIDTH" \
+    --height "$INPUT_HEIGHT" --threads "$THREADS" --left_out "$p/train_frames/hints/test/disparities.npy" > /dev/null
+runs=("hints=$p/train_frames/hints")
+[[ -f $STUDY/predictions/train_frames/zncc_s1/test/disparities.npy ]] && runs+=("zncc_s1=$STUDY/predictions/train_frames/zncc_s1")
+"$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$frames" \
+  --runs "$(IFS=,; echo "${runs[*]}")" --out "$OUT/narrow_foreground/train" > /dev/null
+
+stage "training $run (log: $OUT/logs/train.log)"
+mkdir -p "$OUT/logs"
+bash experiments/study/train_runs.sh "$conf" >> "$OUT/logs/train.log" 2>&1 ||
+  { tail -n 5 "$OUT/logs/train.log" >&2; exit 1; }
+
+stage "thin structures, comparison and confidence figure"
+if [[ -f $p/$run/test/disparities.npy ]]; then
+  score() {  # split gt_path list set [label=folder...]
+    local split=$1 gt=$2 list=$3 set=$4 out=()
+    shift 4
+    for r in "$run=$p/$run" "zncc_s1=$STUDY/predictions/zncc_s1" "$@"; do
+      [[ -f ${r#*=}/$set/disparities.npy ]] && out+=("$r")
+    done
+    "$bin/narrow_foreground" --split "$split" --gt_path "$gt" --filenames_file "$list" \
+      --runs "$(IFS=,; echo "${out[*]}")" --out "$OUT/narrow_foreground/$split" > /dev/null
+  }
+  score dense "$WORLD_DEFAULT" "$OUT/lists/test_files.txt" test
+  score kitti "$WORLD_DEFAULT/kitti2015" "$OUT/lists/kitti2015_files.txt" kitti2015 \
+    "optimizer_256px=$STUDY/predictions/optimizer_256px" "optimizer=$STUDY/predictions/optimizer"
+  "$bin/confidence_figure" --data_path "$WORLD_DEFAULT" --filenames_file "$OUT/lists/test_files.txt" \
+    --run_a "$p/$run/test" --run_b "$STUDY/predictions/zncc_s1/test" --label_a "$run" --label_b zncc_s1 \
+    --out "$OUT/confidence_figure.png" > /dev/null
+else
+  echo "depth hints: no $p/$run/test/disparities.npy (a fresh clone); kept $OUT/narrow_foreground and the figure"
+fi
+"$bin/compare_runs" --a "$OUT:$run" --b "$STUDY:zncc_s1" \
+  --metrics eigen80:abs_rel,dense:abs_rel,kitti:d1_all,eigen80:a1,conf_net:abs_rel_ause,conf_net:d1_auc \
+    --out "$OUT/comparison" > /dev/null
+stage "done: $OUT/narrow_foreground/{train,dense,kitti}/summary.md, $OUT/comparison/summary.md"
