@@ -14,6 +14,7 @@ zdepth_add_experiment(local_descent local_descent_main.cpp)
 target_link_libraries(local_descent PRIVATE zdepth_study)
 zdepth_add_experiment(depth_hints depth_hints_main.cpp)
 zdepth_add_experiment(compare_runs compare_runs_main.cpp)
+zdepth_add_experiment(hint_coverage hint_coverage_main.cpp)
 target_link_libraries(compare_runs PRIVATE zdepth_study)
 
 # Bad input is a clear error and a non-zero exit (the loss_landscape CLI test driver).

@@ -3,15 +3,17 @@
 # into a net? Not the paper's loss: Depth Hints (train --hints, src/losses/hint_loss.h), the
 # search the per-image optimiser of Eq. 2. Into $OUT of depth_hints.conf:
 #   1. the hints: depth_hints on the default world's training pairs at the input size ($HINTS,
-#      git-ignored), and the left hints of thin_structures.sh's 52 training frames (every 13th)
-#      scored like the nets there, beside the study's zncc_s1 where its prediction is local:
-#      $OUT/narrow_foreground/train/;
+#      git-ignored; --source $HINT_SOURCE: optimizer, or gt for depth_hints_gt.conf's control),
+#      and the left hints of thin_structures.sh's 52 training frames (every 13th) scored like
+#      the nets there, beside the study's zncc_s1 and, once trained, the run's own prediction of
+#      them, where these are local: $OUT/narrow_foreground/train/;
 #   2. the run of depth_hints_runs.txt (train_runs.sh with the .conf's TRAIN_FLAGS: resumable,
 #      evaluated on the study's test frames when it ends; the untrained net comes with it);
 #   3. its thin-structure scores on the study's test (dense) and KITTI 2015 frames beside the
 #      study's zncc_s1 (and the per-image optimiser, where its stacks are local):
 #      $OUT/narrow_foreground/{dense,kitti}/;
-#   4. the paired comparison with zncc_s1 over the test images (compare_runs): $OUT/comparison/;
+#   4. the paired comparison of the evaluated runs with the study's runs of the same loss and
+#      seed, over the test images and the seeds (compare_runs): $OUT/comparison/;
 #   5. the confidence figure, zncc_hints_s1 against zncc_s1: $OUT/confidence_figure.png.
 #   bash experiments/study/depth_hints.sh [experiments/study/depth_hints.conf]
 # About 10 minutes of hints and an hour of training on 2 cores; nothing else may compute
@@ -25,24 +27,34 @@ bin=build/experiments
 start=$(date +%s)
 stage() { echo "== depth hints: $1 (at $(( $(date +%s) - start )) s)"; }
 p=$OUT/predictions
-run=$(awk '!/^#/ && NF {print $1; exit}' "$RUNS_FILE")
+# The runs of RUNS_FILE (name loss world seed) and their partners without hints, the study's
+# run of the same loss and seed; the first is the figure's.
+runs=() partners=()
+while read -r name loss _ seed; do runs+=("$name"); partners+=("${loss}_s$seed"); done < <(awk '!/^#/ && NF' "$RUNS_FILE")
+run=${runs[0]}
 
 stage "hints: $HINTS"
 source experiments/synthesize_kitti/make_world.sh
 make_world "$WORLD_DEFAULT" "$THREADS" "${WORLD_FLAGS[@]}"
-[[ -f $HINTS ]] ||
-  "$bin/depth_hints" --data_path "$WORLD_DEFAULT" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" \
-    --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" --threads "$THREADS" --out "$HINTS"
+hint_flags=(--source "${HINT_SOURCE:-optimizer}" --data_path "$WORLD_DEFAULT" --width "$INPUT_WIDTH"
+            --height "$INPUT_HEIGHT" --threads "$THREADS")
+[[ -f $HINTS ]] || "$bin/depth_hints" "${hint_flags[@]}" --filenames_file "$WORLD_DEFAULT/splits/train_files.txt" --out "$HINTS"
 frames=$STUDY/lists/train_frames.txt
 [[ -f $p/train_frames/hints/test/disparities.npy ]] ||
-  "$bin/depth_hints" --data_path "$WORLD_DEFAULT" --filenames_file "$frames" --width "$INPUT_WIDTH" \
-    --height "$INPUT_HEIGHT" --threads "$THREADS" --left_out "$p/train_frames/hints/test/disparities.npy" > /dev/null
-runs=("hints=$p/train_frames/hints")
-[[ -f $STUDY/predictions/train_frames/zncc_s1/test/disparities.npy ]] && runs+=("zncc_s1=$STUDY/predictions/train_frames/zncc_s1")
-"$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$frames" \
-  --runs "$(IFS=,; echo "${runs[*]}")" --out "$OUT/narrow_foreground/train" > /dev/null
+  "$bin/depth_hints" "${hint_flags[@]}" --filenames_file "$frames" --left_out "$p/train_frames/hints/test/disparities.npy" > /dev/null
+# score_train: the hints, and the nets' predictions where they are local, on the 52 training frames.
+score_train() {
+  local scored=("hints=$p/train_frames/hints") r
+  for r in "${runs[@]}"; do
+    [[ -f $p/train_frames/$r/test/disparities.npy ]] && scored+=("$r=$p/train_frames/$r")
+  done
+  [[ -f $STUDY/predictions/train_frames/zncc_s1/test/disparities.npy ]] && scored+=("zncc_s1=$STUDY/predictions/train_frames/zncc_s1")
+  "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$frames" \
+    --runs "$(IFS=,; echo "${scored[*]}")" --out "$OUT/narrow_foreground/train" > /dev/null
+}
+score_train
 
-stage "training $run (log: $OUT/logs/train.log)"
+stage "training ${runs[*]} (log: $OUT/logs/train.log)"
 mkdir -p "$OUT/logs"
 bash experiments/study/train_runs.sh "$conf" >> "$OUT/logs/train.log" 2>&1 ||
   { tail -n 5 "$OUT/logs/train.log" >&2; exit 1; }
@@ -50,14 +62,22 @@ bash experiments/study/train_runs.sh "$conf" >> "$OUT/logs/train.log" 2>&1 ||
 stage "thin structures, comparison and confidence figure"
 if [[ -f $p/$run/test/disparities.npy ]]; then
   score() {  # split gt_path list set [label=folder...]
-    local split=$1 gt=$2 list=$3 set=$4 out=()
+    local split=$1 gt=$2 list=$3 set=$4 out=() r candidates=()
     shift 4
-    for r in "$run=$p/$run" "zncc_s1=$STUDY/predictions/zncc_s1" "$@"; do
+    for r in "${runs[@]}"; do candidates+=("$r=$p/$r"); done
+    for r in "${candidates[@]}" "zncc_s1=$STUDY/predictions/zncc_s1" "$@"; do
       [[ -f ${r#*=}/$set/disparities.npy ]] && out+=("$r")
     done
     "$bin/narrow_foreground" --split "$split" --gt_path "$gt" --filenames_file "$list" \
       --runs "$(IFS=,; echo "${out[*]}")" --out "$OUT/narrow_foreground/$split" > /dev/null
   }
+  for r in "${runs[@]}"; do
+    ckpt=$OUT/runs/$r/checkpoints/latest.ckpt
+    [[ -f $ckpt && ! -f $p/train_frames/$r/test/disparities.npy ]] &&
+      "$bin/predict" --checkpoint "$ckpt" --data_path "$WORLD_DEFAULT" --filenames_file "$frames" --pictures=false \
+        --pm_confidence=false --out "$p/train_frames/$r/test" > /dev/null
+  done
+  score_train
   score dense "$WORLD_DEFAULT" "$OUT/lists/test_files.txt" test
   score kitti "$WORLD_DEFAULT/kitti2015" "$OUT/lists/kitti2015_files.txt" kitti2015 \
     "optimizer_256px=$STUDY/predictions/optimizer_256px" "optimizer=$STUDY/predictions/optimizer"
@@ -67,7 +87,13 @@ if [[ -f $p/$run/test/disparities.npy ]]; then
 else
   echo "depth hints: no $p/$run/test/disparities.npy (a fresh clone); kept $OUT/narrow_foreground and the figure"
 fi
-"$bin/compare_runs" --a "$OUT:$run" --b "$STUDY:zncc_s1" \
+evaluated_runs=() evaluated_partners=()
+for i in "${!runs[@]}"; do
+  [[ -f $OUT/eval/${runs[i]}/evaluated ]] || continue
+  evaluated_runs+=("${runs[i]}")
+  evaluated_partners+=("${partners[i]}")
+done
+"$bin/compare_runs" --a "$OUT:$(IFS=,; echo "${evaluated_runs[*]}")" --b "$STUDY:$(IFS=,; echo "${evaluated_partners[*]}")" \
   --metrics eigen80:abs_rel,dense:abs_rel,kitti:d1_all,eigen80:a1,conf_net:abs_rel_ause,conf_net:d1_auc \
     --out "$OUT/comparison" > /dev/null
 stage "done: $OUT/narrow_foreground/{train,dense,kitti}/summary.md, $OUT/comparison/summary.md"

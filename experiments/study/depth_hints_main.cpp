@@ -9,6 +9,10 @@
 //   depth_hints --data_path data/synthetic_kitti --filenames_file results/study/lists/train_files.txt
 //       --width 256 --height 128 --out results/study/depth_hints/hints.npy
 //
+// --source gt takes the hints from the world's dense GT instead (a control, not a search: are
+// hints that hold every pole enough?): the left map the GT disparity f B / depth sampled at
+// the input pixels' centres, the right one carried from it (RightFromLeft), 0 where unknown.
+//
 // flags -> validate -> open the list -> per pair (in parallel, one thread each): load, range,
 // optimise -> write. --out is one .npy of 2N maps for N pairs: map 2n the left disparity of
 // pair n, map 2n + 1 its right, in fractions of the width (the layout train --hints reads);
@@ -16,7 +20,9 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <optional>
 #include <cstdio>
 #include <filesystem>
 #include <stdexcept>
@@ -27,6 +33,8 @@
 #include <glog/logging.h>
 
 #include "src/data/stereo_dataset.h"
+#include "src/kitti/kitti_png.h"
+#include "src/training/validation.h"
 #include "src/io/stereo_pair.h"
 #include "src/kitti/npy.h"
 #include "src/optimize/coarse_to_fine.h"
@@ -38,6 +46,7 @@ DEFINE_int32(width, 256, "Width of the pairs the optimiser sees: the nets' --inp
 DEFINE_int32(height, 128, "Their height: the nets' --input_height.");
 DEFINE_int32(max_iterations, 25, "Ceres iterations per round and level (optimize_disparity's default).");
 DEFINE_int32(max_rounds, 2, "Solves per level between L_DC tap rebuilds (optimize_disparity's default).");
+DEFINE_string(source, "optimizer", "'optimizer': the per-image optimiser of Eq. 2; 'gt': the world's dense GT (a control).");
 DEFINE_int32(threads, 2, "Pairs optimised at once, one thread each.");
 DEFINE_string(out, "", "The .npy of the hints to write (2N x height x width), the stack train --hints reads.");
 DEFINE_string(left_out, "", "Also (or only) the N left maps as a .npy, the layout of predict's disparities.npy "
@@ -52,6 +61,8 @@ void ValidateFlags() {
   if (FLAGS_width < 16 || FLAGS_height < 16) throw InputError("--width and --height must be >= 16");
   if (FLAGS_max_iterations < 0 || FLAGS_max_rounds < 1) throw InputError("--max_iterations >= 0 and --max_rounds >= 1");
   if (FLAGS_threads < 1) throw InputError("--threads must be >= 1");
+  if (FLAGS_source != "optimizer" && FLAGS_source != "gt")
+    throw InputError("--source must be 'optimizer' or 'gt', not '" + FLAGS_source + "'");
 }
 
 DisparityOptimizerOptions OptimizerOptions() {
@@ -76,12 +87,37 @@ void HintPair(const StereoDataset& dataset, int i, DisparityOptimizerOptions opt
   }
 }
 
+// The GT hints of one pair: the left disparity at the centre of each input pixel, the right one
+// carried from it.
+void GtHintPair(const DenseGroundTruth& gt, float* maps) {
+  const Image depth = kitti::ReadKittiDepthPng(gt.depth_path);
+  const int w = FLAGS_width, h = FLAGS_height;
+  std::vector<double> left(static_cast<std::size_t>(w) * h, 0.0);
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const int X = std::min(depth.width - 1, static_cast<int>((x + 0.5) * depth.width / w));
+      const int Y = std::min(depth.height - 1, static_cast<int>((y + 0.5) * depth.height / h));
+      const float z = depth.at(0, Y, X);
+      if (z > 0.0f) left[static_cast<std::size_t>(y) * w + x] = gt.focal_baseline / z * w / depth.width;  // px at w
+    }
+  const std::vector<double> right = RightFromLeft(left, w, h);
+  for (std::size_t k = 0; k < left.size(); ++k) {
+    maps[k] = static_cast<float>(left[k] / w);
+    maps[left.size() + k] = static_cast<float>(right[k] / w);
+  }
+}
+
 int Run() {
   ValidateFlags();
   const DisparityOptimizerOptions options = OptimizerOptions();
   const StereoDataset dataset = StereoDataset::Open(FLAGS_data_path, FLAGS_filenames_file);
   const int n = dataset.size();
   if (n < 1) throw InputError("file list '" + FLAGS_filenames_file + "' has no pair");
+  std::optional<std::vector<DenseGroundTruth>> gt;
+  if (FLAGS_source == "gt") {
+    gt = FindDenseGroundTruth(dataset);
+    if (!gt) throw InputError("--source gt: not every pair of '" + FLAGS_filenames_file + "' has dense GT and calibration");
+  }
   for (const std::string& file : {FLAGS_out, FLAGS_left_out}) {
     const std::filesystem::path out(file);
     if (out.has_parent_path()) std::filesystem::create_directories(out.parent_path());
@@ -99,7 +135,8 @@ int Run() {
 #pragma omp parallel for schedule(dynamic, 1)
   for (int i = 0; i < n; ++i) {
     try {
-      HintPair(dataset, i, options, hints.data.data() + i * pair_values);
+      if (gt) GtHintPair((*gt)[i], hints.data.data() + i * pair_values);
+      else HintPair(dataset, i, options, hints.data.data() + i * pair_values);
     } catch (const std::exception& e) {
 #pragma omp critical(depth_hints_error)
       if (error.empty()) error = dataset.LeftPath(i) + ": " + e.what();

@@ -41,12 +41,47 @@ void AppearanceRow(const StereoPyramid& pyramid, View view, const float* e, int 
   }
 }
 
+// Row y of view v: m_v into mask_row, a_v(x; d) and a_v(x; h) into a_d, a_h (W).
+void MaskRow(const StereoPyramid& pyramid, View view, const float* d, const float* h, int y,
+             const StereoLossOptions& options, std::vector<float>* term, double* a_d, double* a_h,
+             std::uint8_t* mask_row) {
+  AppearanceRow(pyramid, view, d, y, options, term, a_d);
+  AppearanceRow(pyramid, view, h, y, options, term, a_h);
+  const int width = pyramid.width(0);
+  const std::size_t row = static_cast<std::size_t>(y) * width;
+  for (int x = 0; x < width; ++x) mask_row[x] = h[row + x] > 0.0f && a_h[x] < a_d[x] ? 1 : 0;
+}
+
+void CheckOptions(const StereoLossOptions& options) {
+  const std::string invalid = ValidateStereoLossOptions(options);
+  if (!invalid.empty()) throw std::invalid_argument("HintLoss: " + invalid);
+}
+
 }  // namespace
+
+void HintMask(const StereoPyramid& pyramid, View view, const float* d, const float* h,
+              const StereoLossOptions& options, std::uint8_t* mask, float* a_d, float* a_h) {
+  CheckOptions(options);
+  const int width = pyramid.width(0), height = pyramid.height(0);
+#pragma omp parallel
+  {
+    std::vector<float> term(width);
+    std::vector<double> row_d(width), row_h(width);
+#pragma omp for schedule(dynamic, 2)
+    for (int y = 0; y < height; ++y) {
+      const std::size_t row = static_cast<std::size_t>(y) * width;
+      MaskRow(pyramid, view, d, h, y, options, &term, row_d.data(), row_h.data(), mask + row);
+      for (int x = 0; x < width; ++x) {
+        if (a_d != nullptr) a_d[row + x] = static_cast<float>(row_d[x]);
+        if (a_h != nullptr) a_h[row + x] = static_cast<float>(row_h[x]);
+      }
+    }
+  }
+}
 
 HintLossReport HintLossForwardBackward(const StereoPyramid& pyramid, const float* disparity, const float* hint,
                                        const StereoLossOptions& options, double weight, float* grad, double scale) {
-  const std::string invalid = ValidateStereoLossOptions(options);
-  if (!invalid.empty()) throw std::invalid_argument("HintLoss: " + invalid);
+  CheckOptions(options);
   if (!(weight >= 0.0) || !std::isfinite(weight))
     throw std::invalid_argument("HintLoss: the weight must be finite and >= 0, got " + std::to_string(weight));
   const int width = pyramid.width(0), height = pyramid.height(0);
@@ -58,18 +93,18 @@ HintLossReport HintLossForwardBackward(const StereoPyramid& pyramid, const float
   {
     std::vector<float> term(width);
     std::vector<double> a_d(width), a_h(width);
+    std::vector<std::uint8_t> mask(width);
 #pragma omp for schedule(dynamic, 2) collapse(2)
     for (int v = 0; v < 2; ++v) {
       for (int y = 0; y < height; ++y) {
-        const View view = v == 0 ? View::kLeft : View::kRight;
         const float* d = disparity + v * plane;
         const float* h = hint + v * plane;
-        AppearanceRow(pyramid, view, d, y, options, &term, a_d.data());
-        AppearanceRow(pyramid, view, h, y, options, &term, a_h.data());
+        MaskRow(pyramid, v == 0 ? View::kLeft : View::kRight, d, h, y, options, &term, a_d.data(), a_h.data(),
+                mask.data());
         const std::size_t row = static_cast<std::size_t>(y) * width;
         for (int x = 0; x < width; ++x) {
           const std::size_t i = row + x;
-          if (!(h[i] > 0.0f) || !(a_h[x] < a_d[x])) continue;
+          if (!mask[x]) continue;
           row_hinted[v * height + y] += 1.0;
           row_sum[v * height + y] += std::abs(static_cast<double>(d[i]) - h[i]);
           if (grad != nullptr && d[i] != h[i])

@@ -19,6 +19,9 @@
 // log(1 + |D - H|) of depth at every scale; this is the L1 of disparity at full scale, the
 // capacity control's pull (disparity_target_loss.h), so their weights compare.
 
+#include <cstdint>
+
+#include "src/image/stereo_view.h"
 #include "src/losses/paper_loss.h"
 #include "src/losses/stereo_pyramid.h"
 
@@ -28,6 +31,12 @@ struct HintLossReport {
   double loss = 0.0;             // L_H
   double hinted_fraction = 0.0;  // mean of m_v over both views' pixels
 };
+
+// The mask of one view: m_v (H, W) into mask, 1 or 0, and where non-null a_v(x; d) and
+// a_v(x; h) (H, W) into a_d, a_h. d, h: that view's (H, W) maps. For looking inside the term
+// (experiments/study/hint_coverage_main.cpp); L_H below is computed from the same rows.
+void HintMask(const StereoPyramid& pyramid, View view, const float* d, const float* h,
+              const StereoLossOptions& options, std::uint8_t* mask, float* a_d = nullptr, float* a_h = nullptr);
 
 // pyramid:   the item's StereoPyramid (scale 0 is used)
 // disparity: (2, H, W) the network's full-scale left and right disparities, width fractions
