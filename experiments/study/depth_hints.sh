@@ -12,6 +12,8 @@
 #   3. its thin-structure scores on the study's test (dense) and KITTI 2015 frames beside the
 #      study's zncc_s1 (and the per-image optimiser, where its stacks are local):
 #      $OUT/narrow_foreground/{dense,kitti}/;
+#      and where the term supervises the thin pixels of the training frames, for the run's net
+#      and zncc_s1 (hint_coverage): $OUT/hint_coverage/<net>/;
 #   4. the paired comparison of the evaluated runs with the study's runs of the same loss and
 #      seed, over the test images and the seeds (compare_runs): $OUT/comparison/;
 #   5. the confidence figure, zncc_hints_s1 against zncc_s1: $OUT/confidence_figure.png.
@@ -78,6 +80,21 @@ if [[ -f $p/$run/test/disparities.npy ]]; then
         --pm_confidence=false --out "$p/train_frames/$r/test" > /dev/null
   done
   score_train
+  # Where the term supervises, on the same frames: the thin pixels and the GT at the input size
+  # (local_descent's maps, no descent), then hint_coverage of each net against the hints.
+  m=$p/train_frames/maps
+  [[ -f $m/gt.npy ]] ||
+    "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$frames" \
+      --predictions "$p/train_frames/hints/test/disparities.npy" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" \
+      --max_iterations 0 --thin_weight 2 --weights_out "$m/thin.npy" --gt_out "$m/gt.npy" --out "$m/descent" > /dev/null
+  for r in "${runs[@]}" zncc_s1; do
+    net=$p/train_frames/$r/test/disparities.npy
+    [[ $r == zncc_s1 ]] && net=$STUDY/predictions/train_frames/zncc_s1/test/disparities.npy
+    [[ -f $net ]] || continue
+    "$bin/hint_coverage" --data_path "$WORLD_DEFAULT" --filenames_file "$frames" \
+      --hints "$p/train_frames/hints/test/disparities.npy" --predictions "$net" --thin "$m/thin.npy" --gt "$m/gt.npy" \
+      --out "$OUT/hint_coverage/$r" > /dev/null
+  done
   score dense "$WORLD_DEFAULT" "$OUT/lists/test_files.txt" test
   score kitti "$WORLD_DEFAULT/kitti2015" "$OUT/lists/kitti2015_files.txt" kitti2015 \
     "optimizer_256px=$STUDY/predictions/optimizer_256px" "optimizer=$STUDY/predictions/optimizer"
