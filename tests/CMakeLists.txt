@@ -28,6 +28,11 @@ target_link_libraries(study_statistics_test PRIVATE zdepth_study)
 add_dependencies(study_report_test study_report)
 target_compile_definitions(study_report_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
 
+# compare_runs, which its fixture test runs.
+target_link_libraries(compare_runs_test PRIVATE zdepth_study)
+add_dependencies(compare_runs_test compare_runs)
+target_compile_definitions(compare_runs_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")
+
 # The bf16 comparison program its fixture test runs.
 add_dependencies(bf16_compare_test bf16_compare)
 target_compile_definitions(bf16_compare_test PRIVATE ZDEPTH_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -73,6 +73,22 @@ TEST(HintLoss, AHintOffTheTruthLeavesARightPredictionAlone) {
   EXPECT_LT(r.hinted_fraction * 2.0 * kPlane, 0.1 * static_cast<double>(f.visible));
 }
 
+// Unmasked (the supervised control), every pixel with a hint is pulled: the share is the
+// hinted pixels', each derivative +-w scale / (2 H W) by the sign of d - h, also where the
+// prediction is the truth and the hint is not.
+TEST(HintLoss, UnmaskedSupervisesEveryHintedPixel) {
+  const Fixture f;
+  const std::vector<float> d = f.Left(0.0, 0.1f), h = f.Left(3.0, 0.0f);
+  std::vector<float> grad(2 * kPlane, 0.0f);
+  const double w = 2.0, scale = 0.5;
+  const HintLossReport r = HintLossForwardBackward(f.pyramid, d.data(), h.data(), StereoLossOptions{}, w, grad.data(),
+                                                   scale, /*masked=*/false);
+  EXPECT_DOUBLE_EQ(r.hinted_fraction * 2.0 * kPlane, static_cast<double>(f.visible));
+  EXPECT_NEAR(r.loss, w * r.hinted_fraction * 3.0 / kWidth, 1e-6 * r.loss);
+  const float step = static_cast<float>(w * scale / (2.0 * kPlane));
+  for (std::size_t k = 0; k < 2 * kPlane; ++k) EXPECT_EQ(grad[k], h[k] > 0.0f ? -step : 0.0f) << k;
+}
+
 TEST(HintLoss, NoHintIsNoTermAndABadWeightIsAnError) {
   const Fixture f;
   const std::vector<float> d = f.Left(3.0, 0.1f), none(2 * kPlane, 0.0f);

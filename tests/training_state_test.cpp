@@ -134,6 +134,11 @@ TEST(Hints, CheckedOnLoadAndPartOfTheRunRecord) {
   b.hint_weight = 10.0;
   EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(b, 10), "c.ckpt"),
             "checkpoint 'c.ckpt' was made with --hint_weight 1, this run has --hint_weight 10");
+  b.hint_weight = 1.0;
+  b.hint_mask = false;
+  old.erase("hint_mask");
+  EXPECT_EQ(CompareRunOptions(old, RunDefiningOptions(b, 10), "c.ckpt"),
+            "checkpoint 'c.ckpt' was made with --hint_mask true, this run has --hint_mask false");
 }
 
 TEST(AppearanceWeights, CheckedOnLoadAndPartOfTheRunRecord) {

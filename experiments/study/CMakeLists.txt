@@ -31,6 +31,15 @@ if(ZDEPTH_BUILD_TESTS)
   function(narrow_foreground_cli_fails name pattern)
     study_cli_fails(narrow_foreground NarrowForegroundCli ${name} "${pattern}" ${ARGN})
   endfunction()
+  study_cli_fails(depth_hints DepthHintsCli NoFlags "need --data_path, --filenames_file and --out or --left_out")
+  study_cli_fails(depth_hints DepthHintsCli BadSource "--source must be 'optimizer' or 'gt', not 'sgm'"
+                  --data_path /nonexistent --filenames_file ${test_list} --source sgm)
+  study_cli_fails(depth_hints DepthHintsCli MissingList "file list '/nonexistent.txt'"
+                  --data_path /nonexistent --filenames_file /nonexistent.txt)
+  study_cli_fails(compare_runs CompareRunsCli NoFlags "need --a, --b and --out")
+  study_cli_fails(compare_runs CompareRunsCli BadMetric "--metrics: 'eigen80' is not protocol:column"
+                  --a d:a --b d:b --metrics eigen80)
+  study_cli_fails(hint_coverage HintCoverageCli NoFlags "need --data_path, --filenames_file, --hints")
   narrow_foreground_cli_fails(NoFlags "need --gt_path, --filenames_file, --runs and --out")
   narrow_foreground_cli_fails(EigenSplit "--split eigen has sparse GT"
                               --split eigen --gt_path /nonexistent --filenames_file ${test_list} --runs a)

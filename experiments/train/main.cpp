@@ -66,6 +66,9 @@ DEFINE_string(hints, "",
               "views better than the net's disparity, --hint_weight x the L1 pull towards it joins L_total "
               "(src/losses/hint_loss.h). Follows the flips: works with --augment.");
 DEFINE_double(hint_weight, 1.0, "w_H of the --hints term.");
+DEFINE_bool(hint_mask, true, "false: the --hints supervise every pixel they give, not only where they explain the views "
+                             "better than the net (not Depth Hints: a supervised control, e.g. GT hints with "
+                             "--w_p 0 --w_v 0 --w_d 0 --w_c 0).");
 DEFINE_bool(augment, true, "Godard et al.'s augmentation (flip-swap, gamma, brightness, colour; p = 0.5 each).");
 DEFINE_int32(max_nonfinite_steps, 10, "This many non-finite (skipped) steps in a row stop the run with an error.");
 DEFINE_double(mpi_bucket_mb, 4.0, "Under mpirun: gradient bucket size in MB; each bucket's MPI_Iallreduce starts "
@@ -143,6 +146,7 @@ TrainingOptions OptionsFromFlags() {
   o.target_weight = FLAGS_target_weight;
   o.hints = FLAGS_hints;
   o.hint_weight = FLAGS_hint_weight;
+  o.hint_mask = FLAGS_hint_mask;
   o.max_nonfinite_steps = FLAGS_max_nonfinite_steps;
   o.sample_images = FLAGS_sample_images;
   o.ranks = zdepth::dist::Communicator::World().size();

@@ -80,7 +80,8 @@ void HintMask(const StereoPyramid& pyramid, View view, const float* d, const flo
 }
 
 HintLossReport HintLossForwardBackward(const StereoPyramid& pyramid, const float* disparity, const float* hint,
-                                       const StereoLossOptions& options, double weight, float* grad, double scale) {
+                                       const StereoLossOptions& options, double weight, float* grad, double scale,
+                                       bool masked) {
   CheckOptions(options);
   if (!(weight >= 0.0) || !std::isfinite(weight))
     throw std::invalid_argument("HintLoss: the weight must be finite and >= 0, got " + std::to_string(weight));
@@ -99,9 +100,12 @@ HintLossReport HintLossForwardBackward(const StereoPyramid& pyramid, const float
       for (int y = 0; y < height; ++y) {
         const float* d = disparity + v * plane;
         const float* h = hint + v * plane;
-        MaskRow(pyramid, v == 0 ? View::kLeft : View::kRight, d, h, y, options, &term, a_d.data(), a_h.data(),
-                mask.data());
         const std::size_t row = static_cast<std::size_t>(y) * width;
+        if (masked)
+          MaskRow(pyramid, v == 0 ? View::kLeft : View::kRight, d, h, y, options, &term, a_d.data(), a_h.data(),
+                  mask.data());
+        else
+          for (int x = 0; x < width; ++x) mask[x] = h[row + x] > 0.0f ? 1 : 0;
         for (int x = 0; x < width; ++x) {
           const std::size_t i = row + x;
           if (!mask[x]) continue;

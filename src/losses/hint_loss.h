@@ -42,9 +42,13 @@ void HintMask(const StereoPyramid& pyramid, View view, const float* d, const flo
 // disparity: (2, H, W) the network's full-scale left and right disparities, width fractions
 // hint:      (2, H, W) the hints, width fractions (<= 0: none at that pixel)
 // grad:      (2, H, W) or null: += scale * d L_H / d disparity
+// masked:    false: m_v(x) = [h_v(x) > 0], every pixel with a hint supervised, whatever the
+//            appearance terms say. Not Depth Hints: a supervised control (with GT hints and
+//            Eq. 2's weights at 0, plain supervised training).
 // Throws std::invalid_argument for invalid loss options or a negative weight.
 HintLossReport HintLossForwardBackward(const StereoPyramid& pyramid, const float* disparity, const float* hint,
-                                       const StereoLossOptions& options, double weight, float* grad, double scale);
+                                       const StereoLossOptions& options, double weight, float* grad, double scale,
+                                       bool masked = true);
 
 }  // namespace zdepth
 

@@ -89,7 +89,7 @@ StepReport Trainer::Losses(const StereoBatch& batch, bool with_gradients) {
     if (!batch.hints.empty()) {  // both views of scale 0, as the disparity's planes
       const HintLossReport h =
           HintLossForwardBackward(batch.pyramids[b], disparity[0], batch.hints.data() + 2 * b * lpm_.shape.image(),
-                                  options_.loss, options_.hint_weight, grad[0], per_item);
+                                  options_.loss, options_.hint_weight, grad[0], per_item, options_.hint_mask);
       report.hint += per_item * h.loss;
       report.hinted += per_item * h.hinted_fraction;
       report.depth.total += per_item * h.loss;

@@ -51,6 +51,7 @@ struct TrainerOptions {
   // w_H of the hint term (src/losses/hint_loss.h), added to L_total for a batch that carries
   // hints (StereoBatch::hints). Not the paper's: issue 25's Depth Hints.
   double hint_weight = 1.0;
+  bool hint_mask = true;  // false: every hinted pixel supervised (HintLossForwardBackward's masked)
   // Negative control of the learning test only: ConfidenceNet's loss gradient runs with its
   // sign flipped (the depth terms have StereoLossOptions::flipped_backward).
   bool flipped_confidence_backward = false;

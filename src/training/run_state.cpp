@@ -90,7 +90,8 @@ std::string CompareRunOptions(const std::map<std::string, std::string>& stored,
                                                                          {"target_disparity", "none"},
                                                                          {"target_weight", "1"},
                                                                          {"hints", "none"},
-                                                                         {"hint_weight", "1"}};
+                                                                         {"hint_weight", "1"},
+                                                                         {"hint_mask", "true"}};
   for (const auto& [key, value] : current) {
     const auto it = stored.find(key);
     const auto fallback = kDefaultWhenAbsent.find(key);

@@ -147,6 +147,7 @@ TrainerOptions MakeTrainerOptions(const TrainingOptions& o, std::int64_t total_s
     t.left_target = LoadInputMap("--target_disparity", o.target_disparity, o.input_width, o.input_height);
   t.target_weight = o.target_weight;
   t.hint_weight = o.hint_weight;
+  t.hint_mask = o.hint_mask;
   return t;
 }
 
@@ -185,6 +186,7 @@ std::map<std::string, std::string> RunDefiningOptions(const TrainingOptions& o, 
           {"target_weight", number(o.target_weight)},
           {"hints", o.hints.empty() ? "none" : o.hints},
           {"hint_weight", number(o.hint_weight)},
+          {"hint_mask", o.hint_mask ? "true" : "false"},
           {"train_pairs", std::to_string(list_pairs)}};
 }
 

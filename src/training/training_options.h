@@ -65,6 +65,9 @@ struct TrainingOptions {
   // test of a target found by search (experiments/study/depth_hints_main.cpp writes them).
   std::string hints;
   double hint_weight = 1.0;
+  // false: the hints supervise every pixel they give, not only where they explain the views
+  // better (a supervised control; hint_loss.h's masked).
+  bool hint_mask = true;
   // Networks.
   NetworkSize net = NetworkSize::kPaper;
   bool train_confidence = true;
