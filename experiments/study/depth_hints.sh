@@ -87,7 +87,9 @@ if [[ -f $p/$run/test/disparities.npy ]]; then
     "$bin/local_descent" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$frames" \
       --predictions "$p/train_frames/hints/test/disparities.npy" --width "$INPUT_WIDTH" --height "$INPUT_HEIGHT" \
       --max_iterations 0 --thin_weight 2 --weights_out "$m/thin.npy" --gt_out "$m/gt.npy" --out "$m/descent" > /dev/null
-  for r in "${runs[@]}" zncc_s1; do
+  # Unmasked hints (depth_hints_supervised.conf) supervised every pixel: no mask to look into.
+  [[ " ${TRAIN_FLAGS[*]} " == *" --hint_mask=false "* ]] && rm -rf "$OUT/hint_coverage" && coverage=() || coverage=("${runs[@]}" zncc_s1)
+  for r in "${coverage[@]}"; do
     net=$p/train_frames/$r/test/disparities.npy
     [[ $r == zncc_s1 ]] && net=$STUDY/predictions/train_frames/zncc_s1/test/disparities.npy
     [[ -f $net ]] || continue

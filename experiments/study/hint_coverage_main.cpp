@@ -89,11 +89,16 @@ void Write(const Counts& thin, const Counts& all, int frames) {
                   pct(c.teachable, c.pixels), pct(c.teachable_supervised, c.teachable), pct(c.hint_far, c.pixels),
                   pct(c.hint_far_supervised, c.hint_far));
     csv << line;
-    std::snprintf(line, sizeof(line), "| %s | %.0f | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %.1f %% | %.1f %% |\n", name,
-                  c.pixels, pct(c.hint_near, c.pixels), pct(c.net_near, c.pixels), pct(c.supervised, c.pixels),
-                  pct(c.teachable, c.pixels), pct(c.teachable_supervised, c.teachable),
-                  pct(c.hint_far_supervised, c.hint_far));
-    md << line;
+    // A share of no pixels (the GT hints are never far from the GT) is a dash.
+    auto cell = [&](double a, double b) {
+      char text[32];
+      std::snprintf(text, sizeof(text), "%.1f %%", pct(a, b));
+      return b > 0 ? std::string(text) : std::string("-");
+    };
+    md << "| " << name << " | " << static_cast<long long>(c.pixels) << " | " << cell(c.hint_near, c.pixels) << " | "
+       << cell(c.net_near, c.pixels) << " | " << cell(c.supervised, c.pixels) << " | " << cell(c.teachable, c.pixels)
+       << " | " << cell(c.teachable_supervised, c.teachable) << " | " << cell(c.hint_far_supervised, c.hint_far)
+       << " |\n";
   }
 }
 
