@@ -51,6 +51,12 @@ score_train() {
     [[ -f $p/train_frames/$r/test/disparities.npy ]] && scored+=("$r=$p/train_frames/$r")
   done
   [[ -f $STUDY/predictions/train_frames/zncc_s1/test/disparities.npy ]] && scored+=("zncc_s1=$STUDY/predictions/train_frames/zncc_s1")
+  # A fresh clone lacks the nets' stacks: keep a summary that scored more than is local now.
+  local summary=$OUT/narrow_foreground/train/summary.csv
+  if [[ -f $summary ]] && tail -n +2 "$summary" | cut -d, -f1 | grep -qvxF -f <(printf '%s\n' "${scored[@]%%=*}"); then
+    echo "depth hints: kept $OUT/narrow_foreground/train (it scored nets whose predictions are not local)"
+    return
+  fi
   "$bin/narrow_foreground" --split dense --gt_path "$WORLD_DEFAULT" --filenames_file "$frames" \
     --runs "$(IFS=,; echo "${scored[*]}")" --out "$OUT/narrow_foreground/train" > /dev/null
 }
