@@ -81,7 +81,8 @@ if [[ -f $p/$run/test/disparities.npy ]]; then
   }
   for r in "${runs[@]}"; do
     ckpt=$OUT/runs/$r/checkpoints/latest.ckpt
-    [[ -f $ckpt && ! -f $p/train_frames/$r/test/disparities.npy ]] &&
+    # Again when the checkpoint is newer (a run trained again with another budget).
+    [[ -f $ckpt && ( ! -f $p/train_frames/$r/test/disparities.npy || $ckpt -nt $p/train_frames/$r/test/disparities.npy ) ]] &&
       "$bin/predict" --checkpoint "$ckpt" --data_path "$WORLD_DEFAULT" --filenames_file "$frames" --pictures=false \
         --pm_confidence=false --out "$p/train_frames/$r/test" > /dev/null
   done
