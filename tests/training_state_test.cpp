@@ -94,6 +94,15 @@ TEST(RunRecord, ACheckpointWithoutAPrecisionRanFp32) {
 // --appearance_weights (issue 25's diagnostic, not the paper's loss): one map of the input
 // size with finite weights >= 0, never with the augmentation's flips, and part of the run
 // record, a checkpoint without it having run without weights.
+// The smallest valid options the run-record tests change one flag of.
+TrainingOptions SmallRun() {
+  TrainingOptions o;
+  o.filenames_file = "train.txt";
+  o.out = "out";
+  o.input_width = o.input_height = 128;
+  return o;
+}
+
 // --hints: 2 maps per training pair at the input size, checked on load; part of the run record
 // (a checkpoint without the keys ran without hints); its weight must be > 0; works with the
 // augmentation (the loader flips the hints with their pair).
@@ -115,10 +124,7 @@ TEST(Hints, CheckedOnLoadAndPartOfTheRunRecord) {
   }
   fs::remove(path);
 
-  TrainingOptions a;
-  a.filenames_file = "train.txt";
-  a.out = "out";
-  a.input_width = a.input_height = 128;
+  const TrainingOptions a = SmallRun();
   TrainingOptions b = a;
   b.hints = path;
   EXPECT_EQ(ValidateTrainingOptions(b), "");
@@ -158,10 +164,7 @@ TEST(AppearanceWeights, CheckedOnLoadAndPartOfTheRunRecord) {
   }
   fs::remove(path);
 
-  TrainingOptions a;
-  a.filenames_file = "train.txt";
-  a.out = "out";
-  a.input_width = a.input_height = 128;
+  const TrainingOptions a = SmallRun();
   TrainingOptions b = a;
   b.appearance_weights = path;
   EXPECT_NE(ValidateTrainingOptions(b).find("--augment=false"), std::string::npos);

@@ -33,6 +33,7 @@
 #include <glog/logging.h>
 
 #include "src/data/stereo_dataset.h"
+#include "src/image/centre_pixel.h"
 #include "src/kitti/kitti_png.h"
 #include "src/training/validation.h"
 #include "src/io/stereo_pair.h"
@@ -95,9 +96,7 @@ void GtHintPair(const DenseGroundTruth& gt, float* maps) {
   std::vector<double> left(static_cast<std::size_t>(w) * h, 0.0);
   for (int y = 0; y < h; ++y)
     for (int x = 0; x < w; ++x) {
-      const int X = std::min(depth.width - 1, static_cast<int>((x + 0.5) * depth.width / w));
-      const int Y = std::min(depth.height - 1, static_cast<int>((y + 0.5) * depth.height / h));
-      const float z = depth.at(0, Y, X);
+      const float z = depth.at(0, CentrePixel(y, h, depth.height), CentrePixel(x, w, depth.width));
       if (z > 0.0f) left[static_cast<std::size_t>(y) * w + x] = gt.focal_baseline / z * w / depth.width;  // px at w
     }
   const std::vector<double> right = RightFromLeft(left, w, h);

@@ -40,6 +40,7 @@
 #include "experiments/study/paired_bootstrap.h"
 #include "src/eval/kitti_evaluation.h"
 #include "src/eval/kitti_test_set.h"
+#include "src/image/centre_pixel.h"
 #include "src/image/pyramid.h"
 #include "src/eval/narrow_foreground.h"
 #include "src/io/file_bytes.h"
@@ -121,23 +122,16 @@ DisparityOptimizerOptions DescentOptions(int width) {
 
 std::vector<double> ToField(const Image& px) { return std::vector<double>(px.data.begin(), px.data.end()); }
 
-// The full pixel at the centre of level pixel (x, y) of a width x height level.
-int FullColumn(int x, int width, const Image& gt) {
-  return std::min(gt.width - 1, static_cast<int>((x + 0.5) * gt.width / width));
-}
-int FullRow(int y, int height, const Image& gt) {
-  return std::min(gt.height - 1, static_cast<int>((y + 0.5) * gt.height / height));
-}
-
 Image GtAtLevel(const Image& gt, int width, int height) {
   Image out(width, height, 1, 0.0f);
   for (int y = 0; y < height; ++y)
-    for (int x = 0; x < width; ++x) out.at(0, y, x) = gt.at(0, FullRow(y, height, gt), FullColumn(x, width, gt)) / gt.width;
+    for (int x = 0; x < width; ++x)
+      out.at(0, y, x) = gt.at(0, CentrePixel(y, height, gt.height), CentrePixel(x, width, gt.width)) / gt.width;
   return out;
 }
 
 // The GT (full size, px) on the narrow-foreground pixels, each level pixel reading the full
-// pixel at its centre: a 12 px pole at 1242 keeps its 2-3 columns at 256.
+// pixel at its centre (CentrePixel).
 // weights: 1, and --thin_weight where pasted.
 std::size_t PasteNarrowForeground(const Image& gt, const NarrowForeground& narrow, int width, int height,
                                   std::vector<double>* left, Image* weights) {
@@ -145,9 +139,9 @@ std::size_t PasteNarrowForeground(const Image& gt, const NarrowForeground& narro
   std::size_t pasted = 0;
   const double to_level = static_cast<double>(width) / gt.width;
   for (int y = 0; y < height; ++y) {
-    const int Y = FullRow(y, height, gt);
+    const int Y = CentrePixel(y, height, gt.height);
     for (int x = 0; x < width; ++x) {
-      const int X = FullColumn(x, width, gt);
+      const int X = CentrePixel(x, width, gt.width);
       if (!narrow.mask[static_cast<std::size_t>(Y) * gt.width + X]) continue;
       (*left)[static_cast<std::size_t>(y) * width + x] = to_level * gt.at(0, Y, X);
       weights->at(0, y, x) = static_cast<float>(FLAGS_thin_weight);
