@@ -197,6 +197,35 @@ TEST_F(TrainingEndToEnd, AKilledRunResumesBitIdentically) {
   EXPECT_EQ(ReadFile(out + "/val.csv"), ReadFile(root_ + "/reference/val.csv"));
 }
 
+// --keep_every_steps 4 keeps checkpoints/step_{4,8,12}.ckpt and nothing else, changes nothing
+// that is trained (its last kept checkpoint and latest.ckpt equal the reference run's), and a
+// kept checkpoint holds the whole run state of its step: resumed from step_4.ckpt, the run ends
+// with the reference's latest.ckpt.
+TEST_F(TrainingEndToEnd, KeptCheckpointsHoldTheirStepAndChangeNothing) {
+  const Outcome& reference = Reference();
+  ASSERT_EQ(reference.code, 0) << reference.output;
+  const std::string out = root_ + "/kept";
+  const Outcome kept = RunProgram(kTrain, Args(out, {"--keep_every_steps", "4"}), out + ".log");
+  ASSERT_EQ(kept.code, 0) << kept.output;
+  int files = 0;
+  for (const auto& entry : fs::directory_iterator(out + "/checkpoints"))
+    files += entry.path().filename().string().rfind("step_", 0) == 0;
+  EXPECT_EQ(files, 3);
+  for (int step : {4, 8, 12}) EXPECT_EQ(CheckpointStep(out + "/checkpoints/step_" + std::to_string(step) + ".ckpt"), step);
+  const std::string end = ReadFile(Latest(root_ + "/reference"));
+  EXPECT_TRUE(ReadFile(Latest(out)) == end);
+  EXPECT_TRUE(ReadFile(out + "/checkpoints/step_12.ckpt") == end);
+
+  const std::string from = root_ + "/from_step_4";
+  fs::create_directories(from + "/checkpoints");
+  fs::copy_file(out + "/checkpoints/step_4.ckpt", Latest(from));
+  const Outcome resumed = RunProgram(kTrain, Args(from, {"--resume"}), from + ".log");
+  ASSERT_EQ(resumed.code, 0) << resumed.output;
+  EXPECT_NE(resumed.output.find("resumed at step 4"), std::string::npos) << resumed.output;
+  EXPECT_TRUE(ReadFile(Latest(from)) == end) << "the run resumed from step_4.ckpt ends elsewhere";
+  EXPECT_NE(RunProgram(kTrain, Args(root_ + "/bad_keep", {"--keep_every_steps", "-1"}), root_ + "/bad_keep.log").code, 0);
+}
+
 TEST_F(TrainingEndToEnd, SigtermSavesAndTheRunResumesBitIdentically) {
   const Outcome& reference = Reference();
   ASSERT_EQ(reference.code, 0) << reference.output;

@@ -77,7 +77,8 @@ train_one() {  # name loss world seed
               --input_width "$INPUT_WIDTH" --input_height "$INPUT_HEIGHT" --batch_size "$BATCH"
               --seed "$seed" --threads "$THREADS" --learning_rate "$LEARNING_RATE" --max_steps "$STEPS" --save_every_steps "$SAVE_EVERY"
               --val_every_steps "$VAL_EVERY" --log_every_steps "$LOG_EVERY" --out "$out"
-              ${TRAIN_FLAGS[@]+"${TRAIN_FLAGS[@]}"})  # the .conf's extra flags of every run (bf16.conf)
+              ${TRAIN_FLAGS[@]+"${TRAIN_FLAGS[@]}"}  # the .conf's extra flags of every run (bf16.conf)
+              --keep_every_steps "${KEEP_EVERY:-0}")  # checkpoints kept at several budgets (depth_hints_supervised_long.conf)
   if [[ -f $out/checkpoints/latest.ckpt ]] && same_budget "$out"; then
     echo "== $name: resuming"; args+=(--resume)
     time_killed_piece "$out"

@@ -48,6 +48,8 @@ DEFINE_uint64(seed, 1, "Seed of the initial weights, the epoch shuffles and the 
 DEFINE_string(out, "", "Run folder: checkpoints/, log.csv, val.csv, curves.png, samples.png.");
 DEFINE_bool(resume, false, "Continue the run in --out from checkpoints/latest.ckpt (same options required).");
 DEFINE_int64(save_every_steps, 1000, "Checkpoint (and pictures) interval in steps; also saved at the end.");
+DEFINE_int64(keep_every_steps, 0, "0: none; N: also keep checkpoints/step_<s>.ckpt at every step s divisible by N "
+             "(a run evaluated at several budgets); not part of the run record.");
 DEFINE_int64(log_every_steps, 50, "Progress line and log.csv row interval in steps (step 1 is always logged).");
 DEFINE_int64(val_every_steps, 500, "Validation interval in steps (with --val_filenames_file).");
 DEFINE_int32(threads, 2, "OpenMP threads of the training step.");
@@ -136,6 +138,7 @@ TrainingOptions OptionsFromFlags() {
   o.out = FLAGS_out;
   o.resume = FLAGS_resume;
   o.save_every_steps = FLAGS_save_every_steps;
+  o.keep_every_steps = FLAGS_keep_every_steps;
   o.log_every_steps = FLAGS_log_every_steps;
   o.val_every_steps = FLAGS_val_every_steps;
   o.threads = FLAGS_threads;

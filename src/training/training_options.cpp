@@ -77,6 +77,7 @@ std::string ValidateTrainingOptions(const TrainingOptions& o) {
                                  positive(o.sample_images, "--sample_images")})
     if (!bad.empty()) return bad;
   if (o.max_steps < -1) return "--max_steps must be >= 0 (or -1 for --num_epochs), got " + std::to_string(o.max_steps);
+  if (o.keep_every_steps < 0) return "--keep_every_steps must be >= 0, got " + std::to_string(o.keep_every_steps);
   if (o.prefetch_batches < 0) return "--prefetch_batches must be >= 0, got " + std::to_string(o.prefetch_batches);
   if (!(o.learning_rate > 0.0) || !std::isfinite(o.learning_rate))
     return "--learning_rate must be a finite number > 0, got " + std::to_string(o.learning_rate);

@@ -78,6 +78,10 @@ struct TrainingOptions {
   std::string out;
   bool resume = false;
   std::int64_t save_every_steps = 1000;
+  // 0: none; N: also checkpoints/step_<s>.ckpt at every step s divisible by N, never
+  // overwritten (to evaluate a run at several budgets). Not part of the run record: it does
+  // not change what is trained.
+  std::int64_t keep_every_steps = 0;
   std::int64_t log_every_steps = 50;
   std::int64_t val_every_steps = 500;
   int threads = 2;

@@ -33,6 +33,9 @@ namespace fs = std::filesystem;
 
 std::string LatestCheckpointPath(const std::string& out) { return out + "/checkpoints/latest.ckpt"; }
 std::string BestCheckpointPath(const std::string& out) { return out + "/checkpoints/best.ckpt"; }
+std::string KeptCheckpointPath(const std::string& out, std::int64_t step) {
+  return out + "/checkpoints/step_" + std::to_string(step) + ".ckpt";
+}
 
 namespace {
 
@@ -117,6 +120,7 @@ class Run {
   void ReportProgress(const TrainedStep& step, StepTimes* times);
   bool ValidationDue() const { return val_ && state_.step % o_.val_every_steps == 0; }
   bool CheckpointDue() const { return state_.step % o_.save_every_steps == 0 && state_.step < total_steps_; }
+  bool KeepDue() const { return o_.keep_every_steps > 0 && state_.step % o_.keep_every_steps == 0; }
   void SaveLatest();  // latest.ckpt and the pictures
   void NoteInterruption(bool stopped, TrainingRunResult* result) const;
   void FillResult(const StepTimes& times, TrainingRunResult* result) const;
@@ -468,11 +472,13 @@ TrainingRunResult Run::Execute() {
     if (ProgressDue()) ReportProgress(step, &times);
     if (ValidationDue()) ValidateAndKeepBest();
     if (CheckpointDue()) SaveLatest();
+    if (KeepDue() && state_.step < total_steps_) Save(KeptCheckpointPath(o_.out, state_.step));
   }
   TrainingRunResult result;
   NoteInterruption(stopped, &result);
   if (val_ && !result.interrupted && state_.best_step < 0) ValidateAndKeepBest();  // a run shorter than one interval
   SaveLatest();
+  if (KeepDue()) Save(KeptCheckpointPath(o_.out, state_.step));  // the state latest.ckpt holds
   FillResult(times, &result);
   ReportEnd(result);
   return result;

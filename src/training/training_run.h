@@ -6,6 +6,7 @@
 // progress lines, log.csv / val.csv, checkpoints with the full run state, resume, pictures
 // and validation. Files under options.out:
 //   checkpoints/latest.ckpt   every --save_every_steps, at the end and on SIGINT/SIGTERM
+//   checkpoints/step_<s>.ckpt the run at step s, every --keep_every_steps (when > 0), kept
 //   checkpoints/best.ckpt     the lowest validation L_total so far (with a validation list)
 //   log.csv                   step, epoch, total, pm, vr, ds, dc, conf, lr, images_per_s,
 //                             load_wait_s, skipped (every --log_every_steps and step 1)
@@ -37,6 +38,7 @@ struct TrainingRunResult {
 
 std::string LatestCheckpointPath(const std::string& out);
 std::string BestCheckpointPath(const std::string& out);
+std::string KeptCheckpointPath(const std::string& out, std::int64_t step);
 
 // stop_signal: set (e.g. by a signal handler) to a signal number to save and stop after the
 // current step. Progress lines go to progress. Throws InputError for bad input (files,
