@@ -34,6 +34,7 @@ p=$OUT/predictions
 runs=() partners=()
 while read -r name loss _ seed; do runs+=("$name"); partners+=("${loss}_s$seed"); done < <(awk '!/^#/ && NF' "$RUNS_FILE")
 run=${runs[0]}
+kept=()  # <run>_step<s>: the run's checkpoints kept at other budgets (KEEP_EVERY), once predicted
 
 stage "hints: $HINTS"
 source experiments/synthesize_kitti/make_world.sh
@@ -47,7 +48,7 @@ frames=$STUDY/lists/train_frames.txt
 # score_train: the hints, and the nets' predictions where they are local, on the 52 training frames.
 score_train() {
   local scored=("hints=$p/train_frames/hints") r
-  for r in "${runs[@]}"; do
+  for r in "${runs[@]}" ${kept[@]+"${kept[@]}"}; do
     [[ -f $p/train_frames/$r/test/disparities.npy ]] && scored+=("$r=$p/train_frames/$r")
   done
   [[ -f $STUDY/predictions/train_frames/zncc_s1/test/disparities.npy ]] && scored+=("zncc_s1=$STUDY/predictions/train_frames/zncc_s1")
@@ -72,7 +73,7 @@ if [[ -f $p/$run/test/disparities.npy ]]; then
   score() {  # split gt_path list set [label=folder...]
     local split=$1 gt=$2 list=$3 set=$4 out=() r candidates=()
     shift 4
-    for r in "${runs[@]}"; do candidates+=("$r=$p/$r"); done
+    for r in "${runs[@]}" ${kept[@]+"${kept[@]}"}; do candidates+=("$r=$p/$r"); done
     for r in "${candidates[@]}" "zncc_s1=$STUDY/predictions/zncc_s1" "$@"; do
       [[ -f ${r#*=}/$set/disparities.npy ]] && out+=("$r")
     done
@@ -85,6 +86,24 @@ if [[ -f $p/$run/test/disparities.npy ]]; then
     [[ -f $ckpt && ( ! -f $p/train_frames/$r/test/disparities.npy || $ckpt -nt $p/train_frames/$r/test/disparities.npy ) ]] &&
       "$bin/predict" --checkpoint "$ckpt" --data_path "$WORLD_DEFAULT" --filenames_file "$frames" --pictures=false \
         --pm_confidence=false --out "$p/train_frames/$r/test" > /dev/null
+  done
+  # The checkpoints kept at other budgets (train --keep_every_steps; the last is the run's):
+  # the training frames, the test and the KITTI 2015 frames, as runs named <run>_step<s>.
+  for r in "${runs[@]}"; do
+    for ckpt in "$OUT/runs/$r"/checkpoints/step_*.ckpt; do
+      [[ -f $ckpt ]] || continue
+      s=${ckpt##*/step_} s=${s%.ckpt}
+      [[ $s == "$STEPS" ]] && continue
+      k=${r}_step$s
+      kept+=("$k")
+      [[ -f $p/$k/kitti2015/disparities.npy && ! $ckpt -nt $p/$k/kitti2015/disparities.npy ]] && continue
+      for set in "train_frames/$k/test $WORLD_DEFAULT $frames" "$k/test $WORLD_DEFAULT $OUT/lists/test_files.txt" \
+                 "$k/kitti2015 $WORLD_DEFAULT/kitti2015 $OUT/lists/kitti2015_files.txt"; do
+        read -r to data list <<< "$set"
+        "$bin/predict" --checkpoint "$ckpt" --data_path "$data" --filenames_file "$list" --pictures=false \
+          --pm_confidence=false --out "$p/$to" > /dev/null
+      done
+    done
   done
   score_train
   # Where the term supervises, on the same frames: the thin pixels and the GT at the input size
